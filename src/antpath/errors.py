@@ -1,0 +1,47 @@
+"""The small exception tree of antpath.
+
+Only bad input raises; a search that finds nothing is a :class:`~antpath.result.Result`
+status, not an exception.  Every exception here carries a message that is fit to be
+printed as the single line the CLI shows the user.
+"""
+
+from __future__ import annotations
+
+__all__ = ["AntpathError", "MapFormatError", "InvalidProblemError", "InvalidParameterError"]
+
+
+class AntpathError(ValueError):
+    """Base class of every error antpath raises on bad input."""
+
+
+class MapFormatError(AntpathError):
+    """A map or scene file is missing or malformed.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong.
+    path : str, optional
+        The file the problem was found in.
+    line : int, optional
+        1-based line number in that file, when known.
+    """
+
+    def __init__(self, message: str, *, path: str | None = None, line: int | None = None):
+        self.path = path
+        self.line = line
+        where = ""
+        if path is not None:
+            where = f"{path}"
+            if line is not None:
+                where += f", line {line}"
+            where += ": "
+        super().__init__(where + message)
+
+
+class InvalidProblemError(AntpathError):
+    """The query is impossible as stated: a start or goal outside the grid or in an obstacle."""
+
+
+class InvalidParameterError(AntpathError):
+    """A parameter is out of its domain (negative, NaN, unknown name, ...)."""

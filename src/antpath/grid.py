@@ -1,0 +1,171 @@
+"""The voxel world: a read-only 3D occupancy grid with metric placement.
+
+Cells are indexed ``[x, y, z]`` (0-based).  Besides indices the paper numbers its cells
+1..N (paper formulas 1-2): the number ``g`` grows fastest along x, then y, then z, and a
+cell's centre lies at ``index + 0.5`` in cell units.  The paper's prose example puts the
+first centre at (1.5, 1.5, 1.5), but its own formula 1 gives (0.5, 0.5, 0.5); we follow
+the formula.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+from .errors import InvalidParameterError, InvalidProblemError
+
+__all__ = ["VoxelGrid"]
+
+
+def _check_positive(name: str, value: float) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0:
+        raise InvalidParameterError(f"{name} must be a positive finite number, got {value!r}")
+    return value
+
+
+class VoxelGrid:
+    """A 3D occupancy grid of cubic cells.
+
+    Parameters
+    ----------
+    occupancy : array_like of bool, shape (nx, ny, nz)
+        ``True`` where a cell is occupied.  The array is copied and frozen.
+    cell_size : float, default 1.0
+        Edge length of one cubic cell in metres.
+    origin : sequence of 3 floats, default (0, 0, 0)
+        World position in metres of the grid's outer corner (the low corner of cell 0,0,0).
+    name : str, optional
+        Human-readable name (a scene name or file stem).
+
+    Examples
+    --------
+    >>> g = VoxelGrid(np.zeros((10, 10, 5), bool))
+    >>> g.cell_to_number((0, 0, 0)), g.cell_to_number((9, 9, 4))
+    (1, 500)
+    >>> g.number_to_center(1).tolist(), g.number_to_center(500).tolist()
+    ([0.5, 0.5, 0.5], [9.5, 9.5, 4.5])
+    """
+
+    def __init__(self, occupancy, *, cell_size: float = 1.0, origin=(0.0, 0.0, 0.0),
+                 name: str = ""):
+        occ = np.array(occupancy, dtype=bool, copy=True)
+        if occ.ndim != 3 or min(occ.shape) < 1:
+            raise InvalidParameterError(
+                f"occupancy must be a non-empty 3D array, got shape {occ.shape}")
+        occ.setflags(write=False)
+        self._occ = occ
+        self.cell_size = _check_positive("cell_size", cell_size)
+        org = np.asarray(origin, dtype=float).reshape(-1)
+        if org.shape != (3,) or not np.all(np.isfinite(org)):
+            raise InvalidParameterError(f"origin must be 3 finite numbers, got {origin!r}")
+        org.setflags(write=False)
+        self.origin = org
+        self.name = name
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def occupancy(self) -> np.ndarray:
+        """Read-only boolean array ``[x, y, z]``; ``True`` means occupied."""
+        return self._occ
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return tuple(int(s) for s in self._occ.shape)  # type: ignore[return-value]
+
+    @property
+    def n_cells(self) -> int:
+        return int(self._occ.size)
+
+    @property
+    def n_occupied(self) -> int:
+        return int(np.count_nonzero(self._occ))
+
+    def __repr__(self) -> str:
+        nx, ny, nz = self.shape
+        label = f"{self.name!r}, " if self.name else ""
+        return (f"VoxelGrid({label}{nx}x{ny}x{nz}, {self.n_occupied} occupied, "
+                f"cell_size={self.cell_size:g} m)")
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, VoxelGrid):
+            return NotImplemented
+        return (self.shape == other.shape and self.cell_size == other.cell_size
+                and np.array_equal(self.origin, other.origin)
+                and np.array_equal(self._occ, other._occ))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def contains(self, cell) -> bool:
+        """Whether the 0-based index ``cell`` lies inside the grid."""
+        c = tuple(int(v) for v in cell)
+        return len(c) == 3 and all(0 <= v < s for v, s in zip(c, self.shape, strict=True))
+
+    def is_free(self, cell) -> bool:
+        """Whether ``cell`` lies inside the grid and is not occupied."""
+        return self.contains(cell) and not bool(self._occ[tuple(int(v) for v in cell)])
+
+    # -------------------------------------------------- paper numbering (eq. 1-2)
+    def cell_to_number(self, cell) -> int:
+        """Paper cell number g (1-based, x fastest, then y, then z; paper eq. 2)."""
+        x, y, z = (int(v) for v in cell)
+        if not self.contains((x, y, z)):
+            raise InvalidProblemError(f"cell {x},{y},{z} is outside the {self._dims()} grid")
+        nx, ny, _ = self.shape
+        return x + nx * (y + ny * z) + 1
+
+    def number_to_cell(self, number: int) -> tuple[int, int, int]:
+        """0-based index of paper cell number g (inverse of :meth:`cell_to_number`)."""
+        g = int(number)
+        if g != number or not 1 <= g <= self.n_cells:
+            raise InvalidProblemError(
+                f"cell number {number} is out of range 1..{self.n_cells} for the "
+                f"{self._dims()} grid")
+        nx, ny, _ = self.shape
+        k = g - 1
+        return (k % nx, (k // nx) % ny, k // (nx * ny))
+
+    def number_to_center(self, number: int) -> np.ndarray:
+        """Cell centre in cell units (paper eq. 1): ``index + 0.5``, without origin/scale."""
+        return np.asarray(self.number_to_cell(number), dtype=float) + 0.5
+
+    def occupied_numbers(self) -> np.ndarray:
+        """Sorted paper numbers of the occupied cells (the paper's matrix Ob)."""
+        idx = np.flatnonzero(self._occ.ravel(order="F"))
+        return (idx + 1).astype(np.int64)
+
+    @classmethod
+    def from_occupied_numbers(cls, shape, numbers: Iterable[int], **kwargs) -> VoxelGrid:
+        """Build a grid of ``shape`` whose occupied cells are the paper numbers given."""
+        shape = tuple(int(s) for s in shape)
+        flat = np.zeros(int(np.prod(shape)), dtype=bool)
+        nums = np.asarray(list(numbers), dtype=np.int64)
+        if nums.size and (nums.min() < 1 or nums.max() > flat.size):
+            bad = nums[(nums < 1) | (nums > flat.size)][0]
+            raise InvalidProblemError(
+                f"cell number {bad} is out of range 1..{flat.size} for the "
+                f"{'x'.join(map(str, shape))} grid")
+        flat[nums - 1] = True
+        return cls(flat.reshape(shape, order="F"), **kwargs)
+
+    # ------------------------------------------------------------ world metres
+    def cell_to_world(self, cells) -> np.ndarray:
+        """World position (metres) of cell centres; accepts one cell or an (n, 3) array."""
+        c = np.asarray(cells, dtype=float)
+        return self.origin + (c + 0.5) * self.cell_size
+
+    def world_to_cell(self, points) -> np.ndarray:
+        """Index of the cell containing each world point (metres); no bounds check."""
+        p = np.asarray(points, dtype=float)
+        return np.floor((p - self.origin) / self.cell_size).astype(np.int64)
+
+    # --------------------------------------------------------------- helpers
+    def with_occupancy(self, occupancy, *, name: str | None = None) -> VoxelGrid:
+        """A new grid with the same placement and a different occupancy array."""
+        return VoxelGrid(occupancy, cell_size=self.cell_size, origin=self.origin,
+                         name=self.name if name is None else name)
+
+    def _dims(self) -> str:
+        return "x".join(str(s) for s in self.shape)

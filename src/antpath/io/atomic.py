@@ -1,0 +1,46 @@
+"""Write files whole or not at all: a temporary file in the same folder, then a rename."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+__all__ = ["atomic_write", "write_text_atomic", "write_bytes_atomic"]
+
+
+def atomic_write(path, writer: Callable[[str], None]) -> Path:
+    """Call ``writer(tmp_path)`` and rename the finished file onto ``path``.
+
+    On any error the temporary file is removed and ``path`` is left as it was.
+    """
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    os.close(fd)
+    try:
+        writer(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
+
+
+def write_text_atomic(path, text: str) -> Path:
+    def _w(tmp):
+        with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+    return atomic_write(path, _w)
+
+
+def write_bytes_atomic(path, data: bytes) -> Path:
+    def _w(tmp):
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+    return atomic_write(path, _w)

@@ -1,0 +1,242 @@
+"""Human-writable TOML scenes.
+
+A scene file looks like this (every key but ``grid.size`` is optional)::
+
+    name = "lab"
+    description = "..."
+
+    [grid]
+    size = [10, 10, 5]        # cells along x, y, z
+    cell_size = 1.0           # metres
+    origin = [0.0, 0.0, 0.0]  # metres, low corner of cell 0,0,0
+
+    [[box]]                   # an obstacle in cells: inclusive 0-based corners
+    name = "bench"
+    from = [1, 4, 0]
+    to = [9, 5, 1]
+
+    [[box]]                   # an obstacle in metres: every cell it overlaps
+    from_m = [2.0, 2.0, 0.0]
+    to_m = [3.5, 2.5, 1.2]
+
+    occupied_cells = [55, 56]  # paper numbers (1-based, eq. 1-2)
+
+    [[pair]]                  # named start/goal pairs; cells or paper numbers
+    name = "case1"
+    start_cell = 18
+    goal_cell = 163
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import AntpathError, MapFormatError
+from ..grid import VoxelGrid
+from .atomic import write_text_atomic
+
+__all__ = ["Scene", "read_scene", "parse_scene", "write_scene"]
+
+
+@dataclass
+class Scene:
+    """A grid plus its description and named start/goal pairs (0-based cells)."""
+
+    grid: VoxelGrid
+    description: str = ""
+    pairs: dict[str, tuple[tuple[int, int, int], tuple[int, int, int]]] = \
+        field(default_factory=dict)
+
+
+def _line_of(text: str, header: str, index: int) -> int | None:
+    """1-based line of the ``index``-th ``[[header]]`` table in ``text``."""
+    hits = [m.start() for m in re.finditer(rf"^\s*\[\[\s*{header}\s*\]\]", text, re.M)]
+    if index < len(hits):
+        return text.count("\n", 0, hits[index]) + 1
+    return None
+
+
+def _line_of_key(text: str, key: str) -> int | None:
+    m = re.search(rf"^\s*{re.escape(key)}\s*=", text, re.M)
+    return text.count("\n", 0, m.start()) + 1 if m else None
+
+
+def _vec(value, n, what, kind=float):
+    if not isinstance(value, list) or len(value) != n:
+        raise ValueError(f"{what} must be a list of {n} numbers, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ValueError(f"{what} must be a list of {n} numbers, got {value!r}")
+        if kind is int and (not float(v).is_integer()):
+            raise ValueError(f"{what} must hold integers, got {value!r}")
+        if not math.isfinite(v):
+            raise ValueError(f"{what} must hold finite numbers, got {value!r}")
+        out.append(kind(v))
+    return out
+
+
+def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
+    """Parse the text of a TOML scene; errors name ``path`` and the line."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        m = re.search(r"at line (\d+)", msg)
+        raise MapFormatError(f"invalid TOML: {msg}", path=path,
+                             line=int(m.group(1)) if m else None) from None
+
+    def fail(msg, line=None):
+        raise MapFormatError(msg, path=path, line=line)
+
+    grid_t = data.get("grid")
+    if not isinstance(grid_t, dict) or "size" not in grid_t:
+        fail("missing [grid] table with size = [nx, ny, nz]", _line_of_key(text, "size"))
+    gl = _line_of_key(text, "size")
+    try:
+        shape = _vec(grid_t["size"], 3, "grid size", int)
+        if min(shape) < 1:
+            raise ValueError(f"grid size must be positive, got {shape}")
+        cell = float(grid_t.get("cell_size", 1.0))
+        if not math.isfinite(cell) or cell <= 0:
+            raise ValueError(f"cell_size must be a positive number, got {cell!r}")
+        origin = _vec(grid_t.get("origin", [0.0, 0.0, 0.0]), 3, "origin")
+    except (ValueError, TypeError) as exc:
+        fail(str(exc), gl)
+    occ = np.zeros(shape, dtype=bool)
+    org = np.asarray(origin)
+
+    boxes = data.get("box", [])
+    if not isinstance(boxes, list):
+        fail("'box' must be an array of tables [[box]]", _line_of_key(text, "box"))
+    for i, b in enumerate(boxes):
+        line = _line_of(text, "box", i)
+        label = f"box {i + 1}" + (f" ({b['name']!r})" if isinstance(b, dict) and "name" in b
+                                  else "")
+        try:
+            if not isinstance(b, dict):
+                raise ValueError("must be a table")
+            if "from" in b or "to" in b:
+                lo = _vec(b.get("from"), 3, "from", int)
+                hi = _vec(b.get("to"), 3, "to", int)
+                lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+                if np.any(lo < 0) or np.any(hi >= np.asarray(shape)):
+                    raise ValueError(f"cells {lo.tolist()}..{hi.tolist()} reach outside the "
+                                     f"{'x'.join(map(str, shape))} grid")
+            elif "from_m" in b or "to_m" in b:
+                a = (np.asarray(_vec(b.get("from_m"), 3, "from_m")) - org) / cell
+                z = (np.asarray(_vec(b.get("to_m"), 3, "to_m")) - org) / cell
+                a, z = np.minimum(a, z), np.maximum(a, z)
+                # every cell the box overlaps with positive volume
+                lo = np.floor(a).astype(int)
+                hi = np.ceil(z).astype(int) - 1
+                hi = np.maximum(hi, lo)
+                if np.any(hi < 0) or np.any(lo >= np.asarray(shape)):
+                    raise ValueError("lies entirely outside the grid")
+                lo = np.clip(lo, 0, np.asarray(shape) - 1)
+                hi = np.clip(hi, 0, np.asarray(shape) - 1)
+            else:
+                raise ValueError("needs from/to (cells) or from_m/to_m (metres)")
+        except (ValueError, TypeError) as exc:
+            fail(f"{label}: {exc}", line)
+        occ[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1, lo[2]:hi[2] + 1] = True
+
+    numbers = data.get("occupied_cells", [])
+    if numbers:
+        line = _line_of_key(text, "occupied_cells")
+        if not isinstance(numbers, list) or not all(
+                isinstance(n, int) and not isinstance(n, bool) for n in numbers):
+            fail("occupied_cells must be a list of integer cell numbers", line)
+        try:
+            extra = VoxelGrid.from_occupied_numbers(shape, numbers).occupancy
+        except AntpathError as exc:
+            fail(f"occupied_cells: {exc}", line)
+        occ |= extra
+
+    grid = VoxelGrid(occ, cell_size=cell, origin=origin,
+                     name=str(data.get("name", name)))
+    pairs = {}
+    pair_list = data.get("pair", [])
+    if not isinstance(pair_list, list):
+        fail("'pair' must be an array of tables [[pair]]", _line_of_key(text, "pair"))
+    for i, p in enumerate(pair_list):
+        line = _line_of(text, "pair", i)
+        try:
+            if not isinstance(p, dict):
+                raise ValueError("must be a table")
+            pname = str(p.get("name", f"pair{i + 1}"))
+            ends = []
+            for end in ("start", "goal"):
+                if f"{end}_cell" in p:
+                    num = p[f"{end}_cell"]
+                    if not isinstance(num, int) or isinstance(num, bool):
+                        raise ValueError(f"{end}_cell must be an integer cell number")
+                    ends.append(grid.number_to_cell(num))
+                elif end in p:
+                    c = tuple(_vec(p[end], 3, end, int))
+                    if not grid.contains(c):
+                        raise ValueError(f"{end} {c} is outside the grid")
+                    ends.append(c)
+                else:
+                    raise ValueError(f"needs {end} = [x, y, z] or {end}_cell = N")
+        except (ValueError, TypeError, AntpathError) as exc:
+            fail(f"pair {i + 1}: {exc}", line)
+        pairs[pname] = (ends[0], ends[1])
+    return Scene(grid, str(data.get("description", "")), pairs)
+
+
+def read_scene(path) -> Scene:
+    """Read a TOML scene file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MapFormatError("no such file", path=str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapFormatError(f"cannot read: {exc}", path=str(path)) from None
+    return parse_scene(text, path=str(path), name=path.stem)
+
+
+def _boxes(occ: np.ndarray):
+    """Cover the occupied cells with boxes: x-runs merged along y when identical."""
+    nx, ny, nz = occ.shape
+    out = []
+    for z in range(nz):
+        open_runs: dict[tuple[int, int], int] = {}  # (x0, x1) -> y0 of the box being grown
+        for y in range(ny + 1):
+            row = occ[:, y, z] if y < ny else np.zeros(nx, bool)
+            runs = set()
+            if row.any():
+                padded = np.concatenate([[False], row, [False]])
+                edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+                runs = {(int(a), int(b) - 1) for a, b in zip(edges[::2], edges[1::2],
+                                                                strict=True)}
+            for run in list(open_runs):
+                if run not in runs:
+                    out.append((run[0], open_runs.pop(run), z, run[1], y - 1, z))
+            for run in runs:
+                open_runs.setdefault(run, y)
+    return out
+
+
+def write_scene(grid: VoxelGrid, path, *, description: str = "", pairs=None) -> Path:
+    """Write ``grid`` as a TOML scene (obstacles as boxes in cells)."""
+    lines = [f"name = {grid.name or Path(path).stem!r}".replace("'", '"')]
+    if description:
+        lines.append('description = "' + description.replace('"', "'") + '"')
+    lines += ["", "[grid]", "size = [{}, {}, {}]".format(*grid.shape),
+              f"cell_size = {grid.cell_size!r}",
+              "origin = [{!r}, {!r}, {!r}]".format(*map(float, grid.origin))]
+    for b in _boxes(grid.occupancy):
+        lines += ["", "[[box]]", f"from = [{b[0]}, {b[1]}, {b[2]}]",
+                  f"to = [{b[3]}, {b[4]}, {b[5]}]"]
+    for name, (s, g) in (pairs or {}).items():
+        lines += ["", "[[pair]]", f'name = "{name}"', "start = [{}, {}, {}]".format(*s),
+                  "goal = [{}, {}, {}]".format(*g)]
+    return write_text_atomic(path, "\n".join(lines) + "\n")

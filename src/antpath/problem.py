@@ -1,0 +1,145 @@
+"""The query: a grid, a start, a goal, a cost model and a corner rule.
+
+A :class:`Problem` validates the query when it is built and precomputes what every planner
+needs: a padded flat occupancy array (a one-cell blocked border makes bounds checks free in
+the kernels), the 26 move offsets, the cells each move must find free under the chosen
+corner rule, and the cost of each move.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from .cost import CostModel
+from .errors import InvalidParameterError, InvalidProblemError
+from .grid import VoxelGrid
+
+__all__ = ["Problem", "CORNER_RULES", "MOVES"]
+
+CORNER_RULES = ("strict", "loose")
+
+#: The 26 unit moves (dx, dy, dz), in a fixed order shared by every planner.
+MOVES = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if d != (0, 0, 0)],
+                 dtype=np.int64)
+
+
+def _box_cells(d) -> list[tuple[int, int, int]]:
+    """Cells other than the source in the box spanned by a move ``d`` (target included)."""
+    axes = [(0, v) if v else (0,) for v in d]
+    return [c for c in itertools.product(*axes) if c != (0, 0, 0)]
+
+
+class Problem:
+    """A path-planning query on a voxel grid.
+
+    Parameters
+    ----------
+    grid : VoxelGrid
+        The map; it is not modified.
+    start, goal : sequence of 3 ints
+        0-based cell indices ``(x, y, z)``.
+    cost : CostModel, optional
+        Path cost W = L + k·h (paper eq. 10); default ``CostModel()`` (k = 1, ascent).
+    corner : {"strict", "loose"}, default "strict"
+        ``"strict"``: a move is legal only when every cell of the box spanned by source and
+        target is free (2, 4 or 8 cells) -- no cutting of corners or edges, as a real UAV
+        needs and as the Moving AI 3D benchmark assumes.  ``"loose"``: any free neighbour is
+        reachable (the paper as written).
+
+    Raises
+    ------
+    InvalidProblemError
+        If start or goal lies outside the grid or in an occupied cell.
+    """
+
+    def __init__(self, grid: VoxelGrid, start, goal, *, cost: CostModel | None = None,
+                 corner: str = "strict"):
+        if not isinstance(grid, VoxelGrid):
+            raise InvalidParameterError("grid must be a VoxelGrid")
+        if corner not in CORNER_RULES:
+            raise InvalidParameterError(
+                f"corner rule must be one of {', '.join(CORNER_RULES)}, got {corner!r}")
+        self.grid = grid
+        self.cost = cost if cost is not None else CostModel()
+        self.corner = corner
+        self.start = self._check_endpoint("start", start)
+        self.goal = self._check_endpoint("goal", goal)
+        self._build_tables()
+
+    def _check_endpoint(self, what: str, cell) -> tuple[int, int, int]:
+        try:
+            vals = [float(v) for v in cell]
+        except (TypeError, ValueError):
+            raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}") \
+                from None
+        if len(vals) != 3 or not all(math.isfinite(v) and v == int(v) for v in vals):
+            raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}")
+        c = tuple(int(v) for v in vals)
+        dims = "x".join(map(str, self.grid.shape))
+        if not self.grid.contains(c):
+            raise InvalidProblemError(
+                f"{what} {c[0]},{c[1]},{c[2]} is outside the {dims} grid "
+                f"(valid x 0..{self.grid.shape[0] - 1}, y 0..{self.grid.shape[1] - 1}, "
+                f"z 0..{self.grid.shape[2] - 1})")
+        if self.grid.occupancy[c]:
+            raise InvalidProblemError(
+                f"{what} {c[0]},{c[1]},{c[2]} (cell number {self.grid.cell_to_number(c)}) "
+                f"is inside an obstacle")
+        return c  # type: ignore[return-value]
+
+    # ----------------------------------------------------------- kernel tables
+    def _build_tables(self) -> None:
+        nx, ny, nz = self.grid.shape
+        self.padded_shape = (nx + 2, ny + 2, nz + 2)
+        px, py, _ = self.padded_shape
+        self.strides = np.array([1, px, px * py], dtype=np.int64)
+        # Blocked border: anything outside the grid counts as occupied.
+        pad = np.pad(self.grid.occupancy, 1, constant_values=True)
+        self.blocked = np.ascontiguousarray(pad.ravel(order="F").astype(np.uint8))
+        self.move_offsets = MOVES @ self.strides
+        checks = np.zeros((26, 7), dtype=np.int64)
+        counts = np.zeros(26, dtype=np.int64)
+        for i, d in enumerate(MOVES):
+            cells = _box_cells(tuple(d)) if self.corner == "strict" else [tuple(d)]
+            counts[i] = len(cells)
+            checks[i, :len(cells)] = np.asarray(cells, dtype=np.int64) @ self.strides
+        self.check_offsets = checks
+        self.check_counts = counts
+        cs = self.grid.cell_size
+        self.move_lengths = np.sqrt((MOVES * MOVES).sum(axis=1).astype(float)) * cs
+        self.move_climbs = self.cost.step_climb(MOVES[:, 2]) * cs
+        self.move_costs = self.move_lengths + self.cost.climb_weight * self.move_climbs
+        self.start_flat = self.to_flat(self.start)
+        self.goal_flat = self.to_flat(self.goal)
+
+    def to_flat(self, cell) -> int:
+        """Flat index of a 0-based cell in the padded kernel layout."""
+        return int((np.asarray(cell, dtype=np.int64) + 1) @ self.strides)
+
+    def from_flat(self, flat) -> np.ndarray:
+        """0-based cell indices ``(n, 3)`` of flat padded indices."""
+        f = np.asarray(flat, dtype=np.int64)
+        px, py, _ = self.padded_shape
+        return np.stack([f % px, (f // px) % py, f // (px * py)], axis=-1) - 1
+
+    def is_legal_move(self, a, b) -> bool:
+        """Whether the single move from cell ``a`` to cell ``b`` is legal (plain Python)."""
+        a = np.asarray(a, dtype=np.int64)
+        d = np.asarray(b, dtype=np.int64) - a
+        if np.abs(d).max() != 1:
+            return False
+        boxes = _box_cells(tuple(d)) if self.corner == "strict" else [tuple(d)]
+        return all(self.grid.is_free(a + np.asarray(c)) for c in boxes)
+
+    def to_dict(self) -> dict:
+        """The query as plain data (recorded in every result)."""
+        return {"map": self.grid.name, "shape": list(self.grid.shape),
+                "cell_size": self.grid.cell_size, "start": list(self.start),
+                "goal": list(self.goal), "corner": self.corner, **self.cost.to_dict()}
+
+    def __repr__(self) -> str:
+        return (f"Problem({self.grid!r}, start={self.start}, goal={self.goal}, "
+                f"corner={self.corner!r}, {self.cost})")
