@@ -1,5 +1,6 @@
 """antpath: indoor UAV path planning in 3D voxel maps with ant colony optimisation."""
 
+from . import io
 from .cost import CostModel, PathCost
 from .errors import (
     AntpathError,
@@ -17,6 +18,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AStar",
+    "io",
     "AntpathError",
     "CostModel",
     "Dijkstra",
