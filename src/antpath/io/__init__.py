@@ -1,6 +1,8 @@
 """Map readers and writers.  :func:`load_map` and :func:`save_map` pick a format by suffix."""
 
-from .maps import MAP_SUFFIXES, load_map, save_map
+from .maps import MAP_SUFFIXES, load_map, load_scene, register_format, save_map
 from .movingai import Scenario, load_scenarios
+from .scene import Scene
 
-__all__ = ["MAP_SUFFIXES", "Scenario", "load_map", "load_scenarios", "save_map"]
+__all__ = ["MAP_SUFFIXES", "Scenario", "Scene", "load_map", "load_scenarios", "load_scene",
+           "register_format", "save_map"]
