@@ -103,6 +103,7 @@ def _cell_number(text: str) -> int:
 PLAN_OPTION_HOOKS: list = []
 PLAN_PLANNER_PARAMS: list = []   # fn(args) -> dict of planner keyword params, or {}
 PLAN_RESULT_HOOKS: list = []     # fn(args, result, scene) -> None, after solving
+PLAN_SCENE_HOOKS: list = []      # fn(args, scene) -> scene, right after loading the map
 
 
 def add_problem_arguments(p: argparse.ArgumentParser, *, with_endpoints: bool = True) -> None:
@@ -207,6 +208,8 @@ def summary(result: Result) -> str:
 
 def cmd_plan(args) -> int:
     scene = load_scene(args.map)
+    for hook in PLAN_SCENE_HOOKS:
+        scene = hook(args, scene)
     problem = build_problem(args, scene)
     name = args.planner or default_planner()
     params = {}
