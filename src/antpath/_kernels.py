@@ -231,3 +231,212 @@ def _splitmix_next(state):
         & np.uint64(0xFFFFFFFFFFFFFFFF)
     z = z ^ (z >> np.uint64(31))
     return state, (z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+# ============================================================ ant colony
+# Pheromone storage.  The pheromone of the move ``d`` out of cell ``u`` is
+# ``rows[slot[u], d]`` when ``slot[u] >= 0``.  A cell gets a row only when pheromone on one of
+# its out-edges first differs from the value every untouched edge shares; until then its edges
+# hold ``background``, a single number that evaporates and is clamped exactly like a stored
+# value would be.  This is exact (the same numbers as a dense table) and the memory is
+# proportional to the cells on deposited paths, not to the map.
+
+@njit(cache=True)
+def ensure_row(slot, rows, nrows, u, background):
+    """Give cell ``u`` a pheromone row (filled with ``background``) if it has none."""
+    r = slot[u]
+    if r >= 0:
+        return rows, nrows, r
+    if nrows == rows.shape[0]:
+        grown = np.empty((rows.shape[0] * 2, 26), np.float64)
+        grown[:nrows] = rows[:nrows]
+        rows = grown
+    for d in range(26):
+        rows[nrows, d] = background
+    slot[u] = nrows
+    return rows, nrows + 1, nrows
+
+
+@njit(cache=True, inline="always")
+def _tau(slot, rows, background, u, d):
+    r = slot[u]
+    if r >= 0:
+        return rows[r, d]
+    return background
+
+
+@njit(cache=True, inline="always")
+def _eta_pow(v, goal, px, pxy, cell_size, beta, heuristic_table, use_table):
+    """Visibility term eta_j**beta with eta_j = 1 / d(j, goal) (paper eq. 4)."""
+    if use_table:
+        return heuristic_table[v]
+    x, y, z = _coords(v, px, pxy)
+    gx, gy, gz = _coords(goal, px, pxy)
+    dist = cell_size * np.sqrt(float((x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2))
+    return dist ** (-beta)
+
+
+@njit(cache=True)
+def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, check_counts,
+                      tabu, stamp, slot, rows, background, alpha, beta, cell_size,
+                      heuristic_table, use_table, out_dirs, out_weights):
+    """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
+
+    A move is allowed when its target is free, not tabu (``tabu[v] == stamp``) and legal under
+    the corner rule.  Returns the number of allowed moves written to ``out_dirs`` /
+    ``out_weights``, or ``-1 - d`` when the goal itself is reachable by move ``d``: as the
+    distance to the goal tends to 0 its visibility -- and so its probability under eq. 4 --
+    tends to 1, and no detour can be cheaper than the direct move, so the ant takes it.
+    """
+    n = 0
+    for d in range(26):
+        v = u + move_offsets[d]
+        if blocked[v] or tabu[v] == stamp:
+            continue
+        if not _legal(blocked, u, d, check_offsets, check_counts):
+            continue
+        if v == goal:
+            return -1 - d
+        t = _tau(slot, rows, background, u, d)
+        w = (t if alpha == 1.0 else t ** alpha) * _eta_pow(v, goal, px, pxy, cell_size, beta,
+                                                           heuristic_table, use_table)
+        out_dirs[n] = d
+        out_weights[n] = w
+        n += 1
+    return n
+
+
+@njit(cache=True)
+def choose(out_weights, n, q0, state):
+    """Pick an index in ``0..n-1``: greedy with probability q0 (eq. 5), else roulette (eq. 4).
+
+    Returns ``(index, state)``.
+    """
+    if q0 > 0.0:
+        state, q = _splitmix_next(state)
+        if q < q0:
+            best = 0
+            for i in range(1, n):
+                if out_weights[i] > out_weights[best]:
+                    best = i
+            return best, state
+    total = 0.0
+    for i in range(n):
+        total += out_weights[i]
+    state, r = _splitmix_next(state)
+    if not total > 0.0:  # every weight underflowed: fall back to a uniform choice
+        pick = int(r * n)
+        return (pick if pick < n else n - 1), state
+    target = r * total
+    acc = 0.0
+    for i in range(n):
+        acc += out_weights[i]
+        if acc > target:
+            return i, state
+    return n - 1, state
+
+
+@njit(cache=True)
+def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
+             move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
+             heuristic_table, use_table, tabu, stamp, seed, max_steps, backtrack,
+             local_xi, local_tau0, path_cells, path_dirs):
+    """One ant's tour from ``start`` (paper sec. 3.2).
+
+    The tour is kept as a stack in ``path_cells`` / ``path_dirs``; a dead end either pops the
+    stack (backtracking; the dead cell stays tabu) or ends the ant (discard).  At most
+    ``max_steps`` moves (forward or back) are made.  With ``local_xi > 0`` the ACS local update
+    tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is crossed.
+
+    Returns ``(length_of_stack, reached, cost, rows, nrows)``.
+    """
+    dirs = np.empty(26, np.int64)
+    weights = np.empty(26, np.float64)
+    state = seed
+    top = 0
+    path_cells[0] = start
+    tabu[start] = stamp
+    u = start
+    steps = 0
+    reached = False
+    while steps < max_steps:
+        steps += 1
+        n = candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets,
+                              check_counts, tabu, stamp, slot, rows, background, alpha, beta,
+                              cell_size, heuristic_table, use_table, dirs, weights)
+        if n == 0:
+            if not backtrack or top == 0:
+                break
+            top -= 1
+            u = path_cells[top]
+            continue
+        if n < 0:
+            d = -1 - n
+        else:
+            i, state = choose(weights, n, q0, state)
+            d = dirs[i]
+        if local_xi > 0.0:
+            rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
+            rows[r, d] = (1.0 - local_xi) * rows[r, d] + local_xi * local_tau0
+        v = u + move_offsets[d]
+        path_dirs[top] = d
+        top += 1
+        path_cells[top] = v
+        tabu[v] = stamp
+        u = v
+        if v == goal:
+            reached = True
+            break
+    cost = 0.0
+    if reached:
+        for i in range(top):
+            cost += move_costs[path_dirs[i]]
+    return top + 1, reached, cost, rows, nrows
+
+
+@njit(cache=True)
+def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
+              move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
+              heuristic_table, use_table, tabu, stamp0, seeds, max_steps, backtrack,
+              local_xi, local_tau0, paths, dirs, lengths, reached, costs):
+    """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones)."""
+    for k in range(seeds.shape[0]):
+        n, ok, c, rows, nrows = walk_ant(
+            blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
+            move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
+            heuristic_table, use_table, tabu, stamp0 + k, seeds[k], max_steps, backtrack,
+            local_xi, local_tau0, paths[k], dirs[k])
+        lengths[k] = n
+        reached[k] = ok
+        costs[k] = c
+    return rows, nrows
+
+
+@njit(cache=True)
+def evaporate(rows, nrows, persistence):
+    """tau <- rho * tau on every stored edge (paper eq. 7, rho = persistence)."""
+    for r in range(nrows):
+        for d in range(26):
+            rows[r, d] *= persistence
+
+
+@njit(cache=True)
+def deposit(slot, rows, nrows, background, path_cells, path_dirs, n_cells, amount_per_edge):
+    """Add ``amount_per_edge[i]`` to the i-th edge of one path (paper eqs. 8-9)."""
+    for i in range(n_cells - 1):
+        u = path_cells[i]
+        rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
+        rows[r, path_dirs[i]] += amount_per_edge[i]
+    return rows, nrows
+
+
+@njit(cache=True)
+def clamp(rows, nrows, tau_min, tau_max):
+    """Keep every stored pheromone value in [tau_min, tau_max] (MAX-MIN Ant System)."""
+    for r in range(nrows):
+        for d in range(26):
+            t = rows[r, d]
+            if t < tau_min:
+                rows[r, d] = tau_min
+            elif t > tau_max:
+                rows[r, d] = tau_max
