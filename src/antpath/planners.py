@@ -31,3 +31,7 @@ def make_planner(name: str, **params):
         raise InvalidParameterError(
             f"unknown planner {name!r}; known: {', '.join(PLANNERS)}")
     return PLANNERS[name](**params)
+
+
+# The colony presets register themselves; imported last to keep the dependency one-way.
+from . import presets as _presets  # noqa: E402,F401
