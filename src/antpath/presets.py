@@ -113,6 +113,12 @@ def _factory(name):
     return make
 
 
+def make_aco(preset_name: str = "paper", **params) -> AntColony:
+    """Planner ``aco``: the colony preset ``preset_name`` with parameters changed."""
+    return preset(preset_name, **params)
+
+
 for _name in PRESETS:
     register_planner(_name, _factory(_name))
+register_planner("aco", make_aco)
 
