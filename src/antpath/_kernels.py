@@ -129,15 +129,20 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
     number of expanded nodes.
     """
     n = blocked.shape[0]
-    g = np.full(n, _INF)
-    parent = np.full(n, -1, np.int64)
-    closed = np.zeros(n, np.uint8)
+    # state: 0 unseen, 1 open, 2 closed.  np.zeros maps zeroed pages lazily, and g/parent are
+    # read only where state > 0, so a search touches memory in proportion to what it visits
+    # rather than to the map (a full np.full(n, inf) alone costs tens of ms on large maps).
+    state = np.zeros(n, np.uint8)
+    g = np.empty(n, np.float64)
+    parent = np.empty(n, np.int64)
     cap = 1024
     hf = np.empty(cap, np.float64)
     hg = np.empty(cap, np.float64)
     hn = np.empty(cap, np.int64)
     size = 0
     g[start] = 0.0
+    parent[start] = -1
+    state[start] = 1
     h0 = 0.0
     if use_heuristic:
         h0 = _lower_bound(start, goal, px, pxy, cell_size, climb_weight, climb_abs)
@@ -146,21 +151,23 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
     found = False
     while size > 0:
         u, gu, size = _heap_pop(hf, hg, hn, size)
-        if closed[u]:
+        if state[u] == 2:
             continue
-        closed[u] = 1
+        state[u] = 2
         expanded += 1
         if u == goal:
             found = True
             break
         for d in range(26):
             v = u + move_offsets[d]
-            if blocked[v] or closed[v]:
+            sv = state[v]
+            if blocked[v] or sv == 2:
                 continue
             if not _legal(blocked, u, d, check_offsets, check_counts):
                 continue
             gv = gu + move_costs[d]
-            if gv < g[v]:
+            if sv == 0 or gv < g[v]:
+                state[v] = 1
                 g[v] = gv
                 parent[v] = u
                 f = gv

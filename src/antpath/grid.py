@@ -51,7 +51,8 @@ class VoxelGrid:
 
     def __init__(self, occupancy, *, cell_size: float = 1.0, origin=(0.0, 0.0, 0.0),
                  name: str = ""):
-        occ = np.array(occupancy, dtype=bool, copy=True)
+        # Fortran order: x varies fastest in memory, as in the paper numbering and the kernels
+        occ = np.array(occupancy, dtype=bool, copy=True, order="F")
         if occ.ndim != 3 or min(occ.shape) < 1:
             raise InvalidParameterError(
                 f"occupancy must be a non-empty 3D array, got shape {occ.shape}")

@@ -97,8 +97,9 @@ class Problem:
         px, py, _ = self.padded_shape
         self.strides = np.array([1, px, px * py], dtype=np.int64)
         # Blocked border: anything outside the grid counts as occupied.
-        pad = np.pad(self.grid.occupancy, 1, constant_values=True)
-        self.blocked = np.ascontiguousarray(pad.ravel(order="F").astype(np.uint8))
+        pad = np.ones(self.padded_shape, dtype=np.uint8, order="F")
+        pad[1:-1, 1:-1, 1:-1] = self.grid.occupancy
+        self.blocked = pad.ravel(order="F")  # a view: x varies fastest
         self.move_offsets = MOVES @ self.strides
         checks = np.zeros((26, 7), dtype=np.int64)
         counts = np.zeros(26, dtype=np.int64)
