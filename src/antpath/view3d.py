@@ -1,0 +1,193 @@
+"""An interactive 3D view of a map and its paths: one self-contained HTML file (plotly).
+
+The file embeds plotly.js, so it opens offline in any browser.  The scene can be rotated
+and zoomed; clicking a legend entry shows or hides that path or the obstacles, and two
+buttons show or hide all obstacles at once.  Hovering a path point shows its step, cell
+index, the paper's 1-based cell number and the cost so far (W, L and h up to that point).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import plotly.graph_objects as go
+
+from .errors import InvalidParameterError
+from .grid import VoxelGrid
+from .io.atomic import write_text_atomic
+from .result import Result
+
+__all__ = ["scene_figure", "write_html", "cost_so_far", "obstacle_mesh", "DIV_ID"]
+
+#: id of the plot's ``<div>`` in the HTML written by :func:`write_html`
+DIV_ID = "antpath-view"
+OBSTACLE_COLOR = "#e8c547"
+_PATH_COLORS = ("#1f5fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+                "#8c564b", "#e377c2")
+
+# the 6 faces of a unit cube: outward direction and its 4 corners (counter-clockwise)
+_FACES = (
+    ((-1, 0, 0), ((0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1))),
+    ((1, 0, 0), ((1, 0, 0), (1, 0, 1), (1, 1, 1), (1, 1, 0))),
+    ((0, -1, 0), ((0, 0, 0), (0, 0, 1), (1, 0, 1), (1, 0, 0))),
+    ((0, 1, 0), ((0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1))),
+    ((0, 0, -1), ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0))),
+    ((0, 0, 1), ((0, 0, 1), (0, 1, 1), (1, 1, 1), (1, 0, 1))),
+)
+
+
+def obstacle_mesh(grid: VoxelGrid) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles of the obstacles' outer surface: ``(vertices (n, 3) m, triangles (t, 3))``.
+
+    Only faces between an occupied cell and a free cell (or the outside) are kept, so a
+    solid block costs its surface, not its volume.
+    """
+    occ = grid.occupancy
+    pad = np.pad(occ, 1, constant_values=False)
+    verts = []
+    for (dx, dy, dz), corners in _FACES:
+        nb = pad[1 + dx:pad.shape[0] - 1 + dx, 1 + dy:pad.shape[1] - 1 + dy,
+                 1 + dz:pad.shape[2] - 1 + dz]
+        cells = np.argwhere(occ & ~nb)
+        if len(cells):
+            quad = cells[:, None, :] + np.asarray(corners)[None, :, :]
+            verts.append(quad.reshape(-1, 3))
+    if not verts:
+        return np.empty((0, 3)), np.empty((0, 3), np.int64)
+    v = np.concatenate(verts).astype(float)
+    n_quads = len(v) // 4
+    base = np.arange(n_quads)[:, None] * 4
+    tris = np.concatenate([base + [0, 1, 2], base + [0, 2, 3]], axis=0)
+    return grid.origin + v * grid.cell_size, tris.astype(np.int64)
+
+
+def cost_so_far(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """W, L and h accumulated along the path up to each point: three arrays of length n.
+
+    The steps are summed in path order with the problem's cost model (paper eq. 10), so
+    the last entries equal the result's cost, length and climb.
+    """
+    cells = np.asarray(result.path, dtype=float).reshape(-1, 3)
+    if len(cells) == 0:
+        z = np.empty(0)
+        return z, z, z
+    cost = result.problem.cost
+    cs = result.problem.grid.cell_size
+    d = np.diff(cells, axis=0)
+    step_len = np.sqrt((d * d).sum(axis=1)) * cs
+    step_climb = np.asarray(cost.step_climb(d[:, 2]), dtype=float) * cs
+    length = np.concatenate([[0.0], np.cumsum(step_len)])
+    climb = np.concatenate([[0.0], np.cumsum(step_climb)])
+    w = np.concatenate([[0.0], np.cumsum(step_len + cost.climb_weight * step_climb)])
+    return w, length, climb
+
+
+def _hover_text(result: Result, label: str) -> list[str]:
+    grid = result.problem.grid
+    w, length, climb = cost_so_far(result)
+    n = len(result.path)
+    out = []
+    for i, cell in enumerate(np.asarray(result.path).reshape(-1, 3)):
+        x, y, z = (int(v) for v in cell)
+        out.append(f"<b>{label}</b> step {i}/{n - 1}<br>cell ({x}, {y}, {z})"
+                   f"<br>number {grid.cell_to_number((x, y, z))}"
+                   f"<br>W so far {w[i]:.4f}<br>L {length[i]:.4f} m, h {climb[i]:.4f} m")
+    return out
+
+
+def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
+                 labels: Sequence[str] | None = None, title: str | None = None,
+                 obstacle_opacity: float = 0.45) -> go.Figure:
+    """A plotly figure of the map (obstacles as a voxel surface) with the paths drawn.
+
+    Parameters
+    ----------
+    grid : VoxelGrid
+        The map.
+    results : Result or sequence of Result, optional
+        Paths to draw; each must be planned on ``grid``.  Unsolved results are listed in
+        the legend without a line.
+    labels : sequence of str, optional
+        Legend names; default the planner names.
+    title : str, optional
+    obstacle_opacity : float, default 0.45
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Trace 0 is the obstacle mesh (named ``"obstacles"``), then one line trace per
+        result, then the start and goal markers of the first result.
+    """
+    rs = [results] if isinstance(results, Result) else list(results)
+    if labels is None:
+        labels = [r.planner for r in rs]
+    labels = [str(s) for s in labels]
+    if len(labels) != len(rs):
+        raise InvalidParameterError(f"{len(labels)} labels given for {len(rs)} results")
+    for r in rs:
+        if r.problem.grid is not grid and r.problem.grid != grid:
+            raise InvalidParameterError("every result must be planned on the grid shown")
+    fig = go.Figure()
+    v, t = obstacle_mesh(grid)
+    fig.add_trace(go.Mesh3d(
+        x=v[:, 0], y=v[:, 1], z=v[:, 2], i=t[:, 0], j=t[:, 1], k=t[:, 2],
+        color=OBSTACLE_COLOR, opacity=obstacle_opacity, flatshading=True,
+        name=f"obstacles ({grid.n_occupied} cells)", showlegend=True, hoverinfo="skip",
+        lighting={"ambient": 0.6, "diffuse": 0.7}))
+    for i, (r, name) in enumerate(zip(rs, labels, strict=True)):
+        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        if not r.solved:
+            fig.add_trace(go.Scatter3d(x=[], y=[], z=[], mode="lines",
+                                       name=f"{name}: {r.status}", line={"color": color}))
+            continue
+        p = r.path_m
+        fig.add_trace(go.Scatter3d(
+            x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines+markers",
+            name=f"{name}: W = {r.cost:.3f}", line={"color": color, "width": 6},
+            marker={"size": 3.5, "color": color}, text=_hover_text(r, name),
+            hovertemplate="%{text}<extra></extra>"))
+    if rs:
+        p0 = rs[0].problem
+        for cell, what, color, symbol in ((p0.start, "start", "#2ca02c", "circle"),
+                                          (p0.goal, "goal", "#d62728", "diamond")):
+            pos = grid.cell_to_world(cell)
+            num = grid.cell_to_number(cell)
+            fig.add_trace(go.Scatter3d(
+                x=[pos[0]], y=[pos[1]], z=[pos[2]], mode="markers",
+                name=f"{what} {num}", marker={"size": 8, "color": color, "symbol": symbol},
+                hovertemplate=f"{what}<br>cell {tuple(int(c) for c in cell)}<br>"
+                              f"number {num}<extra></extra>"))
+    lo = grid.origin
+    hi = grid.origin + np.asarray(grid.shape) * grid.cell_size
+    axis = {"showspikes": False}
+    fig.update_layout(
+        title=title or f"{grid.name or 'map'}: {'x'.join(map(str, grid.shape))} cells",
+        scene={"xaxis": {**axis, "title": "x (m)", "range": [lo[0], hi[0]]},
+               "yaxis": {**axis, "title": "y (m)", "range": [lo[1], hi[1]]},
+               "zaxis": {**axis, "title": "z (m)", "range": [lo[2], hi[2]]},
+               # one metre is as long on every axis
+               "aspectmode": "manual",
+               "camera": {"eye": {"x": -0.7, "y": -1.7, "z": 1.1}},
+               "aspectratio": dict(zip("xyz", (hi - lo) / (hi - lo).max(), strict=True))},
+        legend={"itemclick": "toggle", "title": {"text": "click to show/hide"}},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        updatemenus=[{
+            "type": "buttons", "direction": "left", "x": 0.0, "y": 1.0, "xanchor": "left",
+            "buttons": [
+                {"label": "obstacles on", "method": "restyle", "args": [{"visible": True}, [0]]},
+                {"label": "obstacles off", "method": "restyle",
+                 "args": [{"visible": "legendonly"}, [0]]},
+            ]}])
+    return fig
+
+
+def write_html(fig: go.Figure, path) -> None:
+    """Write ``fig`` as one self-contained HTML file (plotly.js embedded, works offline).
+
+    The file is written whole or not at all; the plot's ``<div>`` has the id
+    :data:`DIV_ID`.
+    """
+    html = fig.to_html(include_plotlyjs=True, full_html=True, div_id=DIV_ID,
+                       config={"displaylogo": False, "responsive": True})
+    write_text_atomic(path, html)
