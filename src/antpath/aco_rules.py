@@ -169,12 +169,18 @@ class MaxMinBounds(_Rule):
     probability that an ant rebuilds the best path once the colony has converged:
     ``tau_min = tau_max (1 - p_best**(1/n)) / ((avg - 1) p_best**(1/n))`` with ``n`` the number
     of moves of the best path and ``avg`` the mean number of choices at a decision
-    (``branching``).  Pheromone starts at the upper bound.  With ``reinit_after`` set, all
+    (``branching``).  Pheromone starts at the upper bound.
+
+    ``p_best = 0.05`` is Stützle & Hoos' default.  ``branching = 5`` is calibrated, not
+    derived: on the ``lab`` scene over 100 seeds the ``paper`` preset reached the exact optimum
+    in 95 % / 93 % of runs (cases 1 / 2) with ``branching = 13`` (half of 26 moves) and in
+    99 % / 98 % with ``branching = 5``; a smaller ``branching`` raises tau_min and so keeps more
+    exploration alive.  With ``reinit_after`` set, all
     pheromone is reset to tau_max after that many iterations without improvement.
     """
 
     p_best: float = 0.05
-    branching: float = 13.0
+    branching: float = 5.0
     reinit_after: int | None = None
 
     def __post_init__(self):
