@@ -249,6 +249,8 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
         exp.results[study] = {}
         for v in study_variants:
             planner = make_planner(v, ants=ants, iterations=iterations)
+            # one discarded run first, so compiling the kernels is not timed as a run
+            planner.solve(problem, seed=seed_list[0])
             runs = []
             for seed in seed_list:
                 if progress is not None:
@@ -342,60 +344,59 @@ def evaluate_claims(data: dict) -> list[dict]:
         lambda r: f"{r['case']}: {mod} {_pct(r['modified'])} vs {r['against']} "
                   f"{_pct(r['other'])} (Fisher p = {_fmt_p(r['p'])})"))
 
-    # 2. speed: the modified algorithm finds its best in fewer iterations
+    # 2. speed: the modified algorithm reaches the optimum in fewer iterations; a run
+    # that never reaches it counts as M + 1 (censored), so failures are not dropped
     rows = []
     for case in cases:
         vs = data["studies"][case]["variants"]
-        a_runs = vs[mod]["runs"]
-        a_it = [r["best_iteration"] for r in a_runs if r["success"]]
+        a_it = _iterations_to_optimum(vs[mod]["runs"])
         for o in others:
-            b_it = [r["best_iteration"] for r in vs[o]["runs"] if r["success"]]
+            b_it = _iterations_to_optimum(vs[o]["runs"])
             p = _mwu_p(a_it, b_it)
-            ma = float(np.median(a_it)) if a_it else None
-            mb = float(np.median(b_it)) if b_it else None
+            ma, mb = float(np.median(a_it)), float(np.median(b_it))
             sig = p is not None and p < 0.05
-            if ma is None or mb is None:
-                verdict = "not shown"
-            else:
-                mean_a, mean_b = float(np.mean(a_it)), float(np.mean(b_it))
-                verdict = ("agrees" if mean_a < mean_b and sig else
-                           "disagrees" if mean_a > mean_b and sig else "not shown")
-            rows.append({"case": case, "against": o, "modified": ma, "other": mb, "p": p,
-                         "verdict": verdict, "n_modified": len(a_it), "n_other": len(b_it)})
+            mean_a, mean_b = float(np.mean(a_it)), float(np.mean(b_it))
+            verdict = ("agrees" if mean_a < mean_b and sig else
+                       "disagrees" if mean_a > mean_b and sig else "not shown")
+            rows.append({"case": case, "against": o, "modified": ma, "other": mb,
+                         "mean_modified": mean_a, "mean_other": mean_b, "p": p,
+                         "verdict": verdict})
     claims.append(_verdict(
         "convergence_speed",
         "The modified algorithm converges faster: it finds the optimal path in fewer "
         "iterations (§3.3: 'convergence speed is improved').",
-        "median iteration at which the optimum was first found, over the runs that found it",
+        "iteration at which a run first holds the exact optimum (M + 1 if never), median "
+        "(mean)",
         rows,
-        lambda r: f"{r['case']}: {mod} {_num(r['modified'])} vs {r['against']} "
-                  f"{_num(r['other'])} (runs {r['n_modified']} / {r['n_other']}, "
-                  f"Mann-Whitney p = {_fmt_p(r['p'])})"))
+        lambda r: f"{r['case']}: {mod} {_num(r['modified'])} ({r['mean_modified']:.1f}) vs "
+                  f"{r['against']} {_num(r['other'])} ({r['mean_other']:.1f}) "
+                  f"(Mann-Whitney p = {_fmt_p(r['p'])})"))
 
-    # 3. time: "good solution in much less time" (§5): time until the optimum was found
+    # 3. time: "good solution in much less time" (§5): wall time until the optimum
     rows = []
     for case in cases:
         vs = data["studies"][case]["variants"]
-        a = vs[mod]["summary"]
+        a_t = _time_to_optimum(vs[mod]["runs"])
         for o in others:
-            b = vs[o]["summary"]
-            ta, tb = a["time_to_best_mean_s"], b["time_to_best_mean_s"]
-            ra, rb = a["time_mean_s"], b["time_mean_s"]
-            # "much less": at most half; the per-run wall time is reported alongside
-            verdict = ("not shown" if ta is None or tb is None else
-                       "agrees" if ta <= 0.5 * tb else
-                       "disagrees" if ta >= tb else "not shown")
-            rows.append({"case": case, "against": o, "modified": ta, "other": tb,
-                         "run_modified": ra, "run_other": rb, "verdict": verdict})
+            b_t = _time_to_optimum(vs[o]["runs"])
+            p = _mwu_p(a_t, b_t)
+            ta, tb = float(np.median(a_t)), float(np.median(b_t))
+            sig = p is not None and p < 0.05
+            # "much less": at most half, and a test that tells the two apart
+            verdict = ("agrees" if ta <= 0.5 * tb and sig else
+                       "disagrees" if ta > tb and sig else "not shown")
+            rows.append({"case": case, "against": o, "modified": ta, "other": tb, "p": p,
+                         "run_modified": vs[mod]["summary"]["time_mean_s"],
+                         "run_other": vs[o]["summary"]["time_mean_s"], "verdict": verdict})
     claims.append(_verdict(
         "time",
         "The modified algorithm produces a good solution in much less time (§5).",
-        "mean wall time until the run's final best was found (at most half counts as "
-        "'much less'), beside the mean time of a whole run",
+        "median wall time until a run first holds the exact optimum (a whole run if "
+        "never; at most half counts as 'much less'), beside the mean time of a whole run",
         rows,
         lambda r: f"{r['case']}: {mod} {_ms(r['modified'])} vs {r['against']} "
-                  f"{_ms(r['other'])} to the best; whole run {_ms(r['run_modified'])} vs "
-                  f"{_ms(r['run_other'])}"))
+                  f"{_ms(r['other'])} (Mann-Whitney p = {_fmt_p(r['p'])}); whole run "
+                  f"{_ms(r['run_modified'])} vs {_ms(r['run_other'])}"))
 
     # 4. the climb weight: case 2 bypasses horizontally with k = 1, climbs with k = 0
     if "case2" in data["studies"] and "case2_k0" in data["studies"]:
@@ -420,6 +421,19 @@ def evaluate_claims(data: dict) -> list[dict]:
                       f"{'flat' if r['exact_flat_k1'] else 'not flat'} at k = 1 and "
                       f"{'flat' if r['exact_flat_k0'] else 'climbs'} at k = 0"))
     return claims
+
+
+def _iterations_to_optimum(runs: Sequence[dict]) -> list[float]:
+    """Per run: the iteration that first held the optimum, or M + 1 if none did."""
+    return [float(r["best_iteration"]) if r["success"] else float(r["iterations"] + 1)
+            for r in runs]
+
+
+def _time_to_optimum(runs: Sequence[dict]) -> list[float]:
+    """Per run: wall time until the optimum was first held (pro rata of the iterations),
+    or the whole run's time if it never was."""
+    return [r["elapsed_s"] * r["best_iteration"] / r["iterations"] if r["success"]
+            else r["elapsed_s"] for r in runs]
 
 
 def _num(x) -> str:
@@ -497,6 +511,7 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str]) -> dict[str, st
         plot_convergence_band,
         plot_path_3d,
         plot_paths,
+        plot_success_curve,
         plot_top_view,
         save_figure,
     )
@@ -524,6 +539,9 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str]) -> dict[str, st
             {v: runs[v] for v in variants}, optimum=ref.cost,
             title=f"{title}: cost per iteration over {len(runs[mod])} seeds "
                   f"(median, 10-90 percentile band)"))
+        save(f"{study}_success", plot_success_curve(
+            {v: exp.data["studies"][study]["variants"][v]["success_curve"] for v in variants},
+            title=f"{title}: share of {len(runs[mod])} runs holding W* = {ref.cost:.3f}"))
         save(f"{study}_paths", plot_paths(
             [ref, *best_runs], labels=["astar (exact)", *[f"{v} best" for v in variants]],
             title=f"{title}: the exact optimum and each algorithm's best run"))
@@ -582,6 +600,14 @@ def report_markdown(data: dict, *, json_name: str = "results.json") -> str:
     L.append("")
     for c in data["claims"]:
         L.append(f"- **{c['key']}: {c['verdict']}.** " + "; ".join(c["evidence"]) + ".")
+    L += ["", "In plain words:", ""]
+    for c in data["claims"]:
+        groups: dict[str, list[str]] = {}
+        for r in c["rows"]:
+            where = r["case"] + (f" against `{r['against']}`" if "against" in r else "")
+            groups.setdefault(r["verdict"], []).append(where)
+        parts = [f"{verdict} in {', '.join(ws)}" for verdict, ws in groups.items()]
+        L.append(f"- *{c['claim']}* Our measurements: " + "; ".join(parts) + ".")
     L += ["", "A difference counts as shown only when it points the paper's way and a "
           "two-sided test gives p < 0.05 (Fisher's exact test for success counts, "
           "Mann-Whitney U for iterations); *not shown* means the measurements cannot tell "
@@ -601,7 +627,8 @@ def report_markdown(data: dict, *, json_name: str = "results.json") -> str:
               f"{' '.join(map(str, opt['path_cells']))}.", ""]
         L += _summary_table(entry)
         L.append("")
-        for key, text in ((f"{study}_convergence_band", "convergence over seeds"),
+        for key, text in ((f"{study}_success", "share of runs holding the optimum"),
+                          (f"{study}_convergence_band", "convergence over seeds"),
                           (f"{study}_paths", "paths"),
                           (f"{study}_path3d", f"{mod} path in 3D (paper Fig. 4)"),
                           (f"{study}_convergence_seed{cfg['first_seed']}",

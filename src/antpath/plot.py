@@ -35,6 +35,7 @@ __all__ = [
     "plot_top_view",
     "plot_convergence",
     "plot_convergence_band",
+    "plot_success_curve",
     "save_figure",
     "FIGURE_FORMATS",
 ]
@@ -418,6 +419,33 @@ def plot_convergence_band(groups: Mapping[str, Sequence[Result]], *,
     _finish_convergence(ax_best, ax_mean, optimum)
     fig.suptitle(title or f"cost W per iteration: median and {lower:g}-{upper:g} "
                           f"percentile band over seeds")
+    return fig
+
+
+def plot_success_curve(curves: Mapping[str, Sequence[float]], *, title: str | None = None,
+                       figsize=(6.5, 4.2)) -> Figure:
+    """Share of runs holding the exact optimum after each iteration, one line per algorithm.
+
+    Parameters
+    ----------
+    curves : mapping of label to sequence of float
+        For each algorithm, the fraction (0..1) of its runs whose best-so-far equals the
+        optimum after iteration 1, 2, ...
+    """
+    if not curves:
+        raise InvalidParameterError("no curves to plot")
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax = fig.add_subplot()
+    for i, (name, frac) in enumerate(curves.items()):
+        frac = np.asarray(frac, dtype=float)
+        ax.step(np.arange(1, len(frac) + 1), 100 * frac, where="post", lw=1.8,
+                color=_PATH_COLORS[i % len(_PATH_COLORS)], gid=f"success:{name}", label=name)
+    ax.set_ylim(-3, 103)
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("runs holding the exact optimum (%)")
+    ax.grid(True, lw=0.4, alpha=0.6)
+    ax.legend(fontsize=8)
+    ax.set_title(title or "share of runs that have found the exact optimum")
     return fig
 
 
