@@ -1,0 +1,293 @@
+"""The colony's rules on tiny arrays, its presets, stop criteria and statistics."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import antpath as ap
+from antpath import _kernels
+from antpath.aco_rules import GlobalUpdate, MaxMinBounds, Transition
+from antpath.colony import AntColony
+from antpath.errors import InvalidParameterError
+from antpath.presets import preset
+from antpath.problem import MOVES
+
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"
+
+
+def open_problem(shape=(6, 6, 1), start=(1, 1, 0), goal=(5, 4, 0), **kw):
+    return ap.Problem(ap.VoxelGrid(np.zeros(shape, bool)), start, goal, **kw)
+
+
+def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
+    """Run the kernel's candidate rule at ``cell``; return {neighbour: weight}."""
+    n = problem.blocked.shape[0]
+    slot = np.full(n, -1, np.int64)
+    tabu = np.zeros(n, np.int32)
+    u = problem.to_flat(cell)
+    for c in tabu_cells:
+        tabu[problem.to_flat(c)] = 1
+    if rows is None:
+        rows_arr = np.empty((1, 26))
+    else:
+        rows_arr = np.asarray(rows, float).reshape(1, 26)
+        slot[u] = 0
+    px, py, _ = problem.padded_shape
+    dirs = np.empty(26, np.int64)
+    w = np.empty(26)
+    count = _kernels.candidate_weights(
+        problem.blocked, px, px * py, u, problem.goal_flat, problem.move_offsets,
+        problem.check_offsets, problem.check_counts, tabu, 1, slot, rows_arr, 1.0, alpha,
+        beta, problem.grid.cell_size, np.empty(1), False, dirs, w)
+    return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
+                   for i, d in enumerate(dirs[:max(count, 0)])}
+
+
+# ------------------------------------------------------------------ formula 4
+def test_formula_4_probabilities_match_a_hand_computation():
+    problem = open_problem()
+    cell, goal = (1, 1, 0), np.array([5, 4, 0])
+    rows = np.linspace(0.5, 3.0, 26)           # a different pheromone on every move
+    tabu = [(2, 2, 0)]
+    count, weights = weights_at(problem, cell, rows=rows, alpha=2.0, beta=3.0,
+                                tabu_cells=tabu)
+    # by hand: the 8 planar neighbours of (1,1,0) minus the tabu one; z moves leave the grid
+    expected = {}
+    for d, move in enumerate(MOVES):
+        j = tuple(int(v) for v in np.add(cell, move))
+        if move[2] != 0 or j in tabu:
+            continue
+        dist = math.dist(j, goal)
+        expected[j] = rows[d] ** 2.0 * (1.0 / dist) ** 3.0
+    assert count == len(expected) == 7
+    assert weights.keys() == expected.keys()
+    total_k, total_e = sum(weights.values()), sum(expected.values())
+    probs = {j: w / total_k for j, w in weights.items()}
+    assert math.isclose(sum(probs.values()), 1.0, rel_tol=1e-12)
+    for j, w in expected.items():
+        assert math.isclose(probs[j], w / total_e, rel_tol=1e-12), j
+
+
+def test_roulette_draws_follow_formula_4():
+    w = np.array([1.0, 2.0, 3.0, 4.0])
+    counts = np.zeros(4)
+    for s in range(20000):
+        i, _ = _kernels.choose(w, 4, 0.0, np.uint64(s * 7919 + 1))
+        counts[i] += 1
+    expected = 20000 * w / w.sum()
+    # each count within 5 standard deviations of its binomial mean
+    sd = np.sqrt(expected * (1 - w / w.sum()))
+    assert np.all(np.abs(counts - expected) < 5 * sd), counts
+
+
+def test_q0_one_is_greedy_and_zero_weights_fall_back_to_uniform():
+    w = np.array([0.3, 5.0, 0.2, 4.9])
+    for s in range(200):
+        assert _kernels.choose(w, 4, 1.0, np.uint64(s))[0] == 1
+    zeros = np.zeros(3)
+    picks = {_kernels.choose(zeros, 3, 0.0, np.uint64(s))[0] for s in range(100)}
+    assert picks == {0, 1, 2}
+
+
+def test_goal_next_door_is_taken():
+    problem = open_problem(start=(1, 1, 0), goal=(2, 2, 0))
+    count, _ = weights_at(problem, (1, 1, 0))
+    d = int(np.flatnonzero((MOVES == (1, 1, 0)).all(axis=1))[0])
+    assert count == -1 - d
+
+
+def test_greedy_colony_walks_straight_to_the_goal():
+    problem = open_problem(shape=(7, 7, 7), start=(0, 0, 0), goal=(6, 4, 2))
+    colony = preset("paper", ants=3, iterations=2, q0=1.0)
+    result = colony.solve(problem, seed=5)
+    # with uniform pheromone the greedy move is always the neighbour nearest the goal
+    cell = np.array([0, 0, 0])
+    expected = [tuple(cell)]
+    while tuple(cell) != (6, 4, 2):
+        nxt = min((cell + m for m in MOVES), key=lambda c: math.dist(c, (6, 4, 2)))
+        cell = nxt
+        expected.append(tuple(int(v) for v in cell))
+    assert [tuple(c) for c in result.path.tolist()] == expected
+
+
+# ------------------------------------------------------------------ formulas 7-9, MMAS
+def test_evaporation_deposit_and_clamp_kernels():
+    n = 10
+    slot = np.full(n, -1, np.int64)
+    rows = np.empty((1, 26))
+    rows, nrows, r = _kernels.ensure_row(slot, rows, 0, 4, 2.0)
+    assert nrows == 1 and slot[4] == 0 and np.all(rows[0] == 2.0)
+    rows[0, 3] = 6.0
+    _kernels.evaporate(rows, nrows, 0.3)
+    assert rows[0, 3] == pytest.approx(1.8) and rows[0, 0] == pytest.approx(0.6)
+    # deposit on a 3-cell path 4 -> 7 -> 9 through moves 3 and 5; cell 7 gets a new row
+    rows, nrows = _kernels.deposit(slot, rows, nrows, 0.5, np.array([4, 7, 9]),
+                                   np.array([3, 5]), 3, np.array([10.0, 20.0]))
+    assert nrows == 2 and slot[7] == 1 and slot[9] == -1
+    assert rows[0, 3] == pytest.approx(11.8)
+    assert rows[1, 5] == pytest.approx(20.5) and rows[1, 0] == 0.5
+    _kernels.clamp(rows, nrows, 1.0, 12.0)
+    assert rows[0, 3] == pytest.approx(11.8) and rows[1, 5] == 12.0 and rows[1, 0] == 1.0
+
+
+def test_one_ant_cycle_update_matches_eq_7_to_9():
+    problem = open_problem()
+    tau0, rho, q = 2.0, 0.4, 50.0
+    colony = AntColony(ants=1, tau0=tau0, transition=Transition(beta=2.0),
+                       global_update=GlobalUpdate(rho=rho, q=q, depositors="all"),
+                       stop=ap.colony.StopRule(iterations=1))
+    r = colony.solve(problem, seed=1)
+    # untouched edges: rho * tau0; the ant's (simple) path: rho * tau0 + Q / W
+    assert r.history["tau_min"][0] == pytest.approx(rho * tau0)
+    assert r.history["tau_max"][0] == pytest.approx(rho * tau0 + q / r.cost)
+
+
+def test_max_min_bounds_follow_the_best_cost():
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case1"])
+    r = preset("paper").solve(problem, seed=3)
+    b = MaxMinBounds()
+    h = r.history
+    np.testing.assert_allclose(h["tau_max"], 100.0 / ((1 - 0.3) * h["best_cost"]))
+    assert np.all(h["tau_min"] < h["tau_max"])
+    n_moves = len(r.path) - 1
+    assert h["tau_min"][-1] == pytest.approx(b.tau_min(h["tau_max"][-1], n_moves))
+    # best-so-far never worsens and bounds the iteration best from below
+    assert np.all(np.diff(h["best_cost"]) <= 0)
+    assert np.all(h["best_cost"] <= h["iteration_best_cost"] + 1e-12)
+    assert np.all(h["mean_cost"] >= h["iteration_best_cost"] - 1e-12)
+
+
+# ------------------------------------------------------------------ presets and options
+def test_paper_preset_holds_table_1():
+    p = preset("paper").get_params()
+    assert (p["ants"], p["iterations"], p["alpha"], p["beta"], p["rho"], p["q"], p["q0"]) == \
+        (31, 50, 1.0, 5.0, 0.3, 100.0, 0.5)
+    assert p["local_update"] is False and p["bounds"] is True
+    assert p["depositors"] == "iteration_best" and p["deposit"] == "ant_cycle"
+    s = preset("ant_system").get_params()
+    assert s["depositors"] == "all" and s["bounds"] is False and s["q0"] == 0.0
+    c = preset("ant_colony_system").get_params()
+    assert c["local_update"] is True and c["xi"] == 0.1 and c["q0"] > 0
+
+
+def test_params_round_trip_and_overrides():
+    colony = preset("ant_colony_system", ants=9, xi=0.2, deposit="ant_quantity")
+    again = AntColony().with_params(**{k: v for k, v in colony.get_params().items()})
+    assert again.get_params() == colony.get_params()
+    assert preset("paper", xi=0.3).get_params()["local_update"] is True
+    assert preset("ant_colony_system", local_update=False).get_params()["xi"] is None
+
+
+@pytest.mark.parametrize("bad", [{"rho": 1.0}, {"rho": 0.0}, {"rho": -0.1}, {"q0": 1.5},
+                                 {"alpha": float("nan")}, {"ants": 0}, {"iterations": 0},
+                                 {"q": 0}, {"xi": 1.0}, {"deposit": "everything"},
+                                 {"depositors": "queen"}, {"dead_end": "teleport"},
+                                 {"no_such": 1}, {"p_best": 1.0}])
+def test_nonsense_parameters_are_rejected(bad):
+    with pytest.raises(InvalidParameterError):
+        preset("paper", **bad)
+
+
+@pytest.mark.parametrize("model", ["ant_cycle", "ant_quantity", "ant_density"])
+@pytest.mark.parametrize("who", ["all", "iteration_best", "best_so_far"])
+def test_every_deposit_model_and_depositor_runs(model, who):
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case2"])
+    r = preset("ant_system", ants=6, iterations=5, deposit=model, depositors=who) \
+        .solve(problem, seed=2)
+    assert r.solved
+    ap.validate_path(problem, r.path, r.cost)
+    assert r.params["deposit"] == model and r.params["depositors"] == who
+
+
+def test_stop_criteria():
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case2"])
+    opt = ap.AStar().solve(problem).cost
+    r = preset("paper", iterations=200, target_cost=opt).solve(problem, seed=0)
+    assert r.stats["stop_reason"] == "target_cost" and r.cost == pytest.approx(opt)
+    assert r.stats["iterations"] < 200
+    r = preset("paper", iterations=200, patience=3).solve(problem, seed=0)
+    assert r.stats["stop_reason"] == "patience"
+    assert r.stats["iterations"] == r.stats["best_iteration"] + 3
+    r = preset("paper", iterations=10**6, time_limit=1e-9).solve(problem, seed=0)
+    assert r.stats["stop_reason"] == "time_limit" and r.stats["iterations"] == 1
+    seen = []
+    r = preset("paper").solve(problem, seed=0,
+                              callback=lambda info: seen.append(info) or len(seen) == 4)
+    assert r.stats["stop_reason"] == "callback" and r.stats["iterations"] == 4
+    assert [i["iteration"] for i in seen] == [1, 2, 3, 4]
+    assert len(r.history["best_cost"]) == 4
+
+
+def trap_problem():
+    """A one-cell corridor whose end nearest the goal is closed; the way out is behind."""
+    occ = np.zeros((9, 4, 1), bool)
+    occ[:, 0, 0] = True        # south wall
+    occ[1:, 2, 0] = True       # corridor wall, open only at x = 0
+    return ap.Problem(ap.VoxelGrid(occ), (4, 1, 0), (8, 3, 0))
+
+
+def test_dead_ends_backtrack_or_discard():
+    problem = trap_problem()
+    assert ap.AStar().solve(problem).solved
+    greedy = {"ants": 4, "iterations": 3, "q0": 1.0}
+    r = preset("paper", dead_end="discard", **greedy).solve(problem, seed=0)
+    assert r.status == "not_found" and r.params["dead_end"] == "discard"
+    r = preset("paper", dead_end="backtrack", **greedy).solve(problem, seed=0)
+    assert r.solved and r.params["dead_end"] == "backtrack"
+    ap.validate_path(problem, r.path, r.cost)
+
+
+def test_step_cap_ends_every_ant():
+    problem = open_problem(start=(0, 0, 0), goal=(5, 5, 0))
+    r = preset("paper", max_steps=2, iterations=3).solve(problem, seed=0)
+    assert r.status == "not_found" and r.stats["max_steps"] == 2
+
+
+def test_start_equal_goal():
+    problem = open_problem(start=(2, 2, 0), goal=(2, 2, 0))
+    r = preset("paper").solve(problem, seed=0)
+    assert r.solved and r.cost == 0 and len(r.path) == 1
+
+
+def test_seed_none_is_recorded_and_reproduces():
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case1"])
+    a = preset("paper").solve(problem)
+    b = preset("paper").solve(problem, seed=a.seed)
+    assert isinstance(a.seed, int) and np.array_equal(a.path, b.path)
+    np.testing.assert_array_equal(a.history["mean_cost"], b.history["mean_cost"])
+
+
+@pytest.mark.skipif(not (SHARED / "Complex.3dmap").exists(), reason="Moving AI data absent")
+def test_colony_memory_stays_small_on_complex():
+    grid = ap.io.load_map(SHARED / "Complex.3dmap")
+    sc = ap.io.load_scenarios(SHARED / "Complex.3dmap.3dscen")[1999]
+    problem = ap.Problem(grid, sc.start, sc.goal, cost=ap.CostModel(0))
+    r = preset("paper", ants=10, iterations=10).solve(problem, seed=0)
+    assert r.solved and r.cost >= sc.optimal - 1e-6
+    ap.validate_path(problem, r.path, r.cost)
+    # pheromone rows exist only for cells on deposited paths, not for 7.8 M cells
+    assert r.stats["pheromone_rows"] < 10 * 10 * len(r.path)
+
+
+# ------------------------------------------------------------------ statistics (slow)
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["case1", "case2"])
+def test_paper_reaches_the_optimum_in_95_percent_of_100_seeds(case):
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs[case])
+    opt = ap.AStar().solve(problem).cost
+    hits = 0
+    for seed in range(100):
+        r = preset("paper").solve(problem, seed=seed)
+        ap.validate_path(problem, r.path, r.cost)
+        assert r.cost >= opt - 1e-9
+        hits += math.isclose(r.cost, opt, rel_tol=1e-9)
+    assert hits >= 95, f"{hits}/100 seeds reached the optimum"
