@@ -1,0 +1,126 @@
+"""Inflation: after inflating by r every free cell is at least r from every original obstacle.
+
+The distance checked is exactly the one :mod:`antpath.inflate` documents: Euclidean distance
+from a free cell's centre (``measure="centre"``) or from any point of its cube
+(``measure="cell"``) to the nearest point of an originally occupied closed cube.  The oracle
+below computes it from that definition by brute force over every pair of cells, with the
+nearest point of a box found by clamping, sharing no code with the module.
+"""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from antpath import InvalidParameterError, VoxelGrid
+from antpath.inflate import distance_to_obstacles, inflate
+
+
+def box_gap_1d(lo1, hi1, lo2, hi2):
+    """Distance between intervals [lo1, hi1] and [lo2, hi2] (0 when they overlap)."""
+    return max(lo2 - hi1, lo1 - hi2, 0.0)
+
+
+def oracle_distance(free_cell, occ_cell, cell_size, measure):
+    """Distance in metres between a free cell (its centre, or its cube) and an occupied cube."""
+    total = 0.0
+    for f, o in zip(free_cell, occ_cell, strict=True):
+        o_lo, o_hi = o * cell_size, (o + 1) * cell_size
+        if measure == "centre":
+            p = (f + 0.5) * cell_size
+            g = box_gap_1d(p, p, o_lo, o_hi)
+        else:
+            g = box_gap_1d(f * cell_size, (f + 1) * cell_size, o_lo, o_hi)
+        total += g * g
+    return math.sqrt(total)
+
+
+def oracle_inflate(occ, r, cell_size, measure):
+    out = occ.copy()
+    occupied = list(zip(*np.nonzero(occ), strict=True))
+    for c in itertools.product(*(range(n) for n in occ.shape)):
+        if occ[c]:
+            continue
+        if any(oracle_distance(c, o, cell_size, measure) < r for o in occupied):
+            out[c] = True
+    return out
+
+
+grids = arrays(bool, st.tuples(st.integers(1, 6), st.integers(1, 6), st.integers(1, 4)),
+               elements=st.booleans().map(lambda b: b and True) | st.just(False))
+
+
+@settings(max_examples=60, deadline=None)
+@given(occ=grids, r=st.floats(0.0, 3.0), cell=st.sampled_from([0.5, 1.0, 0.3]),
+       measure=st.sampled_from(["centre", "cell"]))
+def test_inflation_matches_the_definition(occ, r, cell, measure):
+    g = VoxelGrid(occ, cell_size=cell)
+    inflated = inflate(g, r, measure=measure)
+    expected = oracle_inflate(occ, r, cell, measure)
+    assert np.array_equal(inflated.occupancy, expected)
+    # the guarantee itself: every free cell is >= r from every originally occupied cube
+    for c in zip(*np.nonzero(~inflated.occupancy), strict=True):
+        for o in zip(*np.nonzero(occ), strict=True):
+            assert oracle_distance(c, o, cell, measure) >= r
+
+
+@settings(max_examples=40, deadline=None)
+@given(occ=grids, measure=st.sampled_from(["centre", "cell"]), data=st.data())
+def test_distance_to_obstacles_is_exact(occ, measure, data):
+    g = VoxelGrid(occ, cell_size=0.5)
+    cell = tuple(data.draw(st.integers(0, n - 1)) for n in occ.shape)
+    got = distance_to_obstacles(g, cell, measure=measure)
+    occupied = list(zip(*np.nonzero(occ), strict=True))
+    if not occupied:
+        assert got == math.inf
+    else:
+        want = min(oracle_distance(cell, o, 0.5, measure) for o in occupied)
+        assert got == pytest.approx(want, abs=1e-12)
+
+
+def test_worked_example_in_one_dimension():
+    occ = np.zeros((9, 1, 1), bool)
+    occ[4] = True
+    g = VoxelGrid(occ, cell_size=2.0)
+    row = lambda grid: grid.occupancy[:, 0, 0].astype(int).tolist()  # noqa: E731
+    # centre of cell 3 is 1 m from the obstacle's face, cell 2's centre 3 m
+    assert row(inflate(g, 1.0)) == [0, 0, 0, 0, 1, 0, 0, 0, 0]
+    assert row(inflate(g, 1.01)) == [0, 0, 0, 1, 1, 1, 0, 0, 0]
+    assert row(inflate(g, 0.5, margin=2.6)) == [0, 0, 1, 1, 1, 1, 1, 0, 0]
+    # whole cells: the neighbour touches the obstacle (0 m), the next is 2 m away
+    assert row(inflate(g, 0.1, measure="cell")) == [0, 0, 0, 1, 1, 1, 0, 0, 0]
+    assert row(inflate(g, 2.0, measure="cell")) == [0, 0, 0, 1, 1, 1, 0, 0, 0]
+    assert row(inflate(g, 2.01, measure="cell")) == [0, 0, 1, 1, 1, 1, 1, 0, 0]
+
+
+def test_diagonal_uses_the_nearest_point_of_the_cube():
+    occ = np.zeros((3, 3, 3), bool)
+    occ[1, 1, 1] = True
+    g = VoxelGrid(occ)
+    # the corner cell's centre is sqrt(3)/2 from the cube's corner, the face neighbour 0.5
+    assert distance_to_obstacles(g, (0, 0, 0)) == pytest.approx(math.sqrt(3) / 2)
+    assert inflate(g, 0.86).n_occupied == 27 - 8
+    assert inflate(g, 0.87).n_occupied == 27
+
+
+def test_placement_is_kept_and_input_untouched():
+    occ = np.zeros((4, 4, 2), bool)
+    occ[0, 0, 0] = True
+    g = VoxelGrid(occ, cell_size=0.25, origin=(1, 2, 3), name="room")
+    out = inflate(g, 0.3)
+    assert out.cell_size == 0.25 and np.array_equal(out.origin, g.origin) and out.name == "room"
+    assert g.n_occupied == 1 and out.n_occupied > 1
+    assert inflate(g, 0.0) is g
+
+
+@pytest.mark.parametrize("kwargs", [dict(radius=-1), dict(radius=float("nan")),
+                                    dict(radius=1, margin=-0.1),
+                                    dict(radius=1, measure="surface")])
+def test_bad_parameters(kwargs):
+    g = VoxelGrid(np.ones((2, 2, 2), bool))
+    with pytest.raises(InvalidParameterError):
+        inflate(g, **kwargs)
