@@ -273,20 +273,22 @@ def _tau(slot, rows, background, u, d):
 
 
 @njit(cache=True, inline="always")
-def _eta_pow(v, goal, px, pxy, cell_size, beta, heuristic_table, use_table):
-    """Visibility term eta_j**beta with eta_j = 1 / d(j, goal) (paper eq. 4)."""
-    if use_table:
-        return heuristic_table[v]
+def _eta_pow(v, goal, px, pxy, eta_pow_by_d2):
+    """Visibility term eta_j**beta, eta_j = 1 / d(j, goal) (paper eq. 4), by table lookup.
+
+    Cells have integer coordinates, so d(j, goal)**2 is an integer; the colony precomputes
+    ``(cell_size * sqrt(d2))**-beta`` for every d2 that fits in the grid, which spares a
+    ``pow`` per candidate move.
+    """
     x, y, z = _coords(v, px, pxy)
     gx, gy, gz = _coords(goal, px, pxy)
-    dist = cell_size * np.sqrt(float((x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2))
-    return dist ** (-beta)
+    return eta_pow_by_d2[(x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2]
 
 
 @njit(cache=True)
 def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, check_counts,
-                      tabu, stamp, slot, rows, background, alpha, beta, cell_size,
-                      heuristic_table, use_table, out_dirs, out_weights):
+                      tabu, stamp, slot, rows, background, alpha, eta_pow_by_d2,
+                      out_dirs, out_weights):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
     A move is allowed when its target is free, not tabu (``tabu[v] == stamp``) and legal under
@@ -305,8 +307,7 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
         if v == goal:
             return -1 - d
         t = _tau(slot, rows, background, u, d)
-        w = (t if alpha == 1.0 else t ** alpha) * _eta_pow(v, goal, px, pxy, cell_size, beta,
-                                                           heuristic_table, use_table)
+        w = (t if alpha == 1.0 else t ** alpha) * _eta_pow(v, goal, px, pxy, eta_pow_by_d2)
         out_dirs[n] = d
         out_weights[n] = w
         n += 1
@@ -345,9 +346,8 @@ def choose(out_weights, n, q0, state):
 
 @njit(cache=True)
 def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-             move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
-             heuristic_table, use_table, tabu, stamp, seed, max_steps, backtrack,
-             local_xi, local_tau0, path_cells, path_dirs):
+             move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
+             stamp, seed, max_steps, backtrack, local_xi, local_tau0, path_cells, path_dirs):
     """One ant's tour from ``start`` (paper sec. 3.2).
 
     The tour is kept as a stack in ``path_cells`` / ``path_dirs``; a dead end either pops the
@@ -369,8 +369,8 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
     while steps < max_steps:
         steps += 1
         n = candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets,
-                              check_counts, tabu, stamp, slot, rows, background, alpha, beta,
-                              cell_size, heuristic_table, use_table, dirs, weights)
+                              check_counts, tabu, stamp, slot, rows, background, alpha,
+                              eta_pow_by_d2, dirs, weights)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -403,16 +403,16 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
 
 @njit(cache=True)
 def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-              move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
-              heuristic_table, use_table, tabu, stamp0, seeds, max_steps, backtrack,
-              local_xi, local_tau0, paths, dirs, lengths, reached, costs):
+              move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
+              stamp0, seeds, max_steps, backtrack, local_xi, local_tau0, paths, dirs, lengths,
+              reached, costs):
     """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones)."""
     for k in range(seeds.shape[0]):
         n, ok, c, rows, nrows = walk_ant(
             blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-            move_costs, slot, rows, nrows, background, alpha, beta, q0, cell_size,
-            heuristic_table, use_table, tabu, stamp0 + k, seeds[k], max_steps, backtrack,
-            local_xi, local_tau0, paths[k], dirs[k])
+            move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
+            stamp0 + k, seeds[k], max_steps, backtrack, local_xi, local_tau0, paths[k],
+            dirs[k])
         lengths[k] = n
         reached[k] = ok
         costs[k] = c

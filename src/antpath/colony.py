@@ -259,7 +259,7 @@ class AntColony:
         lengths = np.empty(m, np.int64)
         reached = np.empty(m, np.bool_)
         costs = np.empty(m, np.float64)
-        dummy_table = np.empty(1, np.float64)
+        eta_pow = eta_pow_table(problem.grid.shape, cs, tr.beta)
         dir_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
 
         best_cost = math.inf
@@ -277,9 +277,9 @@ class AntColony:
             rows, nrows = _kernels.construct(
                 problem.blocked, px, pxy, problem.start_flat, problem.goal_flat,
                 problem.move_offsets, problem.check_offsets, problem.check_counts,
-                problem.move_costs, slot, rows, nrows, background, tr.alpha, tr.beta, tr.q0,
-                cs, dummy_table, False, tabu, stamp, seeds, max_steps, backtrack, local_xi,
-                local_tau0, paths, dirs, lengths, reached, costs)
+                problem.move_costs, slot, rows, nrows, background, tr.alpha, eta_pow, tr.q0,
+                tabu, stamp, seeds, max_steps, backtrack, local_xi, local_tau0, paths, dirs,
+                lengths, reached, costs)
             stamp += m
             ok = np.flatnonzero(reached)
             it_cost = math.inf
@@ -388,6 +388,15 @@ class AntColony:
         if gu.model == "ant_quantity":
             return gu.q / move_costs[dirs_k]
         return np.full(len(dirs_k), gu.q)
+
+
+def eta_pow_table(shape, cell_size: float, beta: float) -> np.ndarray:
+    """``eta**beta = d**-beta`` (paper eq. 4) for every squared cell distance in the grid."""
+    d2max = sum((int(s) - 1) ** 2 for s in shape)
+    with np.errstate(divide="ignore"):
+        table = (cell_size * np.sqrt(np.arange(d2max + 1, dtype=np.float64))) ** (-beta)
+    table[0] = np.inf  # never read: the goal itself is taken, not weighed
+    return table
 
 
 def _corridor_search(problem: Problem, flat_cells: np.ndarray, radius: int):
