@@ -1,0 +1,219 @@
+"""The command line, tested in-process: exit codes, output files, one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from antpath import PathInvalid, Result, cli
+from antpath.io import load_map, load_scene
+from antpath.planners import PLANNERS
+
+WALLED = """\
+name = "walled"
+[grid]
+size = [5, 3, 2]
+[[box]]
+from = [2, 0, 0]
+to = [2, 2, 1]
+[[pair]]
+name = "blocked"
+start = [0, 1, 0]
+goal = [4, 1, 1]
+"""
+
+
+def run(capsys, *argv):
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# ------------------------------------------------------------------ plan
+def test_plan_case1_with_astar(capsys):
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar")
+    assert code == 0 and err == ""
+    assert out.startswith("astar: solved on lab (7, 1, 0) -> (2, 6, 1) (strict corners, k=1)")
+    assert "W = 10.7067  (L = 8.7067 m, h = 2.0000 m), 7 cells" in out
+    assert "seed 0" in out
+    assert "cells: 18 " in out and out.rstrip().endswith(" 163")
+
+
+def test_plan_by_cell_numbers_with_options(capsys):
+    code, out, _ = run(capsys, "plan", "lab", "--start-cell", 7, "--goal-cell", 92,
+                       "--planner", "dijkstra", "--climb-weight", 0, "--corner", "loose")
+    assert code == 0
+    assert out.startswith("dijkstra: solved on lab (6, 0, 0) -> (1, 9, 0) (loose corners, k=0)")
+
+
+def test_explicit_endpoints_override_the_pair(capsys):
+    code, out, _ = run(capsys, "plan", "lab", "--pair", "case1", "--goal-cell", 92,
+                       "--planner", "astar")
+    assert code == 0 and "(7, 1, 0) -> (1, 9, 0)" in out
+
+
+def test_plan_writes_the_result_file(capsys, tmp_path):
+    f = tmp_path / "out" / "result.json"
+    code, out, _ = run(capsys, "plan", "lab", "--start", "7,1,0", "--goal", "2,6,1",
+                       "--climb-weight", 0, "--planner", "astar", "--seed", 5, "--out", f,
+                       "--quiet")
+    assert code == 0 and out == ""
+    d = json.loads(f.read_text())
+    assert d["status"] == "solved" and d["planner"] == "astar" and d["seed"] == 5
+    assert d["path_cells"][0] == 18 and d["path_cells"][-1] == 163
+    assert d["cost"] == pytest.approx(8.70674, abs=1e-5)
+    assert d["problem"] == {"map": "lab", "shape": [10, 10, 5], "cell_size": 1.0,
+                            "start": [7, 1, 0], "goal": [2, 6, 1], "corner": "strict",
+                            "climb_weight": 0.0, "climb": "ascent"}
+
+
+def test_no_path_exits_1_and_still_writes_the_result(capsys, tmp_path):
+    scene = tmp_path / "walled.toml"
+    scene.write_text(WALLED)
+    f = tmp_path / "r.json"
+    code, out, err = run(capsys, "plan", scene, "--pair", "blocked", "--planner", "astar",
+                         "--out", f, "-q")
+    assert code == 1 and err == ""
+    assert out.strip() == "astar: no_path on walled (0, 1, 0) -> (4, 1, 1) " \
+                          "(strict corners, k=1)"
+    d = json.loads(f.read_text())
+    assert d["status"] == "no_path" and d["cost"] is None and d["path"] == []
+
+
+@pytest.mark.parametrize("argv", [
+    [],
+    ["fly"],
+    ["plan", "nolab", "--pair", "case1"],
+    ["plan", "lab", "--start", "1,4,0", "--goal", "0,0,0"],        # start in the racks
+    ["plan", "lab", "--start", "10,0,0", "--goal", "0,0,0"],       # outside
+    ["plan", "lab", "--start-cell", "0", "--goal-cell", "5"],
+    ["plan", "lab", "--start-cell", "x", "--goal-cell", "5"],
+    ["plan", "lab", "--start", "1,2", "--goal", "0,0,0"],
+    ["plan", "lab", "--start", "1,2,z", "--goal", "0,0,0"],
+    ["plan", "lab", "--start", "0,0,0"],
+    ["plan", "lab", "--goal", "0,0,0"],
+    ["plan", "lab", "--pair", "case9"],
+    ["plan", "lab", "--pair", "case1", "--start", "0,0,0", "--start-cell", "1"],
+    ["plan", "lab", "--pair", "case1", "--climb-weight", "-1"],
+    ["plan", "lab", "--pair", "case1", "--climb-weight", "nan"],
+    ["plan", "lab", "--pair", "case1", "--climb-weight", "heavy"],
+    ["plan", "lab", "--pair", "case1", "--climb", "up"],
+    ["plan", "lab", "--pair", "case1", "--corner", "diagonal"],
+    ["plan", "lab", "--pair", "case1", "--planner", "teleport"],
+    ["plan", "lab", "--pair", "case1", "--seed", "-1"],
+    ["plan", "lab", "--pair", "case1", "--seed", "1.5"],
+    ["plan", "missing.toml", "--pair", "case1"],
+    ["plan", "missing.png", "--pair", "case1"],
+])
+def test_bad_input_is_one_line_exit_2_and_no_file(capsys, tmp_path, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    argv = argv + (["--out", "r.json", "--planner", "astar"]
+                   if argv[:1] == ["plan"] and "--planner" not in argv else [])
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("antpath")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_malformed_map_names_file_and_line(capsys, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[grid]\nsize = [2, 2]\n")
+    code, _, err = run(capsys, "plan", bad, "--start", "0,0,0", "--goal", "1,1,0",
+                       "--planner", "astar")
+    assert code == 2
+    assert err == f"antpath: error: {bad}, line 2: grid size must be a list of 3 numbers, " \
+                  "got [2, 2]\n"
+
+
+def test_unwritable_output_is_exit_2(capsys, tmp_path):
+    (tmp_path / "file").write_text("x")
+    code, _, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                       "--out", tmp_path / "file" / "r.json")
+    assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
+
+
+def test_result_hooks_see_the_result(capsys, monkeypatch):
+    seen = []
+    monkeypatch.setattr(cli, "PLAN_RESULT_HOOKS",
+                        [lambda args, result, scene: seen.append((args, result, scene))])
+    code, _, _ = run(capsys, "plan", "lab", "--pair", "case2", "--planner", "astar")
+    assert code == 0
+    [(args, result, scene)] = seen
+    assert args.pair == "case2" and isinstance(result, Result) and result.solved
+    assert scene.grid.name == "lab"
+
+
+def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, tmp_path):
+    class Cheat:
+        def solve(self, problem, *, seed=None, callback=None):
+            path = np.array([problem.start, problem.goal])        # one giant leap
+            c = problem.cost.path_cost(path)
+            return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed,
+                          {}, 0.0)
+
+    monkeypatch.setitem(PLANNERS, "cheat", Cheat)
+    f = tmp_path / "r.json"
+    try:
+        code = cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat",
+                         "--out", str(f)])
+    except PathInvalid as exc:         # a planner bug may surface as the exception itself
+        assert "not a move" in str(exc)
+        code = None
+    assert code not in (0, 1)          # neither "solved" nor "no path exists"
+    assert not f.exists()
+
+
+def test_register_command(capsys, monkeypatch):
+    monkeypatch.setattr(cli, "COMMANDS", dict(cli.COMMANDS))
+    monkeypatch.setattr(cli, "_EXTRA_COMMANDS", list(cli._EXTRA_COMMANDS))
+
+    def setup(sub):
+        p = sub.add_parser("hello", help="say hello")
+        p.add_argument("--name", default="world")
+
+    def hello(args):
+        print(f"hello {args.name}")
+        return 0
+
+    cli.register_command("hello", setup, hello)
+    assert run(capsys, "hello", "--name", "ant") == (0, "hello ant\n", "")
+
+
+# ------------------------------------------------------------------ convert, scenes
+@pytest.mark.parametrize("suffix", [".npy", ".3dmap"])
+def test_convert(capsys, tmp_path, suffix):
+    f = tmp_path / f"lab{suffix}"
+    code, out, _ = run(capsys, "convert", "lab", f)
+    assert code == 0
+    assert out == f"wrote {f}: 10x10x5, 76 occupied\n"
+    assert load_map(f).occupancy.tolist() == load_map("lab").occupancy.tolist()
+
+
+def test_convert_to_an_unknown_format_is_exit_2(capsys, tmp_path):
+    code, out, err = run(capsys, "convert", "lab", tmp_path / "lab.png")
+    assert code == 2 and out == "" and "cannot write format '.png'" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.xfail(strict=True, reason="bug: `antpath convert lab lab.toml` exits 0 but "
+                   "writes a file that cannot be read back (the description's newline)")
+def test_convert_lab_to_toml_and_plan_on_it(capsys, tmp_path):
+    f = tmp_path / "lab.toml"
+    assert run(capsys, "convert", "lab", f)[0] == 0
+    assert load_scene(f).pairs == load_scene("lab").pairs
+    assert run(capsys, "plan", f, "--pair", "case1", "--planner", "astar")[0] == 0
+
+
+def test_scenes_lists_the_lab(capsys):
+    code, out, _ = run(capsys, "scenes")
+    assert code == 0
+    assert "lab: 10x10x5 cells, 76 occupied; pairs: case1 18->163, case2 7->92" in out
+
+
+def test_module_entry_point_runs():
+    p = subprocess.run([sys.executable, "-m", "antpath.cli", "scenes"], capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0 and "lab: 10x10x5" in p.stdout
