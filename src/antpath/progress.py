@@ -52,6 +52,7 @@ class Progress:
                          delay=DELAY_S, file=sys.stderr, leave=False, dynamic_ncols=True,
                          unit="run")
         self.label = ""
+        self.done = 0   #: steps advanced so far (counted even when the bar is hidden)
 
     def __enter__(self) -> Progress:
         return self
@@ -69,6 +70,7 @@ class Progress:
             self._bar.set_postfix_str(label, refresh=False)
 
     def advance(self, n: int = 1) -> None:
+        self.done += n
         self._bar.update(n)
 
     def colony_callback(self) -> Callable[[dict], None]:

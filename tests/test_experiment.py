@@ -1,0 +1,233 @@
+"""The paper's experiment end to end, compare, and the plan --plot/--html options."""
+
+import json
+import re
+
+import numpy as np
+import pytest
+
+from antpath import AStar, Problem
+from antpath.cli import main
+from antpath.experiment import (
+    compare,
+    compare_rows,
+    compare_table,
+    evaluate_claims,
+    is_optimal,
+    n_runs,
+    run_paper_experiment,
+    summarise_runs,
+)
+from antpath.io import load_scene
+from antpath.planners import make_planner
+from antpath.progress import Progress, progress_enabled
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+@pytest.fixture(scope="module")
+def paper3(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp") / "report"
+    code = main(["experiment", "paper", "--seeds", "3", "--out", str(out), "--quiet"])
+    return code, out
+
+
+def test_experiment_paper_runs_end_to_end(paper3):
+    code, out = paper3
+    assert code == 0
+    data = json.loads((out / "results.json").read_text())
+    cfg = data["config"]
+    assert cfg["seeds"] == 3 and cfg["ants"] == 31 and cfg["iterations"] == 50
+    assert cfg["variants"] == ["paper", "ant_system", "ant_colony_system"]
+    assert set(data["studies"]) == {"case1", "case2", "case2_k0"}
+    # the exact optima of docs/lab.md
+    assert data["studies"]["case1"]["optimum"]["cost"] == pytest.approx(10.7067, abs=1e-4)
+    assert data["studies"]["case2"]["optimum"]["cost"] == pytest.approx(13.6569, abs=1e-4)
+    assert data["studies"]["case2_k0"]["optimum"]["cost"] == pytest.approx(12.3424, abs=1e-4)
+    for study, entry in data["studies"].items():
+        expected = cfg["variants"] if study != "case2_k0" else ["paper"]
+        assert list(entry["variants"]) == expected
+        opt = entry["optimum"]["cost"]
+        for rec in entry["variants"].values():
+            runs = rec["runs"]
+            assert [r["seed"] for r in runs] == [0, 1, 2]
+            for r in runs:   # success is measured against the exact optimum
+                assert r["success"] == (abs(r["cost"] - opt) <= 1e-9 * opt)
+                assert r["cost"] >= opt - 1e-9
+            s = rec["summary"]
+            assert s["successes"] == sum(r["success"] for r in runs)
+            assert s["best_cost"] == min(r["cost"] for r in runs)
+            assert s["worst_cost"] == max(r["cost"] for r in runs)
+            assert len(rec["curves"]["iteration_best_cost"]["median"]) == 50
+            assert len(rec["success_curve"]) == 50
+
+
+def test_experiment_report_holds_every_table_and_figure(paper3):
+    _, out = paper3
+    report = (out / "report.md").read_text()
+    data = json.loads((out / "results.json").read_text())
+    for title in ("## The paper's claims against our measurements", "## Case 1:",
+                  "## Case 2:", "## Case 2 with k = 0:", "## Case 2: what the climb weight does",
+                  "## Algorithms and parameters"):
+        assert title in report
+    # a results table for each study, one row per algorithm
+    for v in ("paper", "ant_system", "ant_colony_system"):
+        assert len(re.findall(rf"^\| `{v}` \| \d+/3 ", report, re.M)) == (
+            3 if v == "paper" else 2)
+    # every claim has a computed verdict
+    for c in data["claims"]:
+        assert c["verdict"] in ("agrees", "disagrees", "partly", "not shown")
+        assert f"**{c['verdict']}**" in report
+    assert {c["key"] for c in data["claims"]} == {
+        "premature_convergence", "convergence_speed", "time", "climb_weight"}
+    # every figure is referenced and exists in both formats
+    figs = data["figures"]
+    assert len(figs) == 12
+    for name, file in figs.items():
+        assert f"]({file})" in report
+        for fmt in ("png", "svg"):
+            assert (out / f"{name}.{fmt}").stat().st_size > 1000
+    assert not list(out.glob("*.tmp"))
+
+
+def test_run_paper_experiment_in_library_with_progress_counts_runs():
+    with Progress(n_runs(2, ["paper", "ant_system"]), enabled=False) as bar:
+        exp = run_paper_experiment(seeds=2, iterations=5, ants=5,
+                                   variants=["paper", "ant_system"], progress=bar)
+        assert bar.done == n_runs(2, ["paper", "ant_system"]) == 10
+    assert len(exp.results["case1"]["paper"]) == 2
+    assert exp.reference["case2"].cost == pytest.approx(13.656854, abs=1e-6)
+
+
+def test_summarise_runs_counts_success_against_the_optimum():
+    s = load_scene("lab")
+    problem = Problem(s.grid, *s.pairs["case2"])
+    opt = AStar().solve(problem).cost
+    runs = [make_planner("ant_system", ants=5, iterations=3).solve(problem, seed=k)
+            for k in range(4)]
+    summ = summarise_runs(runs, opt)
+    assert summ["successes"] == sum(is_optimal(r.cost, opt) for r in runs)
+    assert summ["mean_cost"] == pytest.approx(np.mean([r.cost for r in runs]))
+    assert summ["worst_cost"] == max(r.cost for r in runs)
+
+
+def test_is_optimal_uses_a_tight_relative_tolerance():
+    assert is_optimal(10.0 + 1e-12, 10.0)
+    assert not is_optimal(10.0 + 1e-6, 10.0)
+    assert not is_optimal(float("nan"), 10.0)
+
+
+def _fake_data(mod_ok, other_ok, n=30):
+    def runs(ok):
+        return [{"success": i < ok, "best_iteration": 3 if i < ok else 20, "iterations": 50,
+                 "elapsed_s": 0.01} for i in range(n)]
+
+    def summary(ok):
+        return {"successes": ok, "runs": n, "success_rate": ok / n, "time_mean_s": 0.01,
+                "flat_runs": n}
+    variants = {"paper": {"runs": runs(mod_ok), "summary": summary(mod_ok)},
+                "ant_system": {"runs": runs(other_ok), "summary": summary(other_ok)}}
+    return {"config": {"variants": ["paper", "ant_system"]},
+            "studies": {"case1": {"variants": variants}}}
+
+
+def test_claim_verdicts_follow_the_numbers():
+    better = {c["key"]: c["verdict"] for c in evaluate_claims(_fake_data(30, 5))}
+    assert better["premature_convergence"] == "agrees"
+    assert better["convergence_speed"] == "agrees"
+    worse = {c["key"]: c["verdict"] for c in evaluate_claims(_fake_data(5, 30))}
+    assert worse["premature_convergence"] == "disagrees"
+    assert worse["convergence_speed"] == "disagrees"
+    same = {c["key"]: c["verdict"] for c in evaluate_claims(_fake_data(20, 19))}
+    assert same["premature_convergence"] == "not shown"
+
+
+def test_experiment_rejects_exact_and_unknown_variants(capsys):
+    assert main(["experiment", "paper", "--seeds", "1", "--variants", "astar,paper"]) == 2
+    assert "exact planner" in capsys.readouterr().err
+    assert main(["experiment", "paper", "--seeds", "1", "--variants", "nope"]) == 2
+    assert "unknown planner" in capsys.readouterr().err
+    assert main(["experiment", "paper", "--seeds", "0"]) == 2
+
+
+def test_compare_command_writes_table_and_figure(tmp_path, capsys):
+    out = tmp_path / "cmp"
+    html = tmp_path / "cmp.html"
+    code = main(["compare", "lab", "--pair", "case2", "--planners",
+                 "paper,ant_colony_system,ant_system,astar", "--iterations", "10",
+                 "--out", str(out), "--html", str(html)])
+    assert code == 0
+    text = capsys.readouterr().out
+    for name in ("paper", "ant_colony_system", "ant_system", "astar"):
+        assert re.search(rf"^{name}\s+solved", text, re.M)
+    assert "exact optimum W* = 13.6569" in text
+    md = (out / "compare.md").read_text()
+    assert md.count("\n| ") >= 5 and "![paths](compare_paths.png)" in md
+    for f in ("compare_paths.png", "compare_paths.svg", "compare_convergence.png",
+              "compare.json"):
+        assert (out / f).stat().st_size > 500
+    rows = json.loads((out / "compare.json").read_text())["rows"]
+    astar = next(r for r in rows if r["planner"] == "astar")
+    assert astar["optimal"] is True and astar["gap_pct"] == 0
+    assert all(r["gap_pct"] >= -1e-9 for r in rows)
+    assert html.stat().st_size > 1_000_000
+
+
+def test_compare_library_and_table():
+    s = load_scene("lab")
+    problem = Problem(s.grid, *s.pairs["case1"])
+    results = compare(problem, ["astar", "paper"], params={"ants": 5, "iterations": 3})
+    assert [r.planner for r in results] == ["astar", "paper"]
+    rows = compare_rows(results, results[0].cost)
+    table = compare_table(rows)
+    assert table.splitlines()[0].startswith("| planner | status | W")
+    assert len(table.splitlines()) == 4
+
+
+def test_compare_rejects_unknown_planner(capsys):
+    assert main(["compare", "lab", "--pair", "case1", "--planners", "astar,nope"]) == 2
+    assert "unknown planner" in capsys.readouterr().err
+
+
+def test_plan_plot_and_html(tmp_path, capsys):
+    figs = tmp_path / "figs"
+    html = tmp_path / "view.html"
+    code = main(["plan", "lab", "--pair", "case1", "--planner", "paper", "--iterations", "8",
+                 "--plot", str(figs), "--html", str(html)])
+    assert code == 0
+    out = capsys.readouterr().out
+    names = sorted(p.name for p in figs.iterdir())
+    assert names == ["convergence.png", "convergence.svg", "path3d.png", "path3d.svg",
+                     "top_view.png", "top_view.svg"]
+    assert f"wrote {html}" in out
+    assert "antpath-view" in html.read_text()
+
+
+def test_plan_plot_for_an_exact_planner_has_no_convergence(tmp_path, capsys):
+    figs = tmp_path / "figs"
+    assert main(["plan", "lab", "--pair", "case2", "--planner", "astar", "--quiet",
+                 "--plot", str(figs), "--plot-formats", "png"]) == 0
+    assert capsys.readouterr().out == ""
+    assert sorted(p.name for p in figs.iterdir()) == ["path3d.png", "top_view.png"]
+
+
+def test_bad_plot_format_is_a_one_line_error(tmp_path, capsys):
+    assert main(["plan", "lab", "--pair", "case2", "--planner", "astar",
+                 "--plot", str(tmp_path), "--plot-formats", "gif"]) == 2
+    err = capsys.readouterr().err
+    assert "formats" in err and len(err.strip().splitlines()) == 1
+
+
+def test_progress_is_quiet_when_not_a_terminal(capsys):
+    assert not progress_enabled(quiet=True)
+
+    class Tty:
+        def isatty(self):
+            return True
+    assert progress_enabled(stream=Tty())
+    assert not progress_enabled(quiet=True, stream=Tty())
+    # pytest captures stderr, which is no terminal: nothing is drawn
+    with Progress(3, "x") as bar:
+        bar.colony_callback()({"iteration": 1, "iterations": 3, "best_cost": 1.0})
+        bar.advance(3)
+    assert capsys.readouterr().err == ""
