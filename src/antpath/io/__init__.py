@@ -1,5 +1,6 @@
 """Map readers and writers.  :func:`load_map` and :func:`save_map` pick a format by suffix."""
 
+from . import binvox, octomap, pointcloud  # noqa: F401  (they register their formats)
 from .maps import MAP_SUFFIXES, load_map, load_scene, register_format, save_map
 from .movingai import Scenario, load_scenarios
 from .scene import Scene

@@ -1,0 +1,234 @@
+"""OctoMap octrees (``.bt`` binary, ``.ot`` full) through the ``pyoctomap`` binding.
+
+An OcTree stores cubic leaves of edge ``resolution · 2^k`` on a lattice anchored at the world
+origin, each occupied, free or (absent) unknown.  :func:`read_octomap` voxelises it at a
+chosen resolution (default: the tree's own): a cell is occupied iff it overlaps an occupied
+leaf with positive volume.  The grid spans every known leaf (free or occupied), snapped
+outwards to the chosen lattice.  Unknown space is free by default; ``unknown="occupied"``
+blocks every cell that overlaps no known leaf.
+
+:func:`write_octomap` stores every cell of a grid -- occupied cells as occupied leaves, free
+cells as free leaves -- in a tree of the grid's cell size, so reading it back gives the same
+grid.  The grid's origin must then lie on the octree lattice (a whole number of cells from
+the world origin).
+
+The C++ library reports read errors on stderr; they are captured and turned into the one-line
+:class:`~antpath.errors.MapFormatError`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MapFormatError
+from ..grid import VoxelGrid
+from .atomic import atomic_write
+
+__all__ = ["UNKNOWN_MODES", "read_octomap", "write_octomap", "octomap_available"]
+
+UNKNOWN_MODES = ("free", "occupied")
+_MAX_CELLS = 2**27
+_HEADERS = {".bt": b"# Octomap OcTree binary file", ".ot": b"# Octomap OcTree file"}
+
+
+def _binding():
+    try:
+        import pyoctomap
+    except ImportError as exc:  # pragma: no cover - the package is a dependency
+        raise MapFormatError(f"reading OctoMap files needs the 'pyoctomap' package "
+                             f"(pip install pyoctomap): {exc}") from None
+    return pyoctomap
+
+
+def octomap_available() -> bool:
+    """Whether the ``pyoctomap`` binding can be imported."""
+    try:
+        _binding()
+    except MapFormatError:  # pragma: no cover
+        return False
+    return True
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    """Redirect the process's fd 2 (where the C++ library writes) into a buffer."""
+    buf = {"text": ""}
+    try:
+        saved = os.dup(2)
+    except OSError:  # pragma: no cover - no stderr at all
+        yield buf
+        return
+    with tempfile.TemporaryFile() as tmp:
+        try:
+            os.dup2(tmp.fileno(), 2)
+            yield buf
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            tmp.seek(0)
+            buf["text"] = tmp.read().decode("utf-8", errors="replace")
+
+
+def _first_error(text: str) -> str:
+    for line in text.splitlines():
+        line = line.strip()
+        if line:
+            return line.removeprefix("ERROR:").strip()
+    return ""
+
+
+def _check_header(path: Path) -> None:
+    suffix = path.suffix.lower()
+    with open(path, "rb") as fh:
+        head = fh.read(4096)
+    first = head.split(b"\n", 1)[0].rstrip(b"\r")
+    want = _HEADERS[suffix]
+    if not first.startswith(want):
+        other = [s for s, h in _HEADERS.items() if first.startswith(h) and s != suffix]
+        hint = f" (this looks like a {other[0]} file)" if other else ""
+        raise MapFormatError(f"not an OctoMap {suffix} file: the first line must start with "
+                             f"{want.decode()!r}{hint}", path=str(path), line=1)
+    for line in head.split(b"\n")[1:]:
+        parts = line.split()
+        if parts[:1] == [b"id"]:
+            tree_id = parts[1].decode("ascii", "replace") if len(parts) > 1 else ""
+            if tree_id != "OcTree":
+                raise MapFormatError(f"OctoMap tree type {tree_id!r} is not supported (only "
+                                     f"'OcTree')", path=str(path))
+            return
+        if parts[:1] == [b"data"]:
+            break
+    raise MapFormatError("OctoMap header has no 'id' line", path=str(path))
+
+
+def _load_tree(path: Path):
+    po = _binding()
+    _check_header(path)
+    with _captured_stderr() as err:
+        if path.suffix.lower() == ".bt":
+            tree = po.OcTree(0.1)
+            ok = tree.readBinary(str(path))
+        else:
+            tree = po.OcTree(0.1).read(str(path))
+            ok = tree is not None
+    if not ok:
+        why = _first_error(err["text"]) or "the OctoMap library could not read it"
+        raise MapFormatError(f"malformed OctoMap file: {why}", path=str(path))
+    return tree
+
+
+def _leaves(tree):
+    """(centres (n,3), sizes (n,), occupied (n,) bool) of every leaf of the tree."""
+    centres, sizes, occupied = [], [], []
+    for it in tree.begin_leafs():
+        centres.append(it.getCoordinate())
+        sizes.append(it.getSize())
+        occupied.append(bool(tree.isNodeOccupied(it)))
+    return (np.asarray(centres, dtype=float).reshape(-1, 3), np.asarray(sizes, dtype=float),
+            np.asarray(occupied, dtype=bool))
+
+
+def read_octomap(path, *, resolution: float | None = None,
+                 unknown: str = "free") -> VoxelGrid:
+    """Read an OctoMap ``.bt`` or ``.ot`` file and voxelise its leaves.
+
+    Parameters
+    ----------
+    path : path-like
+        The octree file.
+    resolution : float, optional
+        Cell size in metres (default: the tree's resolution).
+    unknown : {"free", "occupied"}, default "free"
+        What space no leaf covers counts as.
+
+    Raises
+    ------
+    MapFormatError
+        If the file is missing, not an OcTree file or malformed, holds no leaf, or the grid
+        would be too large.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise MapFormatError("no such file", path=str(path))
+    if unknown not in UNKNOWN_MODES:
+        raise MapFormatError(f"unknown space must be one of {', '.join(UNKNOWN_MODES)}, got "
+                             f"{unknown!r}", path=str(path))
+    tree = _load_tree(path)
+    tree_res = float(tree.getResolution())
+    res = tree_res if resolution is None else float(resolution)
+    if not (math.isfinite(res) and res > 0):
+        raise MapFormatError(f"resolution must be a positive number of metres, got "
+                             f"{resolution!r}", path=str(path))
+    centres, sizes, occupied = _leaves(tree)
+    if len(sizes) == 0:
+        raise MapFormatError("the octree has no leaves (an empty map)", path=str(path))
+    half = sizes[:, None] / 2
+    lo_m, hi_m = centres - half, centres + half
+    # the leaves are float32 in the library: snap cell bounds with a tolerance of 1e-4 cell
+    tol = 1e-4
+    lo = np.floor(lo_m / res + tol).astype(np.int64)
+    hi = np.ceil(hi_m / res - tol).astype(np.int64)  # exclusive
+    hi = np.maximum(hi, lo + 1)
+    k0 = lo.min(axis=0)
+    shape = hi.max(axis=0) - k0
+    n = int(np.prod(shape))
+    if n > _MAX_CELLS:
+        raise MapFormatError(f"voxelising at {res:g} m gives {n} cells; choose a coarser "
+                             f"resolution", path=str(path))
+    occ = np.zeros(tuple(int(s) for s in shape), dtype=bool)
+    known = np.zeros_like(occ) if unknown == "occupied" else None
+    for a, b, is_occ in zip(lo - k0, hi - k0, occupied, strict=True):
+        sl = (slice(a[0], b[0]), slice(a[1], b[1]), slice(a[2], b[2]))
+        if is_occ:
+            occ[sl] = True
+        if known is not None:
+            known[sl] = True
+    if known is not None:
+        occ |= ~known
+    # rounding keeps k0·res on the decimal lattice (-3 · 0.1 -> -0.3, not -0.30000000000000004)
+    return VoxelGrid(occ, cell_size=res, origin=np.round(k0 * res, 12), name=path.stem)
+
+
+def write_octomap(grid: VoxelGrid, path) -> Path:
+    """Write ``grid`` as an OcTree (``.bt`` or ``.ot`` by suffix) of its cell size."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in _HEADERS:
+        raise MapFormatError(f"not an OctoMap suffix: {path.suffix!r}", path=str(path))
+    cs = grid.cell_size
+    k = grid.origin / cs
+    if not np.allclose(k, np.round(k), rtol=0, atol=1e-6):
+        raise MapFormatError(f"cannot write an octree: origin {grid.origin.tolist()} is not a "
+                             f"whole number of {cs:g} m cells from the world origin",
+                             path=str(path))
+    po = _binding()
+    tree = po.OcTree(cs)
+    centres = grid.cell_to_world(np.argwhere(np.ones(grid.shape, dtype=bool))).reshape(-1, 3)
+    flags = grid.occupancy.reshape(-1)  # argwhere order is C order, like reshape
+    for c, f in zip(centres, flags, strict=True):
+        tree.updateNode(c, bool(f), lazy_eval=True)
+    tree.updateInnerOccupancy()
+
+    def _w(tmp):
+        ok = tree.writeBinary(tmp) if suffix == ".bt" else tree.write(tmp)
+        if not ok:
+            raise OSError(f"the OctoMap library could not write {path}")
+    return atomic_write(path, _w)
+
+
+def _register() -> None:
+    from .maps import register_format
+    from .scene import Scene
+
+    for suffix in _HEADERS:
+        register_format(suffix, lambda p: Scene(read_octomap(p)),
+                        lambda g, p, s: write_octomap(g, p))
+
+
+_register()

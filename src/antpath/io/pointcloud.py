@@ -1,0 +1,444 @@
+"""Point clouds (``.ply``, ``.pcd``, ``.xyz``) voxelised into occupancy grids.
+
+Every point marks the cell that contains it as occupied.  Cells are cubes of edge
+``resolution`` metres on a lattice anchored at the world origin (so two clouds voxelised at
+the same resolution line up); the grid spans the cells from the lowest to the highest point.
+Non-finite points (the NaNs of organised PCD clouds) are dropped.
+
+Readers: PLY ``ascii``, ``binary_little_endian`` and ``binary_big_endian`` (the ``vertex``
+element's ``x y z`` properties; other elements are skipped); PCD v0.7 ``DATA ascii`` and
+``binary`` (``binary_compressed`` is refused with a clear error); XYZ text, one point a line
+(``x y z`` and optional further columns, separated by spaces, tabs or commas; ``#`` starts a
+comment).
+
+Writers put one point at the centre of every occupied cell and a comment
+``antpath grid NX NY NZ CELL_SIZE OX OY OZ`` holding the grid's shape and placement; a reader
+that finds it (and is given no other resolution) rebuilds exactly the grid that was written.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import MapFormatError
+from ..grid import VoxelGrid
+from .atomic import write_text_atomic
+
+__all__ = ["DEFAULT_RESOLUTION", "MAX_CELLS", "read_pointcloud", "voxelize_points",
+           "write_pointcloud", "read_points", "POINTCLOUD_SUFFIXES"]
+
+#: Cell size in metres used for clouds that carry no grid comment and get no resolution.
+DEFAULT_RESOLUTION = 0.1
+#: Largest grid a reader will build (cells); beyond it choose a coarser resolution.
+MAX_CELLS = 2**27
+POINTCLOUD_SUFFIXES = (".ply", ".pcd", ".xyz")
+
+_META = re.compile(r"antpath grid\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)")
+
+
+def _check_resolution(resolution, path) -> float:
+    try:
+        r = float(resolution)
+    except (TypeError, ValueError):
+        r = math.nan
+    if not math.isfinite(r) or r <= 0:
+        raise MapFormatError(f"resolution must be a positive number of metres, got "
+                             f"{resolution!r}", path=str(path) if path else None)
+    return r
+
+
+def voxelize_points(points, resolution: float, *, name: str = "", path=None) -> VoxelGrid:
+    """Occupancy grid of cells of edge ``resolution`` (metres) containing ``points`` (n, 3).
+
+    The lattice is anchored at the world origin: cell ``i`` along an axis covers
+    ``[(k0 + i)·res, (k0 + i + 1)·res)`` with ``k0 = floor(min / res)``.
+    """
+    res = _check_resolution(resolution, path)
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    p = p[np.all(np.isfinite(p), axis=1)]
+    if len(p) == 0:
+        raise MapFormatError("the cloud has no finite points to voxelise",
+                             path=str(path) if path else None)
+    k = np.floor(p / res).astype(np.int64)
+    k0 = k.min(axis=0)
+    shape = k.max(axis=0) - k0 + 1
+    _check_size(shape, res, path)
+    occ = np.zeros(tuple(int(s) for s in shape), dtype=bool)
+    idx = k - k0
+    occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
+    return VoxelGrid(occ, cell_size=res, origin=np.round(k0 * res, 12), name=name)
+
+
+def _check_size(shape, res, path) -> None:
+    n = int(np.prod(np.asarray(shape, dtype=object)))
+    if n > MAX_CELLS:
+        dims = "x".join(str(int(s)) for s in shape)
+        raise MapFormatError(f"voxelising at {res:g} m gives a {dims} grid ({n} cells, more "
+                             f"than {MAX_CELLS}); choose a coarser resolution",
+                             path=str(path) if path else None)
+
+
+def _from_meta(points, meta, name, path) -> VoxelGrid:
+    nx, ny, nz, cs, ox, oy, oz = meta
+    try:
+        shape = (int(nx), int(ny), int(nz))
+        cell, origin = float(cs), (float(ox), float(oy), float(oz))
+    except ValueError:
+        raise MapFormatError("malformed 'antpath grid' comment", path=str(path)) from None
+    if min(shape) < 1 or not (math.isfinite(cell) and cell > 0) or \
+            not all(math.isfinite(v) for v in origin):
+        raise MapFormatError("malformed 'antpath grid' comment", path=str(path))
+    _check_size(shape, cell, path)
+    occ = np.zeros(shape, dtype=bool)
+    p = np.asarray(points, dtype=float).reshape(-1, 3)
+    p = p[np.all(np.isfinite(p), axis=1)]
+    k = np.floor((p - np.asarray(origin)) / cell).astype(np.int64)
+    inside = np.all((k >= 0) & (k < np.asarray(shape)), axis=1)
+    if not inside.all():
+        raise MapFormatError(f"{int((~inside).sum())} points lie outside the grid named in "
+                             f"the 'antpath grid' comment", path=str(path))
+    occ[k[:, 0], k[:, 1], k[:, 2]] = True
+    return VoxelGrid(occ, cell_size=cell, origin=origin, name=name)
+
+
+# ------------------------------------------------------------------ readers
+def read_points(path) -> tuple[np.ndarray, tuple | None]:
+    """The points (n, 3) of a ``.ply``/``.pcd``/``.xyz`` file and its grid comment, if any."""
+    path = Path(path)
+    if not path.is_file():
+        raise MapFormatError("no such file", path=str(path))
+    data = path.read_bytes()
+    suffix = path.suffix.lower()
+    if suffix == ".ply":
+        return _read_ply(data, path)
+    if suffix == ".pcd":
+        return _read_pcd(data, path)
+    if suffix == ".xyz":
+        return _read_xyz(data, path)
+    raise MapFormatError(f"not a point cloud suffix: {path.suffix!r}", path=str(path))
+
+
+def read_pointcloud(path, *, resolution: float | None = None) -> VoxelGrid:
+    """Read a point cloud and voxelise it.
+
+    Parameters
+    ----------
+    path : path-like
+        A ``.ply``, ``.pcd`` or ``.xyz`` file.
+    resolution : float, optional
+        Cell size in metres.  Default: the grid named by the file's ``antpath grid`` comment
+        if it has one, else :data:`DEFAULT_RESOLUTION`.
+
+    Raises
+    ------
+    MapFormatError
+        If the file is missing or malformed, holds no finite point, or the grid would be
+        larger than :data:`MAX_CELLS`.
+    """
+    path = Path(path)
+    points, meta = read_points(path)
+    if resolution is None and meta is not None:
+        return _from_meta(points, meta, path.stem, path)
+    res = DEFAULT_RESOLUTION if resolution is None else resolution
+    return voxelize_points(points, res, name=path.stem, path=path)
+
+
+def _header_lines(data: bytes, end: bytes, path, *, what: str):
+    """Split off a text header ending with the line ``end`` (inclusive); returns
+    (lines, byte offset of the body)."""
+    lines = []
+    pos = 0
+    while True:
+        nl = data.find(b"\n", pos)
+        if nl < 0:
+            raise MapFormatError(f"{what} header has no '{end.decode()}' line", path=str(path))
+        raw = data[pos:nl].rstrip(b"\r")
+        try:
+            text = raw.decode("ascii")
+        except UnicodeDecodeError:
+            raise MapFormatError(f"{what} header is not ASCII text", path=str(path),
+                                 line=len(lines) + 1) from None
+        lines.append(text)
+        pos = nl + 1
+        if text.split()[:1] == [end.decode()] or text.strip().startswith(end.decode()):
+            return lines, pos
+        if len(lines) > 10000:
+            raise MapFormatError(f"{what} header has no '{end.decode()}' line", path=str(path))
+
+
+_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
+              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
+              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
+              "float64": "f8"}
+
+
+def _meta_in(lines) -> tuple | None:
+    for line in lines:
+        m = _META.search(line)
+        if m:
+            return m.groups()
+    return None
+
+
+def _read_ply(data: bytes, path):
+    if not data.startswith(b"ply"):
+        raise MapFormatError("not a PLY file: the first line must be 'ply'", path=str(path),
+                             line=1)
+    lines, body = _header_lines(data, b"end_header", path, what="PLY")
+    fmt = None
+    elements: list[list] = []  # [name, count, [(prop name, dtype or ('list', ct, it))], line]
+    for no, line in enumerate(lines[1:-1], start=2):
+        parts = line.split()
+        if not parts or parts[0] in ("comment", "obj_info"):
+            continue
+        if parts[0] == "format":
+            if len(parts) != 3 or parts[1] not in ("ascii", "binary_little_endian",
+                                                   "binary_big_endian"):
+                raise MapFormatError(f"unknown PLY format line {line!r}", path=str(path),
+                                     line=no)
+            fmt = parts[1]
+        elif parts[0] == "element":
+            if len(parts) != 3 or not parts[2].isdigit():
+                raise MapFormatError(f"malformed element line {line!r}", path=str(path),
+                                     line=no)
+            elements.append([parts[1], int(parts[2]), [], no])
+        elif parts[0] == "property":
+            if not elements:
+                raise MapFormatError("property before any element", path=str(path), line=no)
+            if len(parts) == 5 and parts[1] == "list" and parts[2] in _PLY_TYPES \
+                    and parts[3] in _PLY_TYPES:
+                elements[-1][2].append((parts[4], ("list", _PLY_TYPES[parts[2]],
+                                                   _PLY_TYPES[parts[3]])))
+            elif len(parts) == 3 and parts[1] in _PLY_TYPES:
+                elements[-1][2].append((parts[2], _PLY_TYPES[parts[1]]))
+            else:
+                raise MapFormatError(f"malformed property line {line!r}", path=str(path),
+                                     line=no)
+        else:
+            raise MapFormatError(f"unknown PLY header line {line!r}", path=str(path), line=no)
+    if fmt is None:
+        raise MapFormatError("PLY header has no format line", path=str(path))
+    meta = _meta_in(lines)
+    names = [e[0] for e in elements]
+    if "vertex" not in names:
+        raise MapFormatError("PLY file has no vertex element", path=str(path))
+    if fmt == "ascii":
+        return _ply_ascii(data[body:], elements, path, first_line=len(lines) + 1), meta
+    order = "<" if fmt == "binary_little_endian" else ">"
+    offset = body
+    for name, count, props, no in elements:
+        if any(isinstance(t, tuple) for _, t in props):
+            if name == "vertex":
+                raise MapFormatError("PLY vertex element with list properties is not "
+                                     "supported", path=str(path), line=no)
+            raise MapFormatError(f"binary PLY element {name!r} with list properties before "
+                                 f"the vertices is not supported", path=str(path), line=no)
+        dtype = np.dtype([(p, order + t) for p, t in props])
+        size = dtype.itemsize * count
+        if len(data) < offset + size:
+            raise MapFormatError(f"binary PLY data ends early: element {name!r} needs {size} "
+                                 f"bytes, {max(len(data) - offset, 0)} left", path=str(path))
+        if name == "vertex":
+            arr = np.frombuffer(data, dtype=dtype, count=count, offset=offset)
+            return _xyz_fields(arr, [p for p, _ in props], path), meta
+        offset += size
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _xyz_fields(arr, names, path):
+    missing = [a for a in "xyz" if a not in names]
+    if missing:
+        raise MapFormatError(f"vertices have no {', '.join(missing)} property",
+                             path=str(path))
+    return np.stack([arr[a].astype(float) for a in "xyz"], axis=1)
+
+
+def _ply_ascii(body: bytes, elements, path, *, first_line: int):
+    text = body.decode("ascii", errors="replace").splitlines()
+    row = 0
+    for name, count, props, no in elements:
+        if name != "vertex":
+            row += count
+            continue
+        if any(isinstance(t, tuple) for _, t in props):
+            raise MapFormatError("PLY vertex element with list properties is not supported",
+                                 path=str(path), line=no)
+        pnames = [p for p, _ in props]
+        missing = [a for a in "xyz" if a not in pnames]
+        if missing:
+            raise MapFormatError(f"vertices have no {', '.join(missing)} property",
+                                 path=str(path))
+        cols = [pnames.index(a) for a in "xyz"]
+        if len(text) < row + count:
+            raise MapFormatError(f"PLY data ends early: {count} vertices announced, "
+                                 f"{max(len(text) - row, 0)} lines found", path=str(path))
+        pts = np.empty((count, 3))
+        for i in range(count):
+            parts = text[row + i].split()
+            try:
+                if len(parts) < len(pnames):
+                    raise ValueError
+                pts[i] = [float(parts[c]) for c in cols]
+            except ValueError:
+                raise MapFormatError(f"expected {len(pnames)} numbers on a vertex line, got "
+                                     f"{text[row + i]!r}", path=str(path),
+                                     line=first_line + row + i) from None
+        return pts
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+_PCD_TYPES = {("F", 4): "f4", ("F", 8): "f8", ("I", 1): "i1", ("I", 2): "i2", ("I", 4): "i4",
+              ("I", 8): "i8", ("U", 1): "u1", ("U", 2): "u2", ("U", 4): "u4", ("U", 8): "u8"}
+
+
+def _read_pcd(data: bytes, path):
+    lines, body = _header_lines(data, b"DATA", path, what="PCD")
+    head: dict[str, list[str]] = {}
+    for no, line in enumerate(lines, start=1):
+        parts = line.split()
+        if not parts or parts[0].startswith("#"):
+            continue
+        head[parts[0].upper()] = parts[1:]
+        if parts[0].upper() not in ("VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                                    "HEIGHT", "VIEWPOINT", "POINTS", "DATA"):
+            raise MapFormatError(f"unknown PCD header line {line!r}", path=str(path), line=no)
+    meta = _meta_in(lines)
+    for key in ("FIELDS", "SIZE", "TYPE", "DATA"):
+        if key not in head:
+            raise MapFormatError(f"PCD header has no {key} line", path=str(path))
+    fields, sizes, types = head["FIELDS"], head["SIZE"], head["TYPE"]
+    counts = head.get("COUNT", ["1"] * len(fields))
+    if not (len(fields) == len(sizes) == len(types) == len(counts)):
+        raise MapFormatError("PCD FIELDS, SIZE, TYPE and COUNT disagree in length",
+                             path=str(path))
+    try:
+        sizes_i = [int(s) for s in sizes]
+        counts_i = [int(c) for c in counts]
+        if "POINTS" in head:
+            n_points = int(head["POINTS"][0])
+        else:
+            n_points = int(head["WIDTH"][0]) * int(head.get("HEIGHT", ["1"])[0])
+    except (ValueError, IndexError, KeyError):
+        raise MapFormatError("malformed PCD SIZE, COUNT or POINTS", path=str(path)) from None
+    missing = [a for a in "xyz" if a not in fields]
+    if missing:
+        raise MapFormatError(f"PCD cloud has no {', '.join(missing)} field", path=str(path))
+    dtypes = []
+    for f, s, t, c in zip(fields, sizes_i, types, counts_i, strict=True):
+        key = (t.upper(), s)
+        if key not in _PCD_TYPES or c < 1:
+            raise MapFormatError(f"unsupported PCD field {f!r}: TYPE {t} SIZE {s} COUNT {c}",
+                                 path=str(path))
+        dtypes.append((f, "<" + _PCD_TYPES[key], (c,)) if c > 1 else
+                      (f, "<" + _PCD_TYPES[key]))
+    # fields such as "_" (padding) may repeat: give each a unique name
+    seen: dict[str, int] = {}
+    uniq = []
+    for d in dtypes:
+        k = seen.get(d[0], 0)
+        seen[d[0]] = k + 1
+        uniq.append((d[0] if k == 0 else f"{d[0]}__{k}",) + tuple(d[1:]))
+    dtype = np.dtype(uniq)
+    mode = head["DATA"][0].lower() if head["DATA"] else ""
+    if mode == "binary":
+        need = dtype.itemsize * n_points
+        if len(data) - body < need:
+            raise MapFormatError(f"binary PCD data ends early: {n_points} points need {need} "
+                                 f"bytes, {len(data) - body} found", path=str(path))
+        arr = np.frombuffer(data, dtype=dtype, count=n_points, offset=body)
+        return np.stack([arr[a].astype(float) for a in "xyz"], axis=1), meta
+    if mode == "ascii":
+        cols = []
+        pos = 0
+        for f, c in zip(fields, counts_i, strict=True):
+            if f in "xyz" and len(f) == 1:
+                cols.append((f, pos))
+            pos += c
+        col = dict(cols)
+        width = pos
+        rows = data[body:].decode("ascii", errors="replace").splitlines()
+        rows = [(i, r) for i, r in enumerate(rows) if r.strip()]
+        if len(rows) < n_points:
+            raise MapFormatError(f"PCD data ends early: {n_points} points announced, "
+                                 f"{len(rows)} lines found", path=str(path))
+        pts = np.empty((n_points, 3))
+        for k, (i, r) in enumerate(rows[:n_points]):
+            parts = r.split()
+            try:
+                if len(parts) < width:
+                    raise ValueError
+                pts[k] = [float(parts[col[a]]) for a in "xyz"]
+            except ValueError:
+                raise MapFormatError(f"expected {width} numbers on a point line, got {r!r}",
+                                     path=str(path), line=len(lines) + i + 1) from None
+        return pts, meta
+    if mode == "binary_compressed":
+        raise MapFormatError("PCD DATA binary_compressed is not supported; save the cloud "
+                             "as ascii or binary", path=str(path))
+    raise MapFormatError(f"unknown PCD DATA mode {' '.join(head['DATA'])!r}", path=str(path))
+
+
+def _read_xyz(data: bytes, path):
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise MapFormatError("an .xyz file must be text", path=str(path)) from None
+    meta = None
+    pts = []
+    for no, line in enumerate(text.splitlines(), start=1):
+        body, _, comment = line.partition("#")
+        if comment and meta is None:
+            m = _META.search(comment)
+            meta = m.groups() if m else None
+        parts = body.replace(",", " ").split()
+        if not parts:
+            continue
+        try:
+            if len(parts) < 3:
+                raise ValueError
+            pts.append((float(parts[0]), float(parts[1]), float(parts[2])))
+        except ValueError:
+            raise MapFormatError(f"expected x y z numbers, got {line.strip()!r}",
+                                 path=str(path), line=no) from None
+    return np.asarray(pts, dtype=float).reshape(-1, 3), meta
+
+
+# ------------------------------------------------------------------ writers
+def write_pointcloud(grid: VoxelGrid, path) -> Path:
+    """Write the centres of the occupied cells as a text cloud, with the grid comment."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    pts = grid.cell_to_world(np.argwhere(grid.occupancy)).reshape(-1, 3)
+    ox, oy, oz = (repr(float(v)) for v in grid.origin)
+    nx, ny, nz = grid.shape
+    meta = f"antpath grid {nx} {ny} {nz} {grid.cell_size!r} {ox} {oy} {oz}"
+    rows = "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in pts.tolist())
+    if suffix == ".ply":
+        text = (f"ply\nformat ascii 1.0\ncomment {meta}\nelement vertex {len(pts)}\n"
+                f"property double x\nproperty double y\nproperty double z\nend_header\n"
+                + rows)
+    elif suffix == ".pcd":
+        text = (f"# .PCD v0.7 - Point Cloud Data file format\n# {meta}\nVERSION 0.7\n"
+                f"FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {len(pts)}\n"
+                f"HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {len(pts)}\nDATA ascii\n" + rows)
+    elif suffix == ".xyz":
+        text = f"# {meta}\n" + rows
+    else:
+        raise MapFormatError(f"not a point cloud suffix: {path.suffix!r}", path=str(path))
+    return write_text_atomic(path, text)
+
+
+def _register() -> None:
+    from .maps import register_format
+    from .scene import Scene
+
+    for suffix in POINTCLOUD_SUFFIXES:
+        register_format(suffix, lambda p: Scene(read_pointcloud(p)),
+                        lambda g, p, s: write_pointcloud(g, p))
+
+
+_register()
