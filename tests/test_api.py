@@ -75,8 +75,6 @@ def test_register_planner(monkeypatch):
     assert make_planner("mine", speed=3) == ("mine", {"speed": 3})
 
 
-@pytest.mark.xfail(strict=True, reason="bug: make_planner lets a constructor's TypeError "
-                   "through, so an unknown parameter is not an InvalidParameterError")
 def test_unknown_parameter_is_an_antpath_error():
     with pytest.raises(antpath.InvalidParameterError):
         make_planner("astar", ants=3)

@@ -198,8 +198,6 @@ def test_convert_to_an_unknown_format_is_exit_2(capsys, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.xfail(strict=True, reason="bug: `antpath convert lab lab.toml` exits 0 but "
-                   "writes a file that cannot be read back (the description's newline)")
 def test_convert_lab_to_toml_and_plan_on_it(capsys, tmp_path):
     f = tmp_path / "lab.toml"
     assert run(capsys, "convert", "lab", f)[0] == 0

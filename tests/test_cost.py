@@ -43,8 +43,6 @@ def test_rejects_unknown_climb_mode(mode):
         CostModel(climb=mode)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a non-numeric climb weight raises a bare "
-                   "TypeError/ValueError from float() instead of InvalidParameterError")
 @pytest.mark.parametrize("k", [None, "steep"])
 def test_non_numeric_climb_weight_is_an_antpath_error(k):
     with pytest.raises(InvalidParameterError):

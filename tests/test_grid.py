@@ -65,8 +65,6 @@ def test_rejects_bad_origin(origin):
         VoxelGrid(np.zeros((2, 2, 2)), origin=origin)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a non-numeric cell_size raises a bare "
-                   "ValueError/TypeError instead of InvalidParameterError")
 @pytest.mark.parametrize("cell_size", ["wide", None])
 def test_non_numeric_cell_size_is_an_antpath_error(cell_size):
     with pytest.raises(InvalidParameterError):
@@ -111,8 +109,6 @@ def test_contains_and_is_free():
     assert not g.is_free((1, 1, 1))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: contains() truncates with int(), so -0.5 "
-                   "becomes 0 and a point left of the grid counts as inside")
 def test_contains_rejects_fractional_negative_index():
     g = VoxelGrid(np.zeros((2, 2, 2)))
     assert not g.contains((-0.5, 0, 0))

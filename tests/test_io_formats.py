@@ -163,9 +163,6 @@ def test_writing_onto_a_folder_fails_cleanly(tmp_path):
     assert os.listdir(tmp_path) == ["taken"]
 
 
-@pytest.mark.xfail(strict=True, reason="bug: atomic_write keeps mkstemp's 0600 mode, so "
-                   "every map and result antpath writes is private to its owner instead of "
-                   "following the umask like a plain open()")
 def test_atomic_write_honours_the_umask(tmp_path):
     old = os.umask(0o022)
     try:

@@ -78,8 +78,6 @@ def test_3dmap_errors_name_the_line(tmp_path, text, line, message):
     assert "\n" not in str(err.value)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: np.loadtxt skips '#' comment lines but the "
-                   "line map only skips blank ones, so the reported line is off")
 def test_3dmap_error_line_after_a_comment(tmp_path):
     f = tmp_path / "c.3dmap"
     f.write_text("voxel 3 3 3\n# a comment\n0 0 0\n5 5 5\n")

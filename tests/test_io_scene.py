@@ -115,9 +115,6 @@ def test_errors_name_the_file_and_line(body, line, message):
     assert "\n" not in text
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the line finders' pattern '^\\s*' also "
-                   "matches blank lines, so an error in a [[box]] or [[pair]] written after "
-                   "a blank line (the usual layout, as in lab.toml) names the line above it")
 @pytest.mark.parametrize("table, body", [
     ("box", "from = [0, 0, 0]\nto = [5, 0, 0]\n"),
     ("pair", "start_cell = 99\ngoal_cell = 1\n"),
@@ -129,9 +126,6 @@ def test_error_line_after_a_blank_line(table, body):
     assert err.value.line == 4
 
 
-@pytest.mark.xfail(strict=True, reason="bug: unknown keys are ignored silently; the "
-                   "module docstring's example puts occupied_cells after a [[box]], where "
-                   "TOML makes it a key of that box, so the cells are dropped without a word")
 def test_occupied_cells_inside_a_box_table_is_not_dropped_silently():
     text = "[grid]\nsize = [2, 2, 2]\n[[box]]\nfrom = [1, 1, 1]\nto = [1, 1, 1]\n" \
            "occupied_cells = [1]\n"
@@ -195,9 +189,6 @@ def test_save_map_toml_keeps_pairs_and_description(tmp_path):
     assert load_scene(no_scene).pairs == {}
 
 
-@pytest.mark.xfail(strict=True, reason="bug: write_scene puts the description into a TOML "
-                   "basic string unescaped: newlines and backslashes make the file "
-                   "unreadable, double quotes become single quotes")
 @pytest.mark.parametrize("description", ["two\nlines", "C:\\maps", 'the "lab"'])
 def test_any_description_survives_a_round_trip(tmp_path, description):
     g = VoxelGrid(np.zeros((2, 2, 2)), name="r")
@@ -205,8 +196,6 @@ def test_any_description_survives_a_round_trip(tmp_path, description):
     assert read_scene(tmp_path / "d.toml").description == description
 
 
-@pytest.mark.xfail(strict=True, reason="bug: write_scene quotes the name with repr() and "
-                   "pair names not at all, so quotes and backslashes break or change them")
 @pytest.mark.parametrize("label", ["bob's lab", 'the "lab"', "a\\b"])
 def test_any_name_survives_a_round_trip(tmp_path, label):
     g = VoxelGrid(np.zeros((2, 2, 2)), name=label)
@@ -216,8 +205,6 @@ def test_any_name_survives_a_round_trip(tmp_path, label):
     assert s.pairs == {label: ((0, 0, 0), (1, 1, 1))}
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the lab description holds a newline, so "
-                   "`antpath convert lab lab.toml` writes a TOML file that cannot be read")
 def test_the_lab_scene_survives_a_toml_round_trip(tmp_path):
     lab = load_scene("lab")
     save_map(lab.grid, tmp_path / "lab.toml", scene=lab)

@@ -71,8 +71,6 @@ def test_integral_floats_are_accepted_as_indices():
     assert p.start == (1, 2, 0) and p.goal == (3, 3, 2)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: Problem converts endpoints with float(), so "
-                   "the string '120' is read as the cell (1, 2, 0)")
 def test_a_string_is_not_a_cell():
     with pytest.raises(InvalidProblemError):
         Problem(room(), "120", (0, 0, 0))
@@ -132,8 +130,6 @@ def test_corner_rule_by_hand_3d_needs_all_eight_cells():
     assert Problem(g, (0, 0, 0), (1, 1, 1)).is_legal_move((0, 0, 0), (1, 1, 1))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: is_legal_move never checks the source cell, "
-                   "so a move out of an obstacle is reported legal")
 @pytest.mark.parametrize("corner", ["strict", "loose"])
 def test_no_legal_move_starts_inside_an_obstacle(corner):
     g = room((3, 3, 3), blocked=[(0, 0, 0)])

@@ -92,8 +92,6 @@ def test_to_json_round_trips_plain_data(data):
     assert json.loads(to_json(data)) == data
 
 
-@pytest.mark.xfail(strict=True, reason="bug: to_json's list-collapsing regex also matches "
-                   "brackets inside strings and strips the spaces next to them")
 @pytest.mark.parametrize("text", ["see [ note ]", " ] b", "[ x"])
 def test_to_json_keeps_strings_with_brackets(text):
     data = {"map": text, "pair": ["x", text], "n": [1, 2]}

@@ -77,8 +77,6 @@ def test_path_invalid_is_a_bug_report_not_bad_input():
     assert not issubclass(PathInvalid, AntpathError)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: validate_path truncates coordinates with "
-                   "int(), so a path through (0.6, 1, 0) is checked as (0, 1, 0)")
 def test_fractional_cells_are_rejected(problem):
     with pytest.raises(PathInvalid):
         validate_path(problem, [(0, 0, 0), (0.6, 1, 0), (1, 2, 0), (2, 2, 1)])

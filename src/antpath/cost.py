@@ -46,8 +46,11 @@ class CostModel:
     climb: str = "ascent"
 
     def __post_init__(self):
-        k = float(self.climb_weight)
-        if not math.isfinite(k) or k < 0:
+        try:
+            k = float(self.climb_weight)
+        except (TypeError, ValueError):
+            k = math.nan
+        if isinstance(self.climb_weight, bool) or not math.isfinite(k) or k < 0:
             raise InvalidParameterError(
                 f"climb weight must be a finite number >= 0, got {self.climb_weight!r}")
         object.__setattr__(self, "climb_weight", k)

@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from . import _kernels
+from .errors import InvalidParameterError
 from .problem import Problem
 from .result import Result
 
@@ -46,8 +47,10 @@ class _ExactPlanner:
     name = ""
     _heuristic = True
 
-    def __init__(self):
-        pass
+    def __init__(self, **params):
+        if params:
+            raise InvalidParameterError(
+                f"{self.name} takes no parameters, got {', '.join(sorted(params))}")
 
     def get_params(self) -> dict:
         return {}

@@ -20,10 +20,35 @@ __all__ = ["VoxelGrid"]
 
 
 def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not math.isfinite(v) or v <= 0:
         raise InvalidParameterError(f"{name} must be a positive finite number, got {value!r}")
-    return value
+    return v
+
+
+def _as_index(cell) -> tuple[int, ...] | None:
+    """``cell`` as a tuple of ints, or None if it is not a sequence of whole numbers."""
+    if isinstance(cell, str | bytes):
+        return None
+    try:
+        vals = list(cell)
+    except TypeError:
+        return None
+    out = []
+    for v in vals:
+        if isinstance(v, bool | np.bool_):
+            return None
+        try:
+            f = float(v)
+        except (TypeError, ValueError):
+            return None
+        if not math.isfinite(f) or f != int(f):
+            return None
+        out.append(int(f))
+    return tuple(out)
 
 
 class VoxelGrid:
@@ -101,12 +126,13 @@ class VoxelGrid:
 
     def contains(self, cell) -> bool:
         """Whether the 0-based index ``cell`` lies inside the grid."""
-        c = tuple(int(v) for v in cell)
-        return len(c) == 3 and all(0 <= v < s for v, s in zip(c, self.shape, strict=True))
+        c = _as_index(cell)
+        return c is not None and len(c) == 3 and \
+            all(0 <= v < s for v, s in zip(c, self.shape, strict=True))
 
     def is_free(self, cell) -> bool:
         """Whether ``cell`` lies inside the grid and is not occupied."""
-        return self.contains(cell) and not bool(self._occ[tuple(int(v) for v in cell)])
+        return self.contains(cell) and not bool(self._occ[_as_index(cell)])
 
     # -------------------------------------------------- paper numbering (eq. 1-2)
     def cell_to_number(self, cell) -> int:

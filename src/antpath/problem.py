@@ -9,13 +9,12 @@ corner rule, and the cost of each move.
 from __future__ import annotations
 
 import itertools
-import math
 
 import numpy as np
 
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
-from .grid import VoxelGrid
+from .grid import VoxelGrid, _as_index
 
 __all__ = ["Problem", "CORNER_RULES", "MOVES"]
 
@@ -70,14 +69,9 @@ class Problem:
         self._build_tables()
 
     def _check_endpoint(self, what: str, cell) -> tuple[int, int, int]:
-        try:
-            vals = [float(v) for v in cell]
-        except (TypeError, ValueError):
-            raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}") \
-                from None
-        if len(vals) != 3 or not all(math.isfinite(v) and v == int(v) for v in vals):
+        c = _as_index(cell)
+        if c is None or len(c) != 3:
             raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}")
-        c = tuple(int(v) for v in vals)
         dims = "x".join(map(str, self.grid.shape))
         if not self.grid.contains(c):
             raise InvalidProblemError(
@@ -128,6 +122,8 @@ class Problem:
 
     def is_legal_move(self, a, b) -> bool:
         """Whether the single move from cell ``a`` to cell ``b`` is legal (plain Python)."""
+        if not (self.grid.is_free(a) and self.grid.is_free(b)):
+            return False
         a = np.asarray(a, dtype=np.int64)
         d = np.asarray(b, dtype=np.int64) - a
         if np.abs(d).max() != 1:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,11 +19,21 @@ STATUSES = ("solved", "no_path", "not_found")
 
 
 def to_json(data) -> str:
-    """JSON text with one key per line but short number lists kept on one line."""
-    text = json.dumps(_plain(data), indent=1)
-    # collapse innermost lists of scalars: [\n  1,\n  2\n ] -> [1, 2]
-    return re.sub(r"\[\s*([^\[\]{}]*?)\s*\]",
-                  lambda m: "[" + re.sub(r"\s*\n\s*", " ", m.group(1)) + "]", text) + "\n"
+    """JSON text with one key per line but lists of scalars kept on one line."""
+    return _dump(_plain(data), 0) + "\n"
+
+
+def _dump(value, depth: int) -> str:
+    pad, inner = " " * depth, " " * (depth + 1)
+    if isinstance(value, dict):
+        if not value:
+            return "{}"
+        items = [f"{inner}{json.dumps(k)}: {_dump(v, depth + 1)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+    if isinstance(value, list) and any(isinstance(v, dict | list) for v in value):
+        items = [inner + _dump(v, depth + 1) for v in value]
+        return "[\n" + ",\n".join(items) + "\n" + pad + "]"
+    return json.dumps(value, separators=(", ", ": "))
 
 
 def _plain(value):

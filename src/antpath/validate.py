@@ -39,7 +39,15 @@ def validate_path(problem: Problem, path, reported_cost: float | None = None, *,
     PathInvalid
         Naming the first rule that is broken and where.
     """
-    cells = [tuple(int(v) for v in c) for c in np.asarray(path).reshape(-1, 3)]
+    arr = np.asarray(path)
+    if arr.size % 3:
+        raise PathInvalid(f"a path is a list of (x, y, z) cells, got shape {arr.shape}")
+    arr = arr.reshape(-1, 3)
+    if arr.dtype.kind not in "iu":
+        if arr.dtype.kind not in "fb" or not np.all(np.isfinite(arr.astype(float))) \
+                or np.any(arr != np.round(arr)) or arr.dtype.kind == "b":
+            raise PathInvalid("path cells must be whole-number indices")
+    cells = [tuple(int(v) for v in c) for c in arr]
     if not cells:
         raise PathInvalid("empty path")
     if cells[0] != tuple(problem.start):

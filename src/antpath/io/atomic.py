@@ -10,6 +10,12 @@ from pathlib import Path
 __all__ = ["atomic_write", "write_text_atomic", "write_bytes_atomic"]
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write(path, writer: Callable[[str], None]) -> Path:
     """Call ``writer(tmp_path)`` and rename the finished file onto ``path``.
 
@@ -22,6 +28,8 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
     os.close(fd)
     try:
         writer(tmp)
+        # mkstemp makes the file private (0600); give it the mode a plain open() would
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         try:

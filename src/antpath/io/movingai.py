@@ -75,7 +75,8 @@ def read_3dmap(path) -> VoxelGrid:
     if outside.any():
         bad = int(np.flatnonzero(outside)[0])
         # map the bad row back to its line number (blank lines are skipped by loadtxt)
-        nonblank = [i for i, ln in enumerate(body, start=2) if ln.strip()]
+        nonblank = [i for i, ln in enumerate(body, start=2)
+                    if ln.strip() and not ln.lstrip().startswith("#")]
         raise MapFormatError(f"voxel {tuple(arr[bad].tolist())} is outside the "
                              f"{'x'.join(map(str, shape))} grid", path=str(path),
                              line=nonblank[bad])

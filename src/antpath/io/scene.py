@@ -10,6 +10,8 @@ A scene file looks like this (every key but ``grid.size`` is optional)::
     cell_size = 1.0           # metres
     origin = [0.0, 0.0, 0.0]  # metres, low corner of cell 0,0,0
 
+    occupied_cells = [55, 56]  # paper numbers (1-based, eq. 1-2); before any [[table]]
+
     [[box]]                   # an obstacle in cells: inclusive 0-based corners
     name = "bench"
     from = [1, 4, 0]
@@ -19,8 +21,6 @@ A scene file looks like this (every key but ``grid.size`` is optional)::
     from_m = [2.0, 2.0, 0.0]
     to_m = [3.5, 2.5, 1.2]
 
-    occupied_cells = [55, 56]  # paper numbers (1-based, eq. 1-2)
-
     [[pair]]                  # named start/goal pairs; cells or paper numbers
     name = "case1"
     start_cell = 18
@@ -29,6 +29,7 @@ A scene file looks like this (every key but ``grid.size`` is optional)::
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import tomllib
@@ -54,16 +55,28 @@ class Scene:
         field(default_factory=dict)
 
 
+_TOP_KEYS = ("name", "description", "grid", "box", "occupied_cells", "pair")
+_GRID_KEYS = ("size", "cell_size", "origin")
+_BOX_KEYS = ("name", "from", "to", "from_m", "to_m")
+_PAIR_KEYS = ("name", "start", "goal", "start_cell", "goal_cell")
+
+
+def _toml_str(value: str) -> str:
+    """A TOML basic string; JSON's escapes are valid TOML escapes."""
+    return json.dumps(str(value), ensure_ascii=False)
+
+
 def _line_of(text: str, header: str, index: int) -> int | None:
     """1-based line of the ``index``-th ``[[header]]`` table in ``text``."""
-    hits = [m.start() for m in re.finditer(rf"^\s*\[\[\s*{header}\s*\]\]", text, re.M)]
+    hits = [m.start() for m in re.finditer(rf"^[ \t]*\[\[[ \t]*{header}[ \t]*\]\]", text,
+                                           re.M)]
     if index < len(hits):
         return text.count("\n", 0, hits[index]) + 1
     return None
 
 
 def _line_of_key(text: str, key: str) -> int | None:
-    m = re.search(rf"^\s*{re.escape(key)}\s*=", text, re.M)
+    m = re.search(rf"^[ \t]*{re.escape(key)}[ \t]*=", text, re.M)
     return text.count("\n", 0, m.start()) + 1 if m else None
 
 
@@ -94,6 +107,20 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
 
     def fail(msg, line=None):
         raise MapFormatError(msg, path=path, line=line)
+
+    def check_keys(table, allowed, where, line=None):
+        if isinstance(table, dict):
+            unknown = [k for k in table if k not in allowed]
+            if unknown:
+                fail(f"{where}: unknown key {unknown[0]!r} (known: {', '.join(allowed)})",
+                     line if line is not None else _line_of_key(text, unknown[0]))
+
+    check_keys(data, _TOP_KEYS, "scene")
+    check_keys(data.get("grid"), _GRID_KEYS, "[grid]")
+    for name_, allowed in (("box", _BOX_KEYS), ("pair", _PAIR_KEYS)):
+        tables = data.get(name_, [])
+        for i, t in enumerate(tables if isinstance(tables, list) else []):
+            check_keys(t, allowed, f"{name_} {i + 1}", _line_of(text, name_, i))
 
     grid_t = data.get("grid")
     if not isinstance(grid_t, dict) or "size" not in grid_t:
@@ -227,9 +254,9 @@ def _boxes(occ: np.ndarray):
 
 def write_scene(grid: VoxelGrid, path, *, description: str = "", pairs=None) -> Path:
     """Write ``grid`` as a TOML scene (obstacles as boxes in cells)."""
-    lines = [f"name = {grid.name or Path(path).stem!r}".replace("'", '"')]
+    lines = [f"name = {_toml_str(grid.name or Path(path).stem)}"]
     if description:
-        lines.append('description = "' + description.replace('"', "'") + '"')
+        lines.append(f"description = {_toml_str(description)}")
     lines += ["", "[grid]", "size = [{}, {}, {}]".format(*grid.shape),
               f"cell_size = {grid.cell_size!r}",
               "origin = [{!r}, {!r}, {!r}]".format(*map(float, grid.origin))]
@@ -237,6 +264,6 @@ def write_scene(grid: VoxelGrid, path, *, description: str = "", pairs=None) -> 
         lines += ["", "[[box]]", f"from = [{b[0]}, {b[1]}, {b[2]}]",
                   f"to = [{b[3]}, {b[4]}, {b[5]}]"]
     for name, (s, g) in (pairs or {}).items():
-        lines += ["", "[[pair]]", f'name = "{name}"', "start = [{}, {}, {}]".format(*s),
+        lines += ["", "[[pair]]", f"name = {_toml_str(name)}", "start = [{}, {}, {}]".format(*s),
                   "goal = [{}, {}, {}]".format(*g)]
     return write_text_atomic(path, "\n".join(lines) + "\n")
