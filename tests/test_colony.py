@@ -26,7 +26,7 @@ def open_problem(shape=(6, 6, 1), start=(1, 1, 0), goal=(5, 4, 0), **kw):
 def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
     """Run the kernel's candidate rule at ``cell``; return {neighbour: weight}."""
     n = problem.blocked.shape[0]
-    slot = np.full(n, -1, np.int64)
+    slot = np.full(n, -1, np.int32)
     tabu = np.zeros(n, np.int32)
     u = problem.to_flat(cell)
     for c in tabu_cells:
@@ -117,7 +117,7 @@ def test_greedy_colony_walks_straight_to_the_goal():
 # ------------------------------------------------------------------ formulas 7-9, MMAS
 def test_evaporation_deposit_and_clamp_kernels():
     n = 10
-    slot = np.full(n, -1, np.int64)
+    slot = np.full(n, -1, np.int32)
     rows = np.empty((1, 26))
     rows, nrows, r = _kernels.ensure_row(slot, rows, 0, 4, 2.0)
     assert nrows == 1 and slot[4] == 0 and np.all(rows[0] == 2.0)

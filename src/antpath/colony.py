@@ -248,7 +248,7 @@ class AntColony:
         backtrack = self.construction.dead_end == "backtrack"
 
         n = problem.blocked.shape[0]
-        slot = np.full(n, -1, np.int64)
+        slot = np.full(n, -1, np.int32)  # int32: 4 bytes a cell even on 60 M-cell maps
         rows = np.empty((1024, 26), np.float64)
         nrows = 0
         background = tau_init
