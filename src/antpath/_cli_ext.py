@@ -2,4 +2,4 @@
 through :mod:`antpath.cli` (``PLAN_OPTION_HOOKS``, ``PLAN_PLANNER_PARAMS``,
 ``PLAN_RESULT_HOOKS``, ``register_command``), which keeps ``cli.py`` a thin layer."""
 
-from . import _cli_colony, _cli_report  # noqa: F401
+from . import _cli_colony, _cli_mission, _cli_report  # noqa: F401
