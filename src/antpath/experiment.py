@@ -301,7 +301,7 @@ def _mwu_p(a: Sequence[float], b: Sequence[float]) -> float | None:
 
 
 def _fmt_p(p) -> str:
-    return "n/a" if p is None else (f"{p:.2g}" if p >= 1e-4 else "<1e-4")
+    return "p n/a" if p is None else (f"p = {p:.2g}" if p >= 1e-4 else "p < 1e-4")
 
 
 def _pct(x) -> str:
@@ -342,7 +342,7 @@ def evaluate_claims(data: dict) -> list[dict]:
         "optimum) better than the traditional algorithm (§3.3, §5).",
         "share of runs that end on the exact optimum", rows,
         lambda r: f"{r['case']}: {mod} {_pct(r['modified'])} vs {r['against']} "
-                  f"{_pct(r['other'])} (Fisher p = {_fmt_p(r['p'])})"))
+                  f"{_pct(r['other'])} (Fisher {_fmt_p(r['p'])})"))
 
     # 2. speed: the modified algorithm reaches the optimum in fewer iterations; a run
     # that never reaches it counts as M + 1 (censored), so failures are not dropped
@@ -370,7 +370,7 @@ def evaluate_claims(data: dict) -> list[dict]:
         rows,
         lambda r: f"{r['case']}: {mod} {_num(r['modified'])} ({r['mean_modified']:.1f}) vs "
                   f"{r['against']} {_num(r['other'])} ({r['mean_other']:.1f}) "
-                  f"(Mann-Whitney p = {_fmt_p(r['p'])})"))
+                  f"(Mann-Whitney {_fmt_p(r['p'])})"))
 
     # 3. time: "good solution in much less time" (§5): wall time until the optimum
     rows = []
@@ -395,7 +395,7 @@ def evaluate_claims(data: dict) -> list[dict]:
         "never; at most half counts as 'much less'), beside the mean time of a whole run",
         rows,
         lambda r: f"{r['case']}: {mod} {_ms(r['modified'])} vs {r['against']} "
-                  f"{_ms(r['other'])} (Mann-Whitney p = {_fmt_p(r['p'])}); whole run "
+                  f"{_ms(r['other'])} (Mann-Whitney {_fmt_p(r['p'])}); whole run "
                   f"{_ms(r['run_modified'])} vs {_ms(r['run_other'])}"))
 
     # 4. the climb weight: case 2 bypasses horizontally with k = 1, climbs with k = 0

@@ -193,7 +193,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     rs = _as_list(results)
     names = _labels(rs, labels)
     grid = _same_grid(rs)
-    fig = Figure(figsize=kwargs.pop("figsize", (13.0, 6.0)), layout="constrained")
+    fig = Figure(figsize=kwargs.pop("figsize", (13.0, 6.5)), layout="constrained")
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     if kwargs.pop("obstacles", True):
@@ -217,7 +217,8 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     _endpoint_markers(ax2, grid, p0.start, p0.goal, three_d=False)
     _set_equal_3d(ax3, grid)
     ax3.view_init(elev=kwargs.pop("elev", 28.0), azim=kwargs.pop("azim", -62.0))
-    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=8, ncol=2)
+    handles, names_ = ax2.get_legend_handles_labels()
+    fig.legend(handles, names_, loc="outside lower center", fontsize=8, ncol=3)
     ax2.set_title("top view")
     fig.suptitle(title or f"{grid.name or 'map'}: {len(rs)} paths")
     return fig
