@@ -272,17 +272,9 @@ def _tau(slot, rows, background, u, d):
     return background
 
 
-@njit(cache=True, inline="always")
-def _eta_pow(v, goal, px, pxy, eta_pow_by_d2):
-    """Visibility term eta_j**beta, eta_j = 1 / d(j, goal) (paper eq. 4), by table lookup.
-
-    Cells have integer coordinates, so d(j, goal)**2 is an integer; the colony precomputes
-    ``(cell_size * sqrt(d2))**-beta`` for every d2 that fits in the grid, which spares a
-    ``pow`` per candidate move.
-    """
-    x, y, z = _coords(v, px, pxy)
-    gx, gy, gz = _coords(goal, px, pxy)
-    return eta_pow_by_d2[(x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2]
+# The 26 moves (dx, dy, dz) in the order of antpath.problem.MOVES.
+_MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                   if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
 
 
 @njit(cache=True)
@@ -296,7 +288,15 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
     ``out_weights``, or ``-1 - d`` when the goal itself is reachable by move ``d``: as the
     distance to the goal tends to 0 its visibility -- and so its probability under eq. 4 --
     tends to 1, and no detour can be cheaper than the direct move, so the ant takes it.
+
+    The visibility eta_j = 1 / d(j, goal) enters as a lookup: cells have integer
+    coordinates, so d(j, goal)**2 is an integer, and the colony passes
+    ``eta_pow_by_d2[d2] = (cell_size * sqrt(d2))**-beta`` for every d2 in the grid.
     """
+    ux, uy, uz = _coords(u, px, pxy)
+    gx, gy, gz = _coords(goal, px, pxy)
+    ex, ey, ez = ux - gx, uy - gy, uz - gz
+    r = slot[u]
     n = 0
     for d in range(26):
         v = u + move_offsets[d]
@@ -306,10 +306,13 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
             continue
         if v == goal:
             return -1 - d
-        t = _tau(slot, rows, background, u, d)
-        w = (t if alpha == 1.0 else t ** alpha) * _eta_pow(v, goal, px, pxy, eta_pow_by_d2)
+        t = rows[r, d] if r >= 0 else background
+        ax = ex + _MOVES[d, 0]
+        ay = ey + _MOVES[d, 1]
+        az = ez + _MOVES[d, 2]
+        eta = eta_pow_by_d2[ax * ax + ay * ay + az * az]
         out_dirs[n] = d
-        out_weights[n] = w
+        out_weights[n] = (t if alpha == 1.0 else t ** alpha) * eta
         n += 1
     return n
 
