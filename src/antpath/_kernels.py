@@ -264,14 +264,6 @@ def ensure_row(slot, rows, nrows, u, background):
     return rows, nrows + 1, nrows
 
 
-@njit(cache=True, inline="always")
-def _tau(slot, rows, background, u, d):
-    r = slot[u]
-    if r >= 0:
-        return rows[r, d]
-    return background
-
-
 # The 26 moves (dx, dy, dz) in the order of antpath.problem.MOVES.
 _MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
                    if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
