@@ -205,6 +205,29 @@ def test_any_name_survives_a_round_trip(tmp_path, label):
     assert s.pairs == {label: ((0, 0, 0), (1, 1, 1))}
 
 
+# TOML forbids a raw DEL (U+007F) in a basic string; JSON escaping leaves it raw
+names = st.text(st.characters(blacklist_characters="\x7f"), max_size=12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(names, names, st.dictionaries(names, st.just(((0, 0, 0), (1, 1, 1))), max_size=3))
+def test_any_text_survives_a_round_trip(tmp_path_factory, label, description, pairs):
+    f = tmp_path_factory.mktemp("t") / "t.toml"
+    write_scene(VoxelGrid(np.zeros((2, 2, 2)), name=label), f, description=description,
+                pairs=pairs)
+    s = read_scene(f)
+    assert s.grid.name == (label or "t")          # an empty name falls back to the stem
+    assert s.description == description
+    assert s.pairs == pairs
+
+
+@pytest.mark.xfail(strict=True, reason="bug: _toml_str escapes with json.dumps, which "
+                   "leaves DEL (U+007F) raw, and TOML forbids it in a basic string")
+def test_a_del_character_survives_a_round_trip(tmp_path):
+    write_scene(VoxelGrid(np.zeros((2, 2, 2)), name="a\x7fb"), tmp_path / "d.toml")
+    assert read_scene(tmp_path / "d.toml").grid.name == "a\x7fb"
+
+
 def test_the_lab_scene_survives_a_toml_round_trip(tmp_path):
     lab = load_scene("lab")
     save_map(lab.grid, tmp_path / "lab.toml", scene=lab)

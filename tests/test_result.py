@@ -84,9 +84,9 @@ def test_to_json_layout():
 @given(st.recursive(
     st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False,
                                                           allow_infinity=False)
-    | st.text(alphabet="ab ,:", max_size=5),
+    | st.text(max_size=6) | st.sampled_from(["see [ note ]", " ] b", "{ x }", "[\n"]),
     lambda inner: st.lists(inner, max_size=4)
-    | st.dictionaries(st.text(alphabet="xyz", max_size=3), inner, max_size=3),
+    | st.dictionaries(st.text(max_size=3), inner, max_size=3),
     max_leaves=12))
 def test_to_json_round_trips_plain_data(data):
     assert json.loads(to_json(data)) == data
