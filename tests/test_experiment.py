@@ -9,6 +9,7 @@ import pytest
 from antpath import AStar, Problem
 from antpath.cli import main
 from antpath.experiment import (
+    N_FIGURES,
     compare,
     compare_rows,
     compare_table,
@@ -82,7 +83,7 @@ def test_experiment_report_holds_every_table_and_figure(paper3):
         "premature_convergence", "convergence_speed", "time", "climb_weight"}
     # every figure is referenced and exists in both formats
     figs = data["figures"]
-    assert len(figs) == 12
+    assert len(figs) == N_FIGURES == 12
     for name, file in figs.items():
         assert f"]({file})" in report
         for fmt in ("png", "svg"):

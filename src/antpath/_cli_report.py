@@ -99,7 +99,7 @@ def _setup_experiment(sub) -> None:
 
 
 def _run_experiment(args) -> int:
-    from .experiment import n_runs, run_paper_experiment, write_report
+    from .experiment import N_FIGURES, n_runs, run_paper_experiment, write_report
     if args.experiment != "paper":  # pragma: no cover - argparse restricts the choice
         raise InvalidParameterError(f"unknown experiment {args.experiment!r}")
     total = n_runs(args.seeds, args.variants)
@@ -108,7 +108,8 @@ def _run_experiment(args) -> int:
                                    iterations=args.iterations, variants=args.variants,
                                    corner=args.corner, first_seed=args.first_seed,
                                    progress=bar)
-    write_report(exp, args.out, formats=args.formats)
+    with Progress(N_FIGURES, "figures", quiet=args.quiet) as bar:
+        write_report(exp, args.out, formats=args.formats, progress=bar)
     if not args.quiet:
         out = Path(args.out)
         print(f"wrote {out / 'report.md'}, {out / 'results.json'} and "

@@ -505,7 +505,12 @@ def _params_table(data: dict) -> list[str]:
     return lines
 
 
-def _figures(exp: Experiment, out: Path, formats: Sequence[str]) -> dict[str, str]:
+#: how many figures :func:`write_report` draws
+N_FIGURES = 12
+
+
+def _figures(exp: Experiment, out: Path, formats: Sequence[str],
+             progress=None) -> dict[str, str]:
     from .plot import (
         plot_convergence,
         plot_convergence_band,
@@ -522,6 +527,8 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str]) -> dict[str, st
     def save(name, fig):
         save_figure(fig, out / name, formats)
         figs[name] = f"{name}.png" if "png" in formats else f"{name}.{formats[0]}"
+        if progress is not None:
+            progress.advance()
 
     for study in ("case1", "case2"):
         ref = exp.reference[study]
@@ -559,14 +566,16 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str]) -> dict[str, st
 
 
 def write_report(exp: Experiment, out, *, formats: Sequence[str] = ("png", "svg"),
-                 json_name: str = "results.json", report_name: str = "report.md") -> list[Path]:
+                 json_name: str = "results.json", report_name: str = "report.md",
+                 progress=None) -> list[Path]:
     """Write the figures, ``results.json`` (every number) and ``report.md`` into ``out``.
 
-    Each file is written whole or not at all.  Returns the paths written.
+    Each file is written whole or not at all; ``progress`` (optional) is advanced once per
+    figure (:data:`N_FIGURES`).  Returns the paths written.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    figs = _figures(exp, out, formats)
+    figs = _figures(exp, out, formats, progress)
     data = exp.data
     data["figures"] = figs
     write_text_atomic(out / json_name, to_json(data))
