@@ -54,6 +54,17 @@ def test_explicit_endpoints_override_the_pair(capsys):
     assert code == 0 and "(7, 1, 0) -> (1, 9, 0)" in out
 
 
+def test_long_paths_are_shortened_in_the_summary(capsys, tmp_path):
+    corridor = tmp_path / "corridor.npy"
+    np.save(corridor, np.zeros((30, 1, 1), bool))
+    code, out, _ = run(capsys, "plan", corridor, "--start", "0,0,0", "--goal", "29,0,0",
+                       "--planner", "astar")
+    assert code == 0
+    assert "W = 29.0000" in out and "30 cells" in out
+    assert out.rstrip().endswith("cells: 1 2 3 4 5 6 7 8 9 10 ... "
+                                 "21 22 23 24 25 26 27 28 29 30")
+
+
 def test_plan_writes_the_result_file(capsys, tmp_path):
     f = tmp_path / "out" / "result.json"
     code, out, _ = run(capsys, "plan", "lab", "--start", "7,1,0", "--goal", "2,6,1",

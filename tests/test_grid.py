@@ -197,6 +197,14 @@ def test_from_occupied_numbers_rejects_out_of_range(bad):
         VoxelGrid.from_occupied_numbers((2, 2, 2), [1, bad])
 
 
+@pytest.mark.xfail(strict=True, reason="bug: from_occupied_numbers casts with "
+                   "np.asarray(..., int64), so 2.5 silently becomes cell 2 and True cell 1")
+@pytest.mark.parametrize("bad", [2.5, True])
+def test_from_occupied_numbers_rejects_non_integers(bad):
+    with pytest.raises(InvalidProblemError):
+        VoxelGrid.from_occupied_numbers((2, 2, 2), [bad])
+
+
 # ------------------------------------------------------------------ world metres
 def test_cell_to_world_uses_origin_and_cell_size():
     g = VoxelGrid(np.zeros((4, 4, 4)), cell_size=0.5, origin=(10.0, -2.0, 1.0))
