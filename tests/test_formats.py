@@ -284,3 +284,23 @@ def test_cli_convert_between_the_new_formats(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "bad.pcd" in err
     assert not (tmp_path / "x.npy").exists()
+
+
+def test_cli_plan_and_voxelize_at_a_resolution(tmp_path, capsys):
+    # a wall of points between two free areas, at 0.5 m cells
+    pts = [(x * 0.5 + 0.25, 1.25, z * 0.5 + 0.25) for x in range(0, 5) for z in range(0, 2)]
+    pts += [(0.1, 0.1, 0.1), (2.4, 2.4, 0.9)]  # corners that fix the extent
+    cloud = tmp_path / "room.xyz"
+    cloud.write_text("".join(f"{x} {y} {z}\n" for x, y, z in pts))
+    assert main(["voxelize", str(cloud), str(tmp_path / "room.npy"), "--resolution", "0.5"]) == 0
+    assert "5x5x2 cells of 0.5 m" in capsys.readouterr().out
+    g = read_pointcloud(cloud, resolution=0.5)
+    assert g.occupancy[:, 2, :].all()
+    out = tmp_path / "r.json"
+    rc = main(["plan", str(cloud), "--resolution", "0.5", "--start", "1,0,0", "--goal", "1,4,0",
+               "--planner", "astar", "--out", str(out), "-q"])
+    assert rc == 1  # the wall spans the room: no path, proven by A*
+    assert out.exists()
+    assert main(["plan", "lab", "--resolution", "0.5", "--pair", "case1",
+                 "--planner", "astar"]) == 2
+    assert "apply to OctoMap" in capsys.readouterr().err

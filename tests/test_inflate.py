@@ -124,3 +124,38 @@ def test_bad_parameters(kwargs):
     g = VoxelGrid(np.ones((2, 2, 2), bool))
     with pytest.raises(InvalidParameterError):
         inflate(g, **kwargs)
+
+
+# ------------------------------------------------------------------ CLI
+def test_cli_endpoint_inside_the_inflated_zone(capsys):
+    from antpath.cli import main
+
+    # lab case1's goal 2,6,1 sits right above the bench: its centre is 0.5 m from it
+    rc = main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.4",
+               "--margin", "0.2"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "goal 2,6,1" in err and "0.500 m" in err and "clearance 0.6 m" in err
+    assert "uav radius 0.4 m + margin 0.2 m" in err
+
+
+@pytest.mark.parametrize("measure", ["centre", "cell"])
+def test_cli_path_keeps_the_clearance(tmp_path, measure):
+    import json
+
+    from antpath import scenes
+    from antpath.cli import main
+
+    out = tmp_path / "r.json"
+    rc = main(["plan", "lab", "--start", "5,0,0", "--goal", "0,9,0", "--planner", "astar",
+               "--uav-radius", "0.3", "--margin", "0.2", "--clearance-measure", measure,
+               "--smooth", "shortcut", "--out", str(out), "-q"])
+    assert rc == 0
+    data = json.loads(out.read_text())
+    assert data["stats"]["inflation"]["clearance"] == 0.5
+    lab = scenes.get("lab").grid
+    occupied = list(zip(*np.nonzero(lab.occupancy), strict=True))
+    for cell in data["path"]:
+        d = min(oracle_distance(cell, o, lab.cell_size, measure) for o in occupied)
+        assert d >= 0.5

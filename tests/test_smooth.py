@@ -215,3 +215,22 @@ def test_smooth_dispatch_and_errors():
         shortcut(nopath)
     d = shortcut(r).to_dict()
     assert set(d) >= {"waypoints_m", "length", "climb", "length_before", "climb_before"}
+
+
+def test_cli_spline(tmp_path):
+    import json
+
+    from antpath.cli import main
+
+    out = tmp_path / "r.json"
+    rc = main(["plan", "lab", "--pair", "case2", "--planner", "astar", "--smooth", "spline",
+               "--export", str(tmp_path / "w.npy"), "--out", str(out), "-q"])
+    assert rc == 0
+    data = json.loads(out.read_text())
+    sm = data["stats"]["smoothing"]
+    assert sm["method"] == "spline" and sm["length_before"] == pytest.approx(data["length"])
+    w = np.load(tmp_path / "w.npy")
+    assert np.allclose(w, sm["waypoints_m"])
+    from antpath import scenes
+    lab = scenes.get("lab").grid
+    assert polyline_is_free(lab.occupancy, to_index(lab, w))
