@@ -17,6 +17,7 @@ from .io.atomic import write_text_atomic
 from .io.maps import load_scene, save_map
 from .planners import make_planner, planner_names
 from .problem import CORNER_RULES, Problem
+from .progress import Progress
 from .result import Result, to_json
 from .validate import validate_path
 
@@ -216,7 +217,9 @@ def cmd_plan(args) -> int:
     for hook in PLAN_PLANNER_PARAMS:
         params.update(hook(args, name))
     planner = make_planner(name, **params)
-    result = planner.solve(problem, seed=args.seed)
+    with Progress(1, f"plan {name}", quiet=args.quiet) as bar:
+        result = planner.solve(problem, seed=args.seed, callback=bar.colony_callback())
+        bar.advance()
     if result.solved:
         # never hand out a path that breaks the rules, whoever produced it
         validate_path(problem, result.path, result.cost)
