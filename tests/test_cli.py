@@ -139,6 +139,20 @@ def test_malformed_map_names_file_and_line(capsys, tmp_path):
                   "got [2, 2]\n"
 
 
+@pytest.mark.xfail(strict=True, reason="bug: a map header asking for an impossible grid "
+                   "(909 TiB) ends in numpy's MemoryError traceback, not a one-line error")
+@pytest.mark.parametrize("name, text", [
+    ("huge.3dmap", "voxel 100000 100000 100000\n"),
+    ("huge.toml", "[grid]\nsize = [100000, 100000, 100000]\n"),
+])
+def test_an_impossibly_large_map_is_bad_input(capsys, tmp_path, name, text):
+    f = tmp_path / name
+    f.write_text(text)
+    code, _, err = run(capsys, "plan", f, "--start", "0,0,0", "--goal", "1,1,1",
+                       "--planner", "astar")
+    assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
+
+
 def test_unwritable_output_is_exit_2(capsys, tmp_path):
     (tmp_path / "file").write_text("x")
     code, _, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
