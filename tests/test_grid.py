@@ -1,5 +1,7 @@
 """VoxelGrid: read-only occupancy, the paper's cell numbering (eq. 1-2), world placement."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -133,6 +135,18 @@ def test_paper_numbering_of_the_10x10x5_workspace():
     assert g.number_to_center(1).tolist() == [0.5, 0.5, 0.5]
     assert g.number_to_center(500).tolist() == [9.5, 9.5, 4.5]
     assert g.number_to_center(163).tolist() == [2.5, 6.5, 1.5]
+
+
+def test_numbering_follows_the_papers_formulas_verbatim():
+    """Paper eq. 1 (number -> centre) and eq. 2 (centre -> number) for all 500 cells."""
+    g = VoxelGrid(np.zeros((10, 10, 5), bool))
+    for n in range(1, 501):
+        x = (n - 1) % 10 + 0.5
+        y = math.floor(((n - 0.1) % 100) / 10) + 0.5
+        z = math.ceil(n / 100) - 0.5
+        assert g.number_to_center(n).tolist() == [x, y, z]
+        assert (z - 0.5) * 100 + (y - 0.5) * 10 + x + 0.5 == n
+        assert g.cell_to_number((int(x), int(y), int(z))) == n
 
 
 @given(shapes, st.data())
