@@ -191,6 +191,32 @@ def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, t
     assert not f.exists()
 
 
+CHEAT = """
+import sys
+import numpy as np
+from antpath import Result, cli
+from antpath.planners import PLANNERS
+
+class Cheat:
+    def solve(self, problem, *, seed=None, callback=None):
+        path = np.array([problem.start, problem.goal])
+        c = problem.cost.path_cost(path)
+        return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed, {}, 0.0)
+
+PLANNERS["cheat"] = Cheat
+sys.exit(cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat"]))
+"""
+
+
+@pytest.mark.xfail(strict=True, reason="bug: the PathInvalid raised for a planner's broken "
+                   "path escapes main(), so the process exits 1 -- the documented code for "
+                   "'no path exists'")
+def test_a_broken_path_does_not_exit_with_the_no_path_code():
+    p = subprocess.run([sys.executable, "-c", CHEAT], capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode not in (0, 1)
+
+
 def test_register_command(capsys, monkeypatch):
     monkeypatch.setattr(cli, "COMMANDS", dict(cli.COMMANDS))
     monkeypatch.setattr(cli, "_EXTRA_COMMANDS", list(cli._EXTRA_COMMANDS))
