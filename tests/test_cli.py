@@ -139,8 +139,6 @@ def test_malformed_map_names_file_and_line(capsys, tmp_path):
                   "got [2, 2]\n"
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a map header asking for an impossible grid "
-                   "(909 TiB) ends in numpy's MemoryError traceback, not a one-line error")
 @pytest.mark.parametrize("name, text", [
     ("huge.3dmap", "voxel 100000 100000 100000\n"),
     ("huge.toml", "[grid]\nsize = [100000, 100000, 100000]\n"),
@@ -208,9 +206,6 @@ sys.exit(cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat"]))
 """
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the PathInvalid raised for a planner's broken "
-                   "path escapes main(), so the process exits 1 -- the documented code for "
-                   "'no path exists'")
 def test_a_broken_path_does_not_exit_with_the_no_path_code():
     p = subprocess.run([sys.executable, "-c", CHEAT], capture_output=True, text=True,
                        timeout=120)

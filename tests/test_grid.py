@@ -211,8 +211,6 @@ def test_from_occupied_numbers_rejects_out_of_range(bad):
         VoxelGrid.from_occupied_numbers((2, 2, 2), [1, bad])
 
 
-@pytest.mark.xfail(strict=True, reason="bug: from_occupied_numbers casts with "
-                   "np.asarray(..., int64), so 2.5 silently becomes cell 2 and True cell 1")
 @pytest.mark.parametrize("bad", [2.5, True])
 def test_from_occupied_numbers_rejects_non_integers(bad):
     with pytest.raises(InvalidProblemError):

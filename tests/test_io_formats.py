@@ -81,17 +81,12 @@ def test_register_format(tmp_path, monkeypatch):
     assert s.description == "from text"
 
 
-@pytest.mark.xfail(strict=True, reason="bug: MAP_SUFFIXES is a tuple frozen when maps.py "
-                   "is imported, so it misses every format registered later (.binvox, .bt, "
-                   ".ply, ... are readable but not listed)")
 def test_known_suffixes_list_every_readable_format():
     import antpath.io
 
     assert set(antpath.io.MAP_SUFFIXES) == set(maps_module._READERS)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: register_format stores the suffix as given "
-                   "but load_scene looks it up lower-cased, so '.VOX' can never be read")
 def test_register_format_is_case_insensitive(tmp_path, monkeypatch):
     monkeypatch.setattr(maps_module, "_READERS", dict(maps_module._READERS))
     register_format(".VOX", lambda p: Scene(some_grid()))

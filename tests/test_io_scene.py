@@ -221,8 +221,6 @@ def test_any_text_survives_a_round_trip(tmp_path_factory, label, description, pa
     assert s.pairs == pairs
 
 
-@pytest.mark.xfail(strict=True, reason="bug: _toml_str escapes with json.dumps, which "
-                   "leaves DEL (U+007F) raw, and TOML forbids it in a basic string")
 def test_a_del_character_survives_a_round_trip(tmp_path):
     write_scene(VoxelGrid(np.zeros((2, 2, 2)), name="a\x7fb"), tmp_path / "d.toml")
     assert read_scene(tmp_path / "d.toml").grid.name == "a\x7fb"

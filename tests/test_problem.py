@@ -83,8 +83,6 @@ def test_rejects_bad_corner_rule_and_grid():
         Problem(np.zeros((4, 4, 3), bool), (0, 0, 0), (1, 1, 1))
 
 
-@pytest.mark.xfail(strict=True, reason="bug: Problem does not check that cost is a "
-                   "CostModel; anything else fails later with an AttributeError")
 def test_rejects_a_cost_that_is_not_a_cost_model():
     with pytest.raises(InvalidParameterError):
         Problem(room(), (0, 0, 0), (1, 1, 1), cost={"climb_weight": 1.0})

@@ -1,7 +1,8 @@
 """The ``antpath`` command line: a thin layer over the public API.
 
 Exit codes: 0 solved (or a command that succeeded), 1 no path (the result file is still
-written), 2 bad input (one line on stderr, no output file).
+written), 2 bad input (one line on stderr, no output file), 3 internal error (a planner
+returned a path that fails validation; it is never written).
 """
 
 from __future__ import annotations
@@ -19,11 +20,11 @@ from .planners import make_planner, planner_names
 from .problem import CORNER_RULES, Problem
 from .progress import Progress
 from .result import Result, to_json
-from .validate import validate_path
+from .validate import PathInvalid, validate_path
 
 __all__ = ["main", "build_parser"]
 
-EXIT_OK, EXIT_NO_PATH, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_NO_PATH, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 class UsageError(AntpathError):
@@ -278,6 +279,14 @@ def main(argv=None) -> int:
     except AntpathError as exc:
         msg = str(exc)
         print(msg if msg.startswith("antpath") else f"antpath: error: {msg}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except PathInvalid as exc:  # a planner bug: never hand the path out, never exit 0/1
+        print(f"antpath: internal error: the planner returned an invalid path ({exc})",
+              file=sys.stderr)
+        return EXIT_INTERNAL
+    except MemoryError:
+        print("antpath: error: out of memory (the map or the run is too large for this "
+              "machine)", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("antpath: interrupted", file=sys.stderr)

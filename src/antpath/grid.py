@@ -16,7 +16,23 @@ import numpy as np
 
 from .errors import InvalidParameterError, InvalidProblemError
 
-__all__ = ["VoxelGrid"]
+__all__ = ["VoxelGrid", "MAX_CELLS", "check_grid_shape"]
+
+#: Largest grid accepted (about 1.07e9 cells: 1 GiB of occupancy before any planning).
+MAX_CELLS = 2**30
+
+
+def check_grid_shape(shape, *, path: str | None = None, line: int | None = None):
+    """Raise a one-line :class:`MapFormatError` when a grid of ``shape`` is too large."""
+    from .errors import MapFormatError
+
+    n = 1
+    for s in shape:
+        n *= int(s)
+    if n > MAX_CELLS:
+        raise MapFormatError(
+            f"grid {'x'.join(str(int(s)) for s in shape)} has {n:,} cells, more than the "
+            f"{MAX_CELLS:,} antpath can hold", path=path, line=line)
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -167,8 +183,13 @@ class VoxelGrid:
     def from_occupied_numbers(cls, shape, numbers: Iterable[int], **kwargs) -> VoxelGrid:
         """Build a grid of ``shape`` whose occupied cells are the paper numbers given."""
         shape = tuple(int(s) for s in shape)
+        check_grid_shape(shape)
         flat = np.zeros(int(np.prod(shape)), dtype=bool)
-        nums = np.asarray(list(numbers), dtype=np.int64)
+        raw = list(numbers)
+        for v in raw:
+            if isinstance(v, bool | np.bool_) or _as_index([v]) is None:
+                raise InvalidProblemError(f"cell number {v!r} is not a whole number")
+        nums = np.asarray(raw, dtype=np.int64)
         if nums.size and (nums.min() < 1 or nums.max() > flat.size):
             bad = nums[(nums < 1) | (nums > flat.size)][0]
             raise InvalidProblemError(

@@ -62,6 +62,8 @@ class Problem:
             raise InvalidParameterError(
                 f"corner rule must be one of {', '.join(CORNER_RULES)}, got {corner!r}")
         self.grid = grid
+        if cost is not None and not isinstance(cost, CostModel):
+            raise InvalidParameterError(f"cost must be a CostModel, got {type(cost).__name__}")
         self.cost = cost if cost is not None else CostModel()
         self.corner = corner
         self.start = self._check_endpoint("start", start)

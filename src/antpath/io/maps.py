@@ -11,7 +11,7 @@ from .movingai import read_3dmap, write_3dmap
 from .npy import read_npy, write_npy
 from .scene import Scene, read_scene, write_scene
 
-__all__ = ["MAP_SUFFIXES", "load_map", "load_scene", "save_map"]
+__all__ = ["load_map", "load_scene", "register_format", "save_map"]  # and MAP_SUFFIXES
 
 #: suffix -> (reader returning a Scene, writer(grid, path, scene))
 _READERS = {
@@ -25,11 +25,17 @@ _WRITERS = {
     ".3dmap": lambda g, p, s: write_3dmap(g, p),
     ".npy": lambda g, p, s: write_npy(g, p),
 }
-MAP_SUFFIXES = tuple(_READERS)
+
+
+def __getattr__(name):
+    if name == "MAP_SUFFIXES":  # computed on access: formats register after import
+        return tuple(_READERS)
+    raise AttributeError(name)
 
 
 def register_format(suffix: str, reader=None, writer=None) -> None:
     """Add a map format: ``reader(path) -> Scene``, ``writer(grid, path, scene)``."""
+    suffix = suffix.lower()
     if reader is not None:
         _READERS[suffix] = reader
     if writer is not None:

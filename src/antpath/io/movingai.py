@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MapFormatError
-from ..grid import VoxelGrid
+from ..grid import VoxelGrid, check_grid_shape
 from .atomic import write_text_atomic
 
 __all__ = ["read_3dmap", "write_3dmap", "Scenario", "load_scenarios"]
@@ -80,6 +80,7 @@ def read_3dmap(path) -> VoxelGrid:
         raise MapFormatError(f"voxel {tuple(arr[bad].tolist())} is outside the "
                              f"{'x'.join(map(str, shape))} grid", path=str(path),
                              line=nonblank[bad])
+    check_grid_shape(shape, path=str(path), line=1)
     occ = np.zeros(shape, dtype=bool)
     occ[arr[:, 0], arr[:, 1], arr[:, 2]] = True
     return VoxelGrid(occ, name=path.name.split(".")[0])

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AntpathError, MapFormatError
-from ..grid import VoxelGrid
+from ..grid import VoxelGrid, check_grid_shape
 from .atomic import write_text_atomic
 
 __all__ = ["Scene", "read_scene", "parse_scene", "write_scene"]
@@ -63,7 +63,7 @@ _PAIR_KEYS = ("name", "start", "goal", "start_cell", "goal_cell")
 
 def _toml_str(value: str) -> str:
     """A TOML basic string; JSON's escapes are valid TOML escapes."""
-    return json.dumps(str(value), ensure_ascii=False)
+    return json.dumps(str(value), ensure_ascii=False).replace("\x7f", "\\u007f")
 
 
 def _line_of(text: str, header: str, index: int) -> int | None:
@@ -136,6 +136,7 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         origin = _vec(grid_t.get("origin", [0.0, 0.0, 0.0]), 3, "origin")
     except (ValueError, TypeError) as exc:
         fail(str(exc), gl)
+    check_grid_shape(shape, path=path, line=gl)
     occ = np.zeros(shape, dtype=bool)
     org = np.asarray(origin)
 
