@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from antpath import PathInvalid, Result, cli
+from antpath import Result, cli
 from antpath.io import load_map, load_scene
 from antpath.planners import PLANNERS
 
@@ -179,13 +179,11 @@ def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, t
 
     monkeypatch.setitem(PLANNERS, "cheat", Cheat)
     f = tmp_path / "r.json"
-    try:
-        code = cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat",
-                         "--out", str(f)])
-    except PathInvalid as exc:         # a planner bug may surface as the exception itself
-        assert "not a move" in str(exc)
-        code = None
-    assert code not in (0, 1)          # neither "solved" nor "no path exists"
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "cheat",
+                         "--out", f)
+    assert code == 3                   # neither "solved" nor "no path exists" nor bad input
+    assert out == "" and err.count("\n") == 1
+    assert err.startswith("antpath: internal error:") and "not a move" in err
     assert not f.exists()
 
 
@@ -206,10 +204,10 @@ sys.exit(cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat"]))
 """
 
 
-def test_a_broken_path_does_not_exit_with_the_no_path_code():
+def test_a_broken_path_exits_3_as_a_process():
     p = subprocess.run([sys.executable, "-c", CHEAT], capture_output=True, text=True,
                        timeout=120)
-    assert p.returncode not in (0, 1)
+    assert p.returncode == 3, p.stderr
 
 
 def test_register_command(capsys, monkeypatch):
