@@ -205,8 +205,9 @@ def test_any_name_survives_a_round_trip(tmp_path, label):
     assert s.pairs == {label: ((0, 0, 0), (1, 1, 1))}
 
 
-# TOML forbids a raw DEL (U+007F) in a basic string; JSON escaping leaves it raw
-names = st.text(st.characters(blacklist_characters="\x7f"), max_size=12)
+# any valid text: control characters, DEL, quotes, backslashes, newlines (no lone
+# surrogates, which UTF-8 cannot encode at all)
+names = st.text(st.characters(exclude_categories=("Cs",)), max_size=12)
 
 
 @settings(max_examples=60, deadline=None)
