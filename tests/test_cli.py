@@ -76,6 +76,7 @@ def test_plan_writes_the_result_file(capsys, tmp_path):
     assert d["path_cells"][0] == 18 and d["path_cells"][-1] == 163
     assert d["cost"] == pytest.approx(8.70674, abs=1e-5)
     assert d["problem"] == {"map": "lab", "shape": [10, 10, 5], "cell_size": 1.0,
+                            "origin": [0.0, 0.0, 0.0],
                             "start": [7, 1, 0], "goal": [2, 6, 1], "corner": "strict",
                             "climb_weight": 0.0, "climb": "ascent"}
 

@@ -37,6 +37,7 @@ def test_to_dict_and_repr():
     g = VoxelGrid(np.zeros((4, 4, 3)), cell_size=0.5, name="room")
     p = Problem(g, (0, 0, 0), (3, 3, 2), cost=CostModel(2.0, "abs"), corner="loose")
     assert p.to_dict() == {"map": "room", "shape": [4, 4, 3], "cell_size": 0.5,
+                           "origin": [0.0, 0.0, 0.0],
                            "start": [0, 0, 0], "goal": [3, 3, 2], "corner": "loose",
                            "climb_weight": 2.0, "climb": "abs"}
     assert "start=(0, 0, 0)" in repr(p) and "loose" in repr(p)

@@ -208,7 +208,23 @@ def summary(result: Result) -> str:
             f"seed {result.seed}\n  cells: {shown}")
 
 
+def check_output_path(path) -> None:
+    """Fail before a long run, not after it, when ``path`` cannot be written."""
+    from pathlib import Path
+
+    p = Path(path)
+    if p.is_dir():
+        raise InvalidParameterError(f"{p}: is a folder, not a file")
+    parent = p.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InvalidParameterError(f"{p}: cannot be created, {parent} is not a folder")
+
+
 def cmd_plan(args) -> int:
+    if args.out:
+        check_output_path(args.out)
     scene = load_scene(args.map)
     for hook in PLAN_SCENE_HOOKS:
         scene = hook(args, scene)

@@ -111,6 +111,10 @@ class Problem:
         self.move_costs = self.move_lengths + self.cost.climb_weight * self.move_climbs
         self.start_flat = self.to_flat(self.start)
         self.goal_flat = self.to_flat(self.goal)
+        # planners share a Problem: none may change its tables
+        for table in (self.blocked, self.strides, self.move_offsets, self.check_offsets,
+                      self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
+            table.setflags(write=False)
 
     def to_flat(self, cell) -> int:
         """Flat index of a 0-based cell in the padded kernel layout."""
@@ -136,7 +140,8 @@ class Problem:
     def to_dict(self) -> dict:
         """The query as plain data (recorded in every result)."""
         return {"map": self.grid.name, "shape": list(self.grid.shape),
-                "cell_size": self.grid.cell_size, "start": list(self.start),
+                "cell_size": self.grid.cell_size, "origin": self.grid.origin.tolist(),
+                "start": list(self.start),
                 "goal": list(self.goal), "corner": self.corner, **self.cost.to_dict()}
 
     def __repr__(self) -> str:

@@ -150,7 +150,11 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         try:
             if not isinstance(b, dict):
                 raise ValueError("must be a table")
-            if "from" in b or "to" in b:
+            has_cells = "from" in b or "to" in b
+            if has_cells and ("from_m" in b or "to_m" in b):
+                raise ValueError("give corners in cells (from/to) or in metres "
+                                 "(from_m/to_m), not both")
+            if has_cells:
                 lo = _vec(b.get("from"), 3, "from", int)
                 hi = _vec(b.get("to"), 3, "to", int)
                 lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
@@ -161,10 +165,12 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
                 a = (np.asarray(_vec(b.get("from_m"), 3, "from_m")) - org) / cell
                 z = (np.asarray(_vec(b.get("to_m"), 3, "to_m")) - org) / cell
                 a, z = np.minimum(a, z), np.maximum(a, z)
+                if np.any(z <= a):
+                    raise ValueError("has zero thickness along some axis, so it overlaps "
+                                     "no cell")
                 # every cell the box overlaps with positive volume
                 lo = np.floor(a).astype(int)
                 hi = np.ceil(z).astype(int) - 1
-                hi = np.maximum(hi, lo)
                 if np.any(hi < 0) or np.any(lo >= np.asarray(shape)):
                     raise ValueError("lies entirely outside the grid")
                 lo = np.clip(lo, 0, np.asarray(shape) - 1)
@@ -215,6 +221,8 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
                     raise ValueError(f"needs {end} = [x, y, z] or {end}_cell = N")
         except (ValueError, TypeError, AntpathError) as exc:
             fail(f"pair {i + 1}: {exc}", line)
+        if pname in pairs:
+            fail(f"pair {i + 1}: the name {pname!r} is used twice", line)
         pairs[pname] = (ends[0], ends[1])
     return Scene(grid, str(data.get("description", "")), pairs)
 
