@@ -1,0 +1,508 @@
+"""Independent review of the ant colony against issue 3 and paper sec. 3.
+
+Known defects are ``xfail(strict=True)`` with the bug in ``reason``; the unmarked tests add
+coverage the other colony tests lack (a plain-Python reference of the pheromone bookkeeping,
+hand computations of eqs. 6-9 and the MAX-MIN bounds, edge cases, the CLI).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import antpath as ap
+from antpath import _kernels, cli
+from antpath.aco_rules import LocalUpdate, MaxMinBounds, StopRule, Transition
+from antpath.colony import FLAT_PARAMS, AntColony, eta_pow_table
+from antpath.errors import InvalidParameterError
+from antpath.presets import preset, preset_names
+
+
+def lab(case="case1", cost=None):
+    scene = ap.io.load_scene("lab")
+    return ap.Problem(scene.grid, *scene.pairs[case], cost=cost)
+
+
+def corridor(n=5, cell_size=1.0):
+    """A 1-cell-wide straight corridor: every ant has exactly one move at every step."""
+    return ap.Problem(ap.VoxelGrid(np.zeros((n, 1, 1), bool), cell_size=cell_size),
+                      (0, 0, 0), (n - 1, 0, 0))
+
+
+# ================================================================== reference of eqs. 7-9
+class Recorder:
+    """Wraps ``_kernels.construct`` to see the pheromone before and after every iteration."""
+
+    def __init__(self, monkeypatch):
+        self.calls = []
+        self._orig = _kernels.construct
+        monkeypatch.setattr(_kernels, "construct", self)
+
+    def __call__(self, *a):
+        slot, rows, nrows, background = a[9], a[10], a[11], a[12]
+        pre = (slot.copy(), rows[:nrows].copy(), float(background))
+        rows, nrows = self._orig(*a)
+        paths, dirs, lengths, reached, costs = (x.copy() for x in a[23:28])
+        post = (slot.copy(), rows[:nrows].copy(), float(background))
+        self.calls.append({"pre": pre, "post": post, "paths": paths, "dirs": dirs,
+                           "lengths": lengths, "reached": reached, "costs": costs})
+        return rows, nrows
+
+
+def as_dense(state) -> tuple[dict, float]:
+    slot, rows, bg = state
+    cells = np.flatnonzero(slot >= 0)
+    return {int(u): rows[slot[u]].copy() for u in cells}, bg
+
+
+def value(dense, bg, u, d):
+    return dense[u][d] if u in dense else bg
+
+
+def reference_step(post, call, colony, problem, best):
+    """Expected pheromone after the global update of one iteration, written from the paper.
+
+    ``best`` is the mutable best-so-far record ``[cost, cells, dirs, since_improvement]``.
+    """
+    gu, bounds = colony.global_update, colony.bounds
+    rho, q = gu.rho, gu.q
+    dense, bg = as_dense(post)
+    ok = np.flatnonzero(call["reached"])
+    tours = [(call["paths"][k, :call["lengths"][k]], call["dirs"][k, :call["lengths"][k] - 1],
+              float(call["costs"][k])) for k in ok]
+    it_best = min(tours, key=lambda t: t[2]) if tours else None  # first of equal costs
+    if it_best is not None and it_best[2] < best[0]:
+        best[:] = [it_best[2], it_best[0], it_best[1], 0]
+    else:
+        best[3] += 1
+    if gu.depositors == "all":
+        depositors = tours
+    elif gu.depositors == "iteration_best":
+        depositors = [it_best] if it_best is not None else []
+    else:
+        depositors = [(best[1], best[2], best[0])] if best[1] is not None else []
+    # eq. 7: tau <- rho * tau on every edge (stored or not) ...
+    new = {u: rho * row for u, row in dense.items()}
+    new_bg = rho * bg
+    # ... + the sum of the deposits of eq. 8, each ant's by its model (eq. 9 and Dorigo's)
+    for cells, dirs, w in depositors:
+        for u, d in zip(cells[:-1], dirs, strict=True):
+            u, d = int(u), int(d)
+            if u not in new:
+                new[u] = np.full(26, new_bg)
+            if gu.model == "ant_cycle":
+                new[u][d] += q / w
+            elif gu.model == "ant_quantity":
+                new[u][d] += q / problem.move_costs[d]
+            else:
+                new[u][d] += q
+    lo = hi = None
+    if bounds is not None and best[1] is not None:
+        hi = q / ((1 - rho) * best[0])                       # tau_max = Q / ((1 - rho) W_best)
+        n = len(best[1]) - 1
+        root = bounds.p_best ** (1 / n)
+        lo = min(hi, hi * (1 - root) / ((bounds.branching - 1) * root))
+        new = {u: np.clip(row, lo, hi) for u, row in new.items()}
+        new_bg = min(max(new_bg, lo), hi)
+        if bounds.reinit_after is not None and best[3] >= bounds.reinit_after:
+            new, new_bg = {}, hi
+            best[3] = 0
+    return new, new_bg, lo, hi
+
+
+CONFIGS = {
+    "paper": ("paper", {}, None),
+    "ant_system": ("ant_system", {}, None),
+    "ant_density_all": ("ant_system", {"deposit": "ant_density", "q": 1.0}, None),
+    # k = 0: edge cost = edge length, so Q/w_ij and Q/d_ij agree
+    "ant_quantity_k0": ("ant_system", {"deposit": "ant_quantity"}, ap.CostModel(0.0)),
+    "best_so_far_bounds": ("paper", {"depositors": "best_so_far"}, None),
+    "mmas_reinit_1": ("max_min_ant_system", {"reinit_after": 1}, None),
+    "paper_abs_k2": ("paper", {"q0": 0.0}, ap.CostModel(2.0, climb="abs")),
+}
+
+
+@pytest.mark.parametrize("config", list(CONFIGS))
+def test_pheromone_table_matches_a_dense_reference_of_eqs_7_to_9(monkeypatch, config):
+    name, kw, cost = CONFIGS[config]
+    problem = lab("case2", cost=cost)
+    colony = preset(name, ants=6, iterations=8, **kw)
+    rec = Recorder(monkeypatch)
+    r = colony.solve(problem, seed=11)
+    assert len(rec.calls) == 8 == len(r.history["best_cost"])
+    # initial pheromone: tau_max of the lower bound with bounds, Q / W_lb without
+    w_lb = problem.cost.lower_bound(problem.start, problem.goal, problem.grid.cell_size)
+    dense0, bg0 = as_dense(rec.calls[0]["pre"])
+    assert dense0 == {}
+    if colony.bounds is not None:
+        assert bg0 == pytest.approx(colony.global_update.q / ((1 - colony.global_update.rho)
+                                                              * w_lb))
+    else:
+        assert bg0 == pytest.approx(colony.global_update.q / w_lb)
+    best = [math.inf, None, None, 0]
+    for t, call in enumerate(rec.calls):
+        # without a local update, construction leaves the pheromone alone
+        post_d, post_bg = as_dense(call["post"])
+        pre_d, pre_bg = as_dense(call["pre"])
+        assert post_bg == pre_bg and post_d.keys() == pre_d.keys()
+        exp, exp_bg, lo, hi = reference_step(call["post"], call, colony, problem, best)
+        assert r.history["best_cost"][t] == pytest.approx(best[0]) or \
+            (math.isnan(r.history["best_cost"][t]) and best[0] == math.inf)
+        if lo is not None:
+            assert r.history["tau_min"][t] == pytest.approx(lo, rel=1e-12)
+            assert r.history["tau_max"][t] == pytest.approx(hi, rel=1e-12)
+        else:
+            vals = [exp_bg] + [float(v) for row in exp.values() for v in row]
+            assert r.history["tau_min"][t] == pytest.approx(min(vals), rel=1e-12)
+            assert r.history["tau_max"][t] == pytest.approx(max(vals), rel=1e-12)
+        if t + 1 == len(rec.calls):
+            break
+        got, got_bg = as_dense(rec.calls[t + 1]["pre"])
+        assert got_bg == pytest.approx(exp_bg, rel=1e-12), f"background after iteration {t+1}"
+        for u in set(got) | set(exp):
+            want = exp.get(u, np.full(26, exp_bg))
+            have = got.get(u, np.full(26, got_bg))
+            np.testing.assert_allclose(have, want, rtol=1e-12, err_msg=f"cell {u}, it {t+1}")
+
+
+# ================================================================== hand computations
+def test_local_update_eq_6_then_global_update_on_a_forced_corridor():
+    # 5 cells in a row: the only tour is the straight one, W = 4, every edge crossed once
+    problem = corridor(5)
+    tau0, local_tau0, xi, rho, q = 10.0, 30.0, 0.1, 0.5, 100.0
+    colony = preset("ant_system", ants=1, iterations=1, tau0=tau0, rho=rho, q=q,
+                    xi=xi, local_tau0=local_tau0)
+    r = colony.solve(problem, seed=0)
+    assert r.cost == 4.0
+    on_path = rho * ((1 - xi) * tau0 + xi * local_tau0) + q / 4.0   # eq. 6, then eqs. 7 + 9
+    off_path = rho * tau0                                             # eq. 7 only
+    assert r.history["tau_max"][0] == pytest.approx(on_path)
+    assert r.history["tau_min"][0] == pytest.approx(off_path)
+
+
+def test_max_min_bounds_by_hand_on_a_forced_corridor():
+    problem = corridor(5)                       # best W = 4 with n = 4 moves
+    r = preset("paper", ants=2, iterations=2).solve(problem, seed=0)
+    tau_max = 100.0 / ((1 - 0.3) * 4.0)
+    p = 0.05 ** (1 / 4)
+    tau_min = tau_max * (1 - p) / ((5.0 - 1) * p)
+    np.testing.assert_allclose(r.history["tau_max"], [tau_max, tau_max])
+    np.testing.assert_allclose(r.history["tau_min"], [tau_min, tau_min])
+    assert MaxMinBounds().tau_max(100.0, 0.3, 4.0) == pytest.approx(tau_max)
+    assert MaxMinBounds().tau_min(tau_max, 4) == pytest.approx(tau_min)
+
+
+def test_deposit_scales_with_the_unit_of_length():
+    # same map in cells of 0.5 m: eta, W and Q/W all change by exact powers of two, so the
+    # same seed must give the same tour in cells (eq. 4 is unit-free)
+    occ = np.zeros((6, 6, 3), bool)
+    occ[2:4, 1:5, :2] = True
+    paths = []
+    for cs in (1.0, 0.5):
+        problem = ap.Problem(ap.VoxelGrid(occ, cell_size=cs), (0, 0, 0), (5, 5, 1))
+        r = preset("ant_system", ants=5, iterations=4).solve(problem, seed=3)
+        paths.append((r.path.tolist(), r.cost / cs))
+    assert paths[0][0] == paths[1][0]
+    assert paths[0][1] == pytest.approx(paths[1][1])
+
+
+# ================================================================== local search
+def test_local_search_never_worsens_the_iteration_best(monkeypatch):
+    rec = Recorder(monkeypatch)
+    r = preset("paper_ls", ants=6, iterations=6).solve(lab("case2"), seed=5)
+    for t, call in enumerate(rec.calls):
+        ok = call["reached"]
+        if ok.any():
+            assert r.history["iteration_best_cost"][t] <= call["costs"][ok].min() + 1e-12
+    ap.validate_path(r.problem, r.path, r.cost)
+    assert r.cost >= ap.AStar().solve(r.problem).cost - 1e-9
+
+
+# ================================================================== reproducibility
+_CHILD = """
+import json, sys, numpy as np, antpath as ap
+from antpath.presets import preset
+scene = ap.io.load_scene("lab")
+problem = ap.Problem(scene.grid, *scene.pairs["case2"])
+r = preset(sys.argv[1], ants=7, iterations=9).solve(problem, seed=2024)
+print(json.dumps({"path": r.path.tolist(), "cost": r.cost.hex(), "params": r.params,
+                  "history": {k: [float(x).hex() for x in v] for k, v in r.history.items()}}))
+"""
+
+
+@pytest.mark.parametrize("name", ["paper", "ant_colony_system"])
+def test_same_seed_same_bits_in_a_fresh_process(name):
+    r = preset(name, ants=7, iterations=9).solve(lab("case2"), seed=2024)
+    here = {"path": r.path.tolist(), "cost": r.cost.hex(), "params": r.params,
+            "history": {k: [float(x).hex() for x in v] for k, v in r.history.items()}}
+    out = subprocess.run([sys.executable, "-c", _CHILD, name], capture_output=True, text=True,
+                         check=True, timeout=120).stdout
+    assert json.loads(out) == json.loads(json.dumps(here))
+
+
+def test_history_and_params_are_the_same_for_the_same_seed_with_every_rule_on():
+    colony = preset("max_min_ant_system", ants=5, iterations=7, xi=0.2, q0=0.3,
+                    local_search_radius=1, dead_end="discard")
+    a, b = colony.solve(lab(), seed=9), colony.solve(lab(), seed=9)
+    assert a.params == b.params and a.path.tolist() == b.path.tolist() and a.cost == b.cost
+    for k in a.history:
+        np.testing.assert_array_equal(a.history[k], b.history[k])
+
+
+# ================================================================== edge cases
+@pytest.mark.parametrize("name", ["paper", "ant_system", "ant_colony_system", "paper_ls"])
+@pytest.mark.parametrize("corner", ["strict", "loose"])
+def test_a_column_grid_and_a_goal_next_door(name, corner):
+    # (1, 1, N): only vertical moves exist
+    problem = ap.Problem(ap.VoxelGrid(np.zeros((1, 1, 6), bool), cell_size=0.5), (0, 0, 5),
+                         (0, 0, 0), cost=ap.CostModel(3.0, climb="abs"), corner=corner)
+    r = preset(name, ants=3, iterations=2).solve(problem, seed=1)
+    assert r.solved and r.cost == pytest.approx(5 * 0.5 * (1 + 3.0))
+    ap.validate_path(problem, r.path, r.cost)
+    # a diagonal goal next door: one move, whatever the other ants see
+    problem = ap.Problem(ap.VoxelGrid(np.zeros((3, 3, 3), bool)), (1, 1, 1), (2, 2, 2),
+                         corner=corner)
+    r = preset(name, ants=4, iterations=3, q0=0.0).solve(problem, seed=2)
+    assert r.path.tolist() == [[1, 1, 1], [2, 2, 2]]
+    assert np.all(r.history["n_reached"] == 4)
+
+
+def test_backtracking_reaches_every_reachable_goal_within_the_default_cap():
+    # a depth-first walk with backtracking needs at most 2 * (free cells) steps
+    rng = np.random.default_rng(4)
+    for _ in range(15):
+        occ = rng.random((5, 5, 3)) < 0.35
+        free = np.argwhere(~occ)
+        i, j = rng.choice(len(free), 2, replace=False)
+        problem = ap.Problem(ap.VoxelGrid(occ), tuple(free[i]), tuple(free[j]))
+        exact = ap.AStar().solve(problem)
+        r = preset("ant_system", ants=4, iterations=2).solve(problem, seed=0)
+        if exact.solved:
+            assert np.all(r.history["n_reached"] == 4)
+            assert r.cost >= exact.cost - 1e-9
+        else:
+            assert r.status == "not_found" and np.all(r.history["n_reached"] == 0)
+
+
+def test_discarded_ants_are_counted_and_never_deposit():
+    occ = np.zeros((9, 4, 1), bool)
+    occ[:, 0, 0] = True
+    occ[1:, 2, 0] = True
+    problem = ap.Problem(ap.VoxelGrid(occ), (4, 1, 0), (8, 3, 0))
+    r = preset("ant_system", ants=5, iterations=3, q0=1.0, dead_end="discard") \
+        .solve(problem, seed=0)
+    assert r.status == "not_found"
+    np.testing.assert_array_equal(r.history["n_reached"], [0, 0, 0])
+    assert np.all(np.isnan(r.history["mean_cost"])) and r.stats["pheromone_rows"] == 0
+
+
+@pytest.mark.parametrize("stop, reason, length", [
+    ({"patience": 1, "iterations": 40}, "patience", None),
+    ({"target_cost": 1e9, "iterations": 40}, "target_cost", 1),
+    ({"iterations": 3}, "iterations", 3),
+])
+def test_stop_reason_and_history_length(stop, reason, length):
+    r = preset("paper", ants=4, **stop).solve(lab("case2"), seed=3)
+    assert r.stats["stop_reason"] == reason
+    n = r.stats["iterations"]
+    assert all(len(v) == n for v in r.history.values())
+    if length is not None:
+        assert n == length
+    if reason == "patience":
+        assert n == r.stats["best_iteration"] + 1
+
+
+def test_reinitialisation_drops_every_pheromone_row():
+    # reinit after every stagnant iteration: a last iteration without improvement leaves none
+    r = preset("max_min_ant_system", ants=3, iterations=30, reinit_after=1) \
+        .solve(corridor(6), seed=0)
+    assert r.stats["best_iteration"] == 1 and r.stats["pheromone_rows"] == 0
+
+
+# ================================================================== parameter validation
+@pytest.mark.parametrize("bad", [
+    {"tau0": -1.0}, {"tau0": math.inf}, {"local_tau0": 0.0}, {"beta": -1.0},
+    {"target_cost": -1.0}, {"time_limit": 0.0}, {"patience": 0}, {"max_steps": 0},
+    {"branching": 1.0}, {"reinit_after": 0}, {"local_search_radius": -1}, {"q0": -0.1},
+    {"iterations": 2.5}, {"ants": 2.0}, {"ants": True}, {"q": math.nan},
+])
+def test_more_nonsense_parameters_are_rejected(bad):
+    with pytest.raises(InvalidParameterError):
+        preset("paper", **bad)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a non-finite whole-number parameter "
+                   "(iterations=inf or nan) raises a bare OverflowError/ValueError from "
+                   "aco_rules._int instead of InvalidParameterError")
+@pytest.mark.parametrize("value", [math.inf, math.nan])
+def test_non_finite_counts_are_invalid_parameters(value):
+    with pytest.raises(InvalidParameterError):
+        preset("paper", iterations=value)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: AntColony(tau0='x') raises a bare TypeError "
+                   "from math.isfinite instead of InvalidParameterError")
+def test_non_numeric_tau0_is_an_invalid_parameter():
+    with pytest.raises(InvalidParameterError):
+        AntColony(tau0="x")
+
+
+@pytest.mark.xfail(strict=True, reason="bug: aco_rules._num takes bools as numbers "
+                   "(Transition(alpha=True) -> 1.0, tau0=True accepted) while ants=True, "
+                   "seed=True and CostModel(True) are rejected")
+@pytest.mark.parametrize("bad", [{"alpha": True}, {"q": True}, {"tau0": True}])
+def test_bools_are_not_numbers(bad):
+    with pytest.raises(InvalidParameterError):
+        preset("paper", **bad)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: aco_rules._int rejects numpy integers "
+                   "(StopRule(iterations=np.int64(5)) -> 'must be a whole number'), although "
+                   "AntColony(ants=np.int64(5)) is accepted")
+def test_numpy_integers_are_whole_numbers():
+    assert StopRule(iterations=np.int64(5), patience=np.int32(2)).iterations == 5
+    assert preset("paper", iterations=np.int64(5), max_steps=np.int64(40)) \
+        .get_params()["iterations"] == 5
+
+
+@pytest.mark.xfail(strict=True, reason="bug: with_params(bounds=False, p_best=...) (CLI "
+                   "--no-bounds --p-best) silently turns the bounds back on")
+def test_turning_a_rule_off_is_not_overridden_by_its_parameter():
+    try:
+        colony = preset("paper", bounds=False, p_best=0.1)
+    except InvalidParameterError:
+        return  # a contradiction reported is fine too
+    assert colony.bounds is None
+
+
+def test_transition_and_rules_validate_on_their_own():
+    for build in (lambda: Transition(q0=2), lambda: LocalUpdate(xi=0),
+                  lambda: MaxMinBounds(p_best=0), lambda: StopRule(iterations=0)):
+        with pytest.raises(InvalidParameterError):
+            build()
+
+
+# ================================================================== numerics of eq. 4
+@pytest.mark.xfail(strict=True, reason="bug: eta**beta overflows to inf for small cells and "
+                   "large beta (eta_pow_table(cell 0.1 m, beta=1000)); the greedy/roulette "
+                   "rule then takes the first/last inf candidate instead of the nearest cell")
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_large_beta_still_prefers_the_cell_nearest_the_goal():
+    problem = ap.Problem(ap.VoxelGrid(np.zeros((12, 3, 1), bool), cell_size=0.1), (0, 1, 0),
+                         (11, 1, 0))
+    r = preset("paper", ants=1, iterations=1, q0=1.0, beta=1000.0).solve(problem, seed=0)
+    assert r.cost == pytest.approx(1.1)   # greedy on uniform pheromone: straight to the goal
+
+
+# ================================================================== tabu bookkeeping
+@pytest.mark.xfail(strict=True, reason="bug: the colony's tabu stamp grows by m per iteration "
+                   "without bound but tabu is int32; past 2**31 ants in one run the stamp "
+                   "wraps, tabu is lost and tours revisit cells")
+def test_tabu_holds_for_every_stamp_a_long_run_reaches():
+    problem = ap.Problem(ap.VoxelGrid(np.zeros((6, 6, 1), bool)), (0, 0, 0), (5, 5, 0))
+    px, py, _ = problem.padded_shape
+    n = problem.blocked.shape[0]
+    for stamp in (1, 2**31 + 3):   # 2**31 + 3 = ants * iterations of e.g. 31 ants, 7e7 its
+        tabu = np.zeros(n, np.int32)
+        cells, dirs = np.empty(200, np.int64), np.empty(200, np.int64)
+        top, ok, _, _, _ = _kernels.walk_ant(
+            problem.blocked, px, px * py, problem.start_flat, problem.goal_flat,
+            problem.move_offsets, problem.check_offsets, problem.check_counts,
+            problem.move_costs, np.full(n, -1, np.int32), np.empty((4, 26)), 0, 1.0, 1.0,
+            eta_pow_table(problem.grid.shape, 1.0, 0.0), 0.0, tabu, stamp, np.uint64(7),
+            199, True, 0.0, 0.0, cells, dirs)
+        assert ok
+        assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
+
+
+# ================================================================== step cap
+@pytest.mark.xfail(strict=True, reason="bug: the default step cap min(2*free, 1000 + "
+                   "100*octile) is below the only path's 1400 moves in a U-shaped 1-cell "
+                   "corridor, so a choice-free problem ends not_found")
+def test_default_step_cap_lets_an_ant_through_a_long_corridor():
+    occ = np.zeros((700, 3, 1), bool)
+    occ[:699, 1, 0] = True       # a wall between two rows, open only at the far end
+    problem = ap.Problem(ap.VoxelGrid(occ), (0, 0, 0), (0, 2, 0))
+    assert ap.AStar().solve(problem).cost == 1400.0
+    r = preset("paper", ants=2, iterations=2).solve(problem, seed=0)
+    assert r.solved and r.cost == 1400.0
+
+
+# ================================================================== CLI
+def run(capsys, *argv):
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+BASE = ("plan", "lab", "--pair", "case1", "--planner", "aco", "--quiet")
+
+
+def test_cli_flags_reach_the_colony_and_the_json(capsys, tmp_path):
+    out = tmp_path / "r.json"
+    code, _, err = run(capsys, *BASE, "--preset", "max_min_ant_system", "--ants", 4,
+                       "--iterations", 3, "--alpha", 2, "--beta", 3, "--rho", 0.6, "--q", 7,
+                       "--q0", 0.25, "--xi", 0.2, "--p-best", 0.1, "--reinit-after", 2,
+                       "--max-steps", 300, "--target-cost", 0, "--deposit", "ant_density",
+                       "--depositors", "best_so_far", "--dead-end", "discard",
+                       "--local-search", 1, "--seed", 5, "--out", out)
+    assert code == 0 and err == ""
+    data = json.loads(out.read_text())
+    p = data["params"]
+    assert p["name"] == "max_min_ant_system"
+    assert (p["ants"], p["iterations"], p["alpha"], p["beta"], p["rho"], p["q"], p["q0"],
+            p["xi"], p["p_best"], p["reinit_after"], p["max_steps"], p["target_cost"]) == \
+        (4, 3, 2.0, 3.0, 0.6, 7.0, 0.25, 0.2, 0.1, 2, 300, 0.0)
+    assert (p["deposit"], p["depositors"], p["dead_end"], p["local_search"],
+            p["local_search_radius"], p["local_update"], p["bounds"]) == \
+        ("ant_density", "best_so_far", "discard", True, 1, True, True)
+    assert set(data["history"]) == {"best_cost", "iteration_best_cost", "mean_cost",
+                                    "n_reached", "tau_min", "tau_max"}
+    assert all(len(v) == data["stats"]["iterations"] for v in data["history"].values())
+    # the JSON rebuilds the colony
+    again = AntColony().with_params(**p)
+    assert again.get_params() == p
+
+
+@pytest.mark.parametrize("argv", [
+    ("--ants", "0"), ("--ants", "1.5"), ("--rho", "1"), ("--rho", "0"), ("--q0", "1.01"),
+    ("--xi", "1"), ("--alpha", "nan"), ("--beta", "inf"), ("--time-limit", "0"),
+    ("--preset", "ant_farm"), ("--p-best", "1"), ("--patience", "-3"), ("--q", "0"),
+])
+def test_cli_bad_colony_values_are_one_line_exit_2(capsys, argv):
+    code, out, err = run(capsys, *BASE, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a huge --ants or --max-steps (1e20) crashes "
+                   "in np.empty with a ValueError traceback and exit 1 (the no-path code) "
+                   "instead of a one-line exit 2")
+@pytest.mark.parametrize("flag", ["--ants", "--max-steps"])
+def test_cli_huge_counts_are_bad_input(capsys, flag):
+    code, out, err = run(capsys, *BASE, "--iterations", 1, flag, 10**20)
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: the CLI has no flag for the colony parameters "
+                   "branching (MAX-MIN avg) and local_tau0 (eq. 6's tau0); the issue asks "
+                   "for every parameter as a flag")
+def test_every_colony_parameter_has_a_cli_flag():
+    parser = cli.build_parser()
+    plan = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction") \
+        .choices["plan"]
+    dests = {a.dest for a in plan._actions}
+    missing = [k for k in FLAT_PARAMS if f"aco_{k}" not in dests]
+    assert missing == []
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_preset_names_are_planners_in_the_cli(capsys, name):
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case2", "--planner", name,
+                         "--ants", 3, "--iterations", 2, "--seed", 1)
+    assert code == 0 and err == "" and out.startswith(f"{name}: solved")
