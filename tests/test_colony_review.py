@@ -380,6 +380,27 @@ def test_turning_a_rule_off_is_not_overridden_by_its_parameter():
     assert colony.bounds is None
 
 
+@pytest.mark.xfail(strict=True, reason="bug: the on/off switches of optional rules take any "
+                   "truthy value: preset('paper', bounds='no') keeps the bounds on, "
+                   "local_update='off' turns eq. 6 on")
+@pytest.mark.parametrize("switch", [{"bounds": "no"}, {"local_update": "off"},
+                                    {"local_search": 1.5}])
+def test_rule_switches_must_be_booleans(switch):
+    with pytest.raises(InvalidParameterError):
+        preset("paper", **switch)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: AntColony.solve does not check its arguments: "
+                   "a non-Problem gives an AttributeError, a non-callable callback a TypeError "
+                   "after the first iteration has run")
+@pytest.mark.parametrize("bad", [{"problem": "lab"}, {"callback": 5}])
+def test_solve_rejects_bad_arguments_clearly(bad):
+    args = {"problem": corridor(4), "callback": None, **bad}
+    with pytest.raises(InvalidParameterError):
+        preset("paper", ants=2, iterations=2).solve(args["problem"], seed=0,
+                                                    callback=args["callback"])
+
+
 def test_transition_and_rules_validate_on_their_own():
     for build in (lambda: Transition(q0=2), lambda: LocalUpdate(xi=0),
                   lambda: MaxMinBounds(p_best=0), lambda: StopRule(iterations=0)):
