@@ -71,24 +71,18 @@ def _pcd(points_line: str, *, count="1 1 1", mode="ascii") -> str:
 
 
 # ------------------------------------------------------------------ map readers
-@pytest.mark.xfail(strict=True, reason="bug: read_binvox rounds scale/dim to 15 significant "
-                   "digits, so a cell size such as 1/3 does not survive a write/read round trip")
 def test_binvox_round_trip_keeps_a_cell_size_of_one_third(tmp_path):
     g = VoxelGrid(np.zeros((3, 2, 1), bool), cell_size=1 / 3, origin=(0.1, 0.2, 0.3))
     write_binvox(g, tmp_path / "a.binvox")
     assert read_binvox(tmp_path / "a.binvox").cell_size == g.cell_size
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a PCD with a negative POINTS count and DATA ascii "
-                   "raises a bare ValueError (negative dimensions), not MapFormatError")
 def test_pcd_negative_points_ascii_is_a_map_format_error(tmp_path):
     p = _write(tmp_path / "neg.pcd", _pcd("POINTS -1") + "1 2 3\n")
     with pytest.raises(MapFormatError):
         read_pointcloud(p)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a binary PCD with a negative POINTS count is "
-                   "silently accepted (np.frombuffer reads whatever is there)")
 def test_pcd_negative_points_binary_is_a_map_format_error(tmp_path):
     p = _write(tmp_path / "negb.pcd",
                _pcd("POINTS -2", mode="binary").encode() + np.zeros(3, "<f4").tobytes())
@@ -96,8 +90,6 @@ def test_pcd_negative_points_binary_is_a_map_format_error(tmp_path):
         read_pointcloud(p)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a PCD COUNT too large for a numpy dtype raises a "
-                   "bare ValueError ('dimension does not fit into a C int'), not MapFormatError")
 def test_pcd_huge_field_count_is_a_map_format_error(tmp_path):
     p = _write(tmp_path / "big.pcd", _pcd("POINTS 1", count="1 1 1000000000000000000",
                                           mode="binary"))
@@ -105,8 +97,6 @@ def test_pcd_huge_field_count_is_a_map_format_error(tmp_path):
         read_pointcloud(p)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a binary PCD whose x field has COUNT 2 crashes "
-                   "with a bare ValueError from np.stack instead of a MapFormatError or a map")
 def test_pcd_binary_xyz_field_with_count_2_is_not_a_traceback(tmp_path):
     p = _write(tmp_path / "xc.pcd", _pcd("POINTS 1", count="2 1 1", mode="binary").encode()
                + np.array([0.5, 7.5, 0.5, 0.5], "<f4").tobytes())
@@ -116,8 +106,6 @@ def test_pcd_binary_xyz_field_with_count_2_is_not_a_traceback(tmp_path):
         pass
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a binary PLY vertex element naming a property "
-                   "twice raises numpy's bare ValueError (field occurs more than once)")
 def test_binary_ply_duplicate_property_is_a_map_format_error(tmp_path):
     head = ("ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
             "property float x\nproperty float y\nproperty float z\nend_header\n")
@@ -126,9 +114,6 @@ def test_binary_ply_duplicate_property_is_a_map_format_error(tmp_path):
         read_pointcloud(p)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a point beyond the int64 cell lattice (1e300 m) "
-                   "is silently cast to INT64_MIN: the map's origin is -9.2e17 and the occupied "
-                   "cell does not contain the point")
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_point_beyond_the_lattice_is_refused_or_placed_right(tmp_path):
     p = _write(tmp_path / "far.xyz", "1e300 1e300 1e300\n")

@@ -102,9 +102,30 @@ def read_binvox(path) -> VoxelGrid:
     flat = np.repeat(values != 0, counts)
     nx, ny, nz = dims
     occ = flat.reshape(nx, nz, ny).transpose(0, 2, 1)  # stored x, z, y (y fastest)
-    # 15 significant digits undo the rounding of scale = cell · dim, so writes round-trip
-    cell = float(f"{scale / max(dims):.15g}")
+    cell = _cell_size(scale, max(dims))
     return VoxelGrid(occ, cell_size=cell, origin=translate, name=path.stem)
+
+
+def _cell_size(scale: float, dim: int) -> float:
+    """The cell size ``c`` a writer most plausibly meant when it wrote ``scale = c · dim``.
+
+    ``scale / dim`` need not give back the writer's ``c`` (``0.1 · 3`` rounds up, so
+    ``scale / 3`` is not ``0.1``).  Among the floats a few ulps around ``scale / dim`` whose
+    product with ``dim`` rounds to exactly ``scale`` -- every cell size our writer could have
+    started from -- take the one with the shortest decimal form (what a person or a config
+    file writes), nearest ``scale / dim`` on a tie.  Rounding to a fixed number of digits
+    instead would break cell sizes such as 1/3 that need all 17.
+    """
+    q = scale / dim
+    candidates = [q]
+    down = up = q
+    for _ in range(8):
+        down, up = math.nextafter(down, 0.0), math.nextafter(up, math.inf)
+        candidates += [down, up]
+    fits = [c for c in candidates if c > 0 and math.isfinite(c) and c * dim == scale]
+    if not fits:  # not written as cell · dim by a float writer: take the quotient
+        return q
+    return min(fits, key=lambda c: (len(repr(c)), abs(c - q)))
 
 
 def write_binvox(grid: VoxelGrid, path) -> Path:

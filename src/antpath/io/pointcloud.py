@@ -63,7 +63,7 @@ def voxelize_points(points, resolution: float, *, name: str = "", path=None) -> 
     if len(p) == 0:
         raise MapFormatError("the cloud has no finite points to voxelise",
                              path=str(path) if path else None)
-    k = np.floor(p / res).astype(np.int64)
+    k = _lattice_index(p, res, path)
     k0 = k.min(axis=0)
     shape = k.max(axis=0) - k0 + 1
     _check_size(shape, res, path)
@@ -71,6 +71,26 @@ def voxelize_points(points, resolution: float, *, name: str = "", path=None) -> 
     idx = k - k0
     occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
     return VoxelGrid(occ, cell_size=res, origin=np.round(k0 * res, 12), name=name)
+
+
+#: Largest cell index (in magnitude) a reader accepts: every integer up to it is exact in a
+#: float, so the index of a point and the placement of its cell stay exact.
+_MAX_INDEX = 2**52
+
+
+def _lattice_index(p, res, path) -> np.ndarray:
+    """``floor(p / res)`` as int64 cell indices, refusing points beyond the lattice (a cast
+    would silently wrap them to INT64_MIN and misplace the whole grid)."""
+    with np.errstate(over="ignore"):
+        k = np.floor(p / res)
+    far = ~np.all(np.abs(k) <= _MAX_INDEX, axis=1)
+    if far.any():
+        x, y, z = (float(v) for v in p[far][0])
+        raise MapFormatError(f"{int(far.sum())} point(s) lie too far from the origin for a "
+                             f"{res:g} m lattice (more than 2**52 cells), e.g. ({x:g}, {y:g}, "
+                             f"{z:g}); remove them or choose a coarser resolution",
+                             path=str(path) if path else None)
+    return k.astype(np.int64)
 
 
 def _check_size(shape, res, path) -> None:
@@ -96,11 +116,13 @@ def _from_meta(points, meta, name, path) -> VoxelGrid:
     occ = np.zeros(shape, dtype=bool)
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     p = p[np.all(np.isfinite(p), axis=1)]
-    k = np.floor((p - np.asarray(origin)) / cell).astype(np.int64)
+    with np.errstate(over="ignore"):
+        k = np.floor((p - np.asarray(origin)) / cell)
     inside = np.all((k >= 0) & (k < np.asarray(shape)), axis=1)
     if not inside.all():
         raise MapFormatError(f"{int((~inside).sum())} points lie outside the grid named in "
                              f"the 'antpath grid' comment", path=str(path))
+    k = k.astype(np.int64)  # 0 <= k < shape: the cast is exact
     occ[k[:, 0], k[:, 1], k[:, 2]] = True
     return VoxelGrid(occ, cell_size=cell, origin=origin, name=name)
 
@@ -218,6 +240,10 @@ def _read_ply(data: bytes, path):
             else:
                 raise MapFormatError(f"malformed property line {line!r}", path=str(path),
                                      line=no)
+            if [p for p, _ in elements[-1][2]].count(elements[-1][2][-1][0]) > 1:
+                raise MapFormatError(f"element {elements[-1][0]!r} names property "
+                                     f"{elements[-1][2][-1][0]!r} twice", path=str(path),
+                                     line=no)
         else:
             raise MapFormatError(f"unknown PLY header line {line!r}", path=str(path), line=no)
     if fmt is None:
@@ -237,7 +263,11 @@ def _read_ply(data: bytes, path):
                                      "supported", path=str(path), line=no)
             raise MapFormatError(f"binary PLY element {name!r} with list properties before "
                                  f"the vertices is not supported", path=str(path), line=no)
-        dtype = np.dtype([(p, order + t) for p, t in props])
+        try:
+            dtype = np.dtype([(p, order + t) for p, t in props])
+        except (ValueError, TypeError):
+            raise MapFormatError(f"PLY element {name!r} has properties numpy cannot lay out",
+                                 path=str(path), line=no) from None
         size = dtype.itemsize * count
         if len(data) < offset + size:
             raise MapFormatError(f"binary PLY data ends early: element {name!r} needs {size} "
@@ -291,6 +321,10 @@ def _ply_ascii(body: bytes, elements, path, *, first_line: int):
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+#: Largest COUNT (values in one field) a PCD reader accepts; real clouds use at most a few
+#: hundred (feature histograms), and numpy cannot build a record beyond a C int anyway.
+_MAX_FIELD_COUNT = 2**20
+
 _PCD_TYPES = {("F", 4): "f4", ("F", 8): "f8", ("I", 1): "i1", ("I", 2): "i2", ("I", 4): "i4",
               ("I", 8): "i8", ("U", 1): "u1", ("U", 2): "u2", ("U", 4): "u4", ("U", 8): "u8"}
 
@@ -324,15 +358,21 @@ def _read_pcd(data: bytes, path):
             n_points = int(head["WIDTH"][0]) * int(head.get("HEIGHT", ["1"])[0])
     except (ValueError, IndexError, KeyError):
         raise MapFormatError("malformed PCD SIZE, COUNT or POINTS", path=str(path)) from None
+    if n_points < 0:
+        raise MapFormatError(f"PCD point count must not be negative, got {n_points}",
+                             path=str(path))
     missing = [a for a in "xyz" if a not in fields]
     if missing:
         raise MapFormatError(f"PCD cloud has no {', '.join(missing)} field", path=str(path))
     dtypes = []
     for f, s, t, c in zip(fields, sizes_i, types, counts_i, strict=True):
         key = (t.upper(), s)
-        if key not in _PCD_TYPES or c < 1:
+        if key not in _PCD_TYPES or not 1 <= c <= _MAX_FIELD_COUNT:
             raise MapFormatError(f"unsupported PCD field {f!r}: TYPE {t} SIZE {s} COUNT {c}",
                                  path=str(path))
+        if f in ("x", "y", "z") and c != 1:
+            raise MapFormatError(f"PCD field {f!r} is a coordinate and needs COUNT 1, got "
+                                 f"COUNT {c}", path=str(path))
         dtypes.append((f, "<" + _PCD_TYPES[key], (c,)) if c > 1 else
                       (f, "<" + _PCD_TYPES[key]))
     # fields such as "_" (padding) may repeat: give each a unique name
@@ -342,7 +382,11 @@ def _read_pcd(data: bytes, path):
         k = seen.get(d[0], 0)
         seen[d[0]] = k + 1
         uniq.append((d[0] if k == 0 else f"{d[0]}__{k}",) + tuple(d[1:]))
-    dtype = np.dtype(uniq)
+    try:
+        dtype = np.dtype(uniq)
+    except (ValueError, TypeError, OverflowError):
+        raise MapFormatError("PCD FIELDS, SIZE, TYPE and COUNT do not describe a valid point "
+                             "layout", path=str(path)) from None
     mode = head["DATA"][0].lower() if head["DATA"] else ""
     if mode == "binary":
         need = dtype.itemsize * n_points
