@@ -111,6 +111,30 @@ def test_octomap_write_needs_a_lattice_origin(tmp_path):
     assert not (tmp_path / "x.bt").exists()
 
 
+@pytest.mark.parametrize("suffix", [".bt", ".ot"])
+def test_octomap_cut_anywhere_in_the_data_is_an_error(tmp_path, suffix):
+    g = VoxelGrid(np.random.default_rng(2).random((5, 4, 3)) < 0.3, cell_size=0.5)
+    data = io.save_map(g, tmp_path / f"ok{suffix}").read_bytes()
+    body = data.index(b"\ndata\n") + 6
+    for cut in range(body, len(data)):
+        (tmp_path / f"cut{suffix}").write_bytes(data[:cut])
+        with pytest.raises(MapFormatError, match="malformed OctoMap file"):
+            read_octomap(tmp_path / f"cut{suffix}")
+
+
+@pytest.mark.parametrize("suffix", [".bt", ".ot"])
+def test_octomap_round_trip_at_the_edges_of_the_key_range(tmp_path, suffix):
+    occ = np.random.default_rng(3).random((3, 3, 2)) < 0.5
+    # cells -32768 .. 32767 fit the 16-bit keys; float32 leaf centres at 3.3 km still snap
+    g = VoxelGrid(occ, cell_size=0.1, origin=(3276.5, -3276.8, 0.0))
+    assert read_octomap(io.save_map(g, tmp_path / f"edge{suffix}")) == g
+    far = VoxelGrid(occ, cell_size=0.1, origin=(3276.6, 0.0, 0.0))  # last cell at key 2^15
+    with pytest.raises(MapFormatError, match="key range") as exc:
+        io.save_map(far, tmp_path / f"far{suffix}")
+    err_line(exc)
+    assert not (tmp_path / f"far{suffix}").exists()
+
+
 def test_octomap_missing_file(tmp_path):
     with pytest.raises(MapFormatError, match="no such file"):
         read_octomap(tmp_path / "nope.bt")

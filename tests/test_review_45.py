@@ -126,8 +126,6 @@ def test_point_beyond_the_lattice_is_refused_or_placed_right(tmp_path):
     assert np.all(lo <= 1e300) and np.all(1e300 <= hi)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: an OctoMap .ot file cut in half is read without "
-                   "error as a different (larger, garbage) map instead of a MapFormatError")
 def test_truncated_ot_file_is_a_map_format_error(tmp_path):
     occ = np.zeros((4, 3, 2), bool)
     occ[1, 1, 0] = occ[3, 2, 1] = True
@@ -139,9 +137,6 @@ def test_truncated_ot_file_is_a_map_format_error(tmp_path):
         read_octomap(cut)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: write_octomap silently writes an empty tree for a "
-                   "grid outside the octree key range (origin 4000 m at 0.1 m cells); reading it "
-                   "back fails with 'no leaves' instead of the write refusing")
 def test_octomap_write_beyond_the_key_range_refuses_or_round_trips(tmp_path):
     occ = np.zeros((4, 3, 2), bool)
     occ[1, 1, 0] = True

@@ -10,7 +10,11 @@ blocks every cell that overlaps no known leaf.
 :func:`write_octomap` stores every cell of a grid -- occupied cells as occupied leaves, free
 cells as free leaves -- in a tree of the grid's cell size, so reading it back gives the same
 grid.  The grid's origin must then lie on the octree lattice (a whole number of cells from
-the world origin).
+the world origin), and every cell within the tree's 16-bit key range: cells ``-2^15`` to
+``2^15 - 1`` from the world origin along each axis (about ±3.3 km at 0.1 m cells).
+
+Before the library reads a file, its node stream is walked to check it is complete: the
+library itself reads a cut file as a different, garbage tree.
 
 The C++ library reports read errors on stderr; they are captured and turned into the one-line
 :class:`~antpath.errors.MapFormatError`.
@@ -35,6 +39,10 @@ __all__ = ["UNKNOWN_MODES", "read_octomap", "write_octomap", "octomap_available"
 UNKNOWN_MODES = ("free", "occupied")
 _MAX_CELLS = 2**27
 _HEADERS = {".bt": b"# Octomap OcTree binary file", ".ot": b"# Octomap OcTree file"}
+#: OctoMap addresses cells by 16-bit keys, ``key = floor(coord / res) + 2^15``: a tree can
+#: hold cells ``-2^15 .. 2^15 - 1`` from the world origin along each axis, and no others.
+_KEY_HALF = 2**15
+_TREE_DEPTH = 16
 
 
 def _binding():
@@ -107,9 +115,71 @@ def _check_header(path: Path) -> None:
     raise MapFormatError("OctoMap header has no 'id' line", path=str(path))
 
 
+def _check_body(path: Path) -> None:
+    """Walk the serialised tree after the header and refuse a file whose node stream ends
+    early or disagrees with the header's node count.
+
+    The library reads past the end of a cut file without complaint (a ``.ot`` cut in half
+    comes back as a larger, garbage tree), so the structure is checked here first.  ``.ot``
+    stores every node depth first as a 4-byte value and a byte whose bit ``i`` says child
+    ``i`` exists; ``.bt`` stores every inner node as two bytes of 2-bit child codes (0
+    none, 1 occupied leaf, 2 free leaf, 3 inner node, whose record follows depth first).
+    """
+    data = path.read_bytes()
+    pos = data.find(b"\n") + 1
+    size = None
+    while True:
+        nl = data.find(b"\n", pos)
+        if nl < 0:
+            raise MapFormatError("OctoMap header has no 'data' line", path=str(path))
+        parts = data[pos:nl].split()
+        pos = nl + 1
+        if parts[:1] == [b"data"]:
+            break
+        if parts[:1] == [b"size"]:
+            try:
+                size = int(parts[1])
+            except (IndexError, ValueError):
+                raise MapFormatError("malformed OctoMap 'size' line", path=str(path)) from None
+    body = memoryview(data)[pos:]
+    if size == 0:
+        return
+    binary = path.suffix.lower() == ".bt"
+    record = 2 if binary else 5
+    nodes = 1 if binary else 0  # .bt: the root has a record but is not among its children
+    pending = [1]  # records still to read at each depth
+    at = 0
+    while pending:
+        if pending[-1] == 0:
+            pending.pop()
+            continue
+        pending[-1] -= 1
+        if at + record > len(body):
+            raise MapFormatError(f"malformed OctoMap file: the data ends early (the node "
+                                 f"records need more than the {len(body)} bytes after the "
+                                 f"header; a truncated file?)", path=str(path))
+        if binary:  # records follow for the inner children only
+            codes = [(b >> (2 * i)) & 3 for b in body[at:at + 2] for i in range(4)]
+            nodes += sum(c != 0 for c in codes)
+            records = codes.count(3)
+        else:  # every child has a record
+            nodes += 1
+            records = int(body[at + 4]).bit_count()
+        at += record
+        if records:
+            if len(pending) > _TREE_DEPTH:
+                raise MapFormatError(f"malformed OctoMap file: the tree is deeper than "
+                                     f"{_TREE_DEPTH} levels", path=str(path))
+            pending.append(records)
+    if size is not None and nodes != size:
+        raise MapFormatError(f"malformed OctoMap file: the header announces {size} nodes, the "
+                             f"data holds {nodes}", path=str(path))
+
+
 def _load_tree(path: Path):
     po = _binding()
     _check_header(path)
+    _check_body(path)
     with _captured_stderr() as err:
         if path.suffix.lower() == ".bt":
             tree = po.OcTree(0.1)
@@ -170,8 +240,9 @@ def read_octomap(path, *, resolution: float | None = None,
         raise MapFormatError("the octree has no leaves (an empty map)", path=str(path))
     half = sizes[:, None] / 2
     lo_m, hi_m = centres - half, centres + half
-    # the leaves are float32 in the library: snap cell bounds with a tolerance of 1e-4 cell
-    tol = 1e-4
+    # the leaves' centres are float32 in the library (off by up to 2^-24 of their magnitude,
+    # half a millimetre at 3 km): snap cell bounds with a tolerance of 1e-4 cell plus that
+    tol = np.minimum(1e-4 + 2.0**-21 * (np.abs(centres) + half) / res, 0.25)
     lo = np.floor(lo_m / res + tol).astype(np.int64)
     hi = np.ceil(hi_m / res - tol).astype(np.int64)  # exclusive
     hi = np.maximum(hi, lo + 1)
@@ -206,6 +277,15 @@ def write_octomap(grid: VoxelGrid, path) -> Path:
     if not np.allclose(k, np.round(k), rtol=0, atol=1e-6):
         raise MapFormatError(f"cannot write an octree: origin {grid.origin.tolist()} is not a "
                              f"whole number of {cs:g} m cells from the world origin",
+                             path=str(path))
+    lo = np.round(k).astype(np.int64)
+    hi = lo + np.asarray(grid.shape) - 1
+    if np.any(lo < -_KEY_HALF) or np.any(hi > _KEY_HALF - 1):
+        span = _KEY_HALF * cs
+        raise MapFormatError(f"cannot write an octree: the grid spans cells {lo.tolist()} to "
+                             f"{hi.tolist()} from the world origin, outside the OctoMap key "
+                             f"range of {-_KEY_HALF}..{_KEY_HALF - 1} cells (about ±{span:g} m "
+                             f"at {cs:g} m cells); move the origin nearer the world origin",
                              path=str(path))
     po = _binding()
     tree = po.OcTree(cs)
