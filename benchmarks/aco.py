@@ -162,7 +162,20 @@ def machine() -> dict:
             versions[pkg] = "not installed"
     return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem,
             "python": platform.python_version(), "os": platform.platform(),
-            "versions": versions}
+            "versions": versions, "antpath": source_state()}
+
+
+def source_state() -> str:
+    """The commit the measured antpath comes from, and whether src/ differs from it."""
+    root = Path(ap.__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (not a git checkout)"
+    return f"{head}" + (" + uncommitted changes in src/" if dirty else "")
 
 
 def first_call() -> dict:
@@ -474,7 +487,7 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
     mai = shared / "benchmarks" / "movingai3d"
     print(f"\n## Ant colony on Moving AI 3D ({n_scen} scenarios per map, strict, k = 0, "
           f"one seed each)\n\nload before: {load()}")
-    rows, diag, out = [], [], {}
+    rows, diag, slow, out = [], [], [], {}
     for map_name in ("Simple", "Complex"):
         grid = ap.io.load_map(mai / f"{map_name}.3dmap")
         scen = ap.io.load_scenarios(mai / f"{map_name}.3dmap.3dscen")
@@ -492,9 +505,11 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
             colony.solve(problems[0], seed=WARMUP_SEED)
             first_s = time.perf_counter() - t
             gaps, first_gaps, times, valid, late, reach, hit, below = [], [], [], 0, 0, [], 0, 0
+            detail = []  # (time, scenario, problem, result) of each run
             for i, problem in zip(idx, problems, strict=True):
                 r, dt = timed_solve(colony, problem, int(i))
                 times.append(dt)
+                detail.append((dt, int(i), problem, r))
                 ok, w, _ = check(problem, r.path, r.cost) if r.status == "solved" \
                     else (False, math.nan, r.status)
                 valid += ok
@@ -518,6 +533,8 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
                          fmt_t(med(build))])
             if below:
                 print(f"BUG: {name} on {map_name}: {below} paths below the listed optimum")
+            if name == "paper":
+                slow.extend(slowest_runs(map_name, colony, scen, detail))
             out[f"{map_name} {name}"] = {"scenarios": idx.tolist(), "gaps": gaps,
                                          "first_iteration_gaps": first_gaps,
                                          "times_s": times, "valid": valid, "first_s": first_s}
@@ -530,8 +547,38 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
                  "best found in the last 20 % of iterations",
                  "ants reaching the goal (mean)", "listed optima W", "Problem build (median)"],
                 diag))
+    print("\nThe three slowest `paper` runs per map; their time split is measured again over "
+          "3 seeds. The last column is the cost of allocating two int32 arrays over the "
+          "padded map, as the colony does once per run.\n")
+    print(table(["map", "scenario", "time", "gap", "listed optimum W",
+                 "ants arriving in iteration 1", "iteration 1's best W", "step cap",
+                 "tour kernel share (3 seeds)", "kernel per ant", "rest per run",
+                 "2 x int32 over the map"], slow))
     print(f"\nload after: {load()}")
     return out
+
+
+def slowest_runs(map_name, colony, scen, detail, k: int = 3) -> list[list[str]]:
+    """Rows describing the ``k`` slowest runs: what the first iteration looked like and
+    where the time goes (tour kernel against the rest, re-measured over 3 seeds)."""
+    rows = []
+    for dt, i, problem, r in sorted(detail, key=lambda d: -d[0])[:k]:
+        total, kernel = time_split(colony, problem, 3)
+        n = problem.blocked.shape[0]
+        alloc = []
+        for _ in range(5):
+            t = time.perf_counter()
+            a, b = np.full(n, -1, np.int32), np.zeros(n, np.int32)
+            alloc.append(time.perf_counter() - t)
+            del a, b
+        gap = r.cost / scen[i].optimal - 1 if r.status == "solved" else math.nan
+        rows.append([map_name, f"{i}", fmt_t(dt), fmt_pct(max(gap, 0.0)),
+                     fmt_num(scen[i].optimal), f"{int(r.history['n_reached'][0])}/{colony.ants}",
+                     fmt_num(float(r.history["iteration_best_cost"][0]), 1),
+                     f"{r.stats['max_steps']}", fmt_pct(kernel / total, 0),
+                     fmt_t(kernel / (colony.ants * r.stats["iterations"])),
+                     fmt_t(total - kernel), fmt_t(med(alloc))])
+    return rows
 
 
 # ============================================================ main
@@ -555,7 +602,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"# antpath colony benchmark{' (quick)' if args.quick else ''}\n\n"
           f"{m['cpu']}, {m['cores']} cores, {m['memory']}; Python {m['python']}, "
           + ", ".join(f"{k} {v}" for k, v in m["versions"].items())
-          + f"\n{m['os']}; uptime load: {load()}")
+          + f"\n{m['os']}; antpath at {m['antpath']}; uptime load: {load()}")
     raw = {"machine": m}
     t0 = time.perf_counter()
     for sec in ([args.section] if args.section else SECTIONS):
