@@ -46,12 +46,19 @@ class Recorder:
     def __call__(self, *a):
         slot, rows, nrows, background = a[9], a[10], a[11], a[12]
         pre = (slot.copy(), rows[:nrows].copy(), float(background))
-        rows, nrows = self._orig(*a)
-        paths, dirs, lengths, reached, costs = (x.copy() for x in a[23:28])
+        rows, nrows, store_cells, store_dirs = self._orig(*a)
+        offsets, reached, costs = (x.copy() for x in a[28:31])
+        # the kernel stores the tours that reached the goal end to end; lay them out per ant
+        lengths = np.diff(offsets)
+        paths = np.zeros((len(lengths), max(1, lengths.max())), np.int64)
+        dirs = np.zeros_like(paths)
+        for k, n in enumerate(lengths):
+            paths[k, :n] = store_cells[offsets[k]:offsets[k + 1]]
+            dirs[k, :max(n - 1, 0)] = store_dirs[offsets[k]:offsets[k + 1] - 1]
         post = (slot.copy(), rows[:nrows].copy(), float(background))
         self.calls.append({"pre": pre, "post": post, "paths": paths, "dirs": dirs,
                            "lengths": lengths, "reached": reached, "costs": costs})
-        return rows, nrows
+        return rows, nrows, store_cells, store_dirs
 
 
 def as_dense(state) -> tuple[dict, float]:
@@ -336,42 +343,29 @@ def test_more_nonsense_parameters_are_rejected(bad):
         preset("paper", **bad)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a non-finite whole-number parameter "
-                   "(iterations=inf or nan) raises a bare OverflowError/ValueError from "
-                   "aco_rules._int instead of InvalidParameterError")
 @pytest.mark.parametrize("value", [math.inf, math.nan])
 def test_non_finite_counts_are_invalid_parameters(value):
     with pytest.raises(InvalidParameterError):
         preset("paper", iterations=value)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: AntColony(tau0='x') raises a bare TypeError "
-                   "from math.isfinite instead of InvalidParameterError")
 def test_non_numeric_tau0_is_an_invalid_parameter():
     with pytest.raises(InvalidParameterError):
         AntColony(tau0="x")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: aco_rules._num takes bools as numbers "
-                   "(Transition(alpha=True) -> 1.0, tau0=True accepted) while ants=True, "
-                   "seed=True and CostModel(True) are rejected")
 @pytest.mark.parametrize("bad", [{"alpha": True}, {"q": True}, {"tau0": True}])
 def test_bools_are_not_numbers(bad):
     with pytest.raises(InvalidParameterError):
         preset("paper", **bad)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: aco_rules._int rejects numpy integers "
-                   "(StopRule(iterations=np.int64(5)) -> 'must be a whole number'), although "
-                   "AntColony(ants=np.int64(5)) is accepted")
 def test_numpy_integers_are_whole_numbers():
     assert StopRule(iterations=np.int64(5), patience=np.int32(2)).iterations == 5
     assert preset("paper", iterations=np.int64(5), max_steps=np.int64(40)) \
         .get_params()["iterations"] == 5
 
 
-@pytest.mark.xfail(strict=True, reason="bug: with_params(bounds=False, p_best=...) (CLI "
-                   "--no-bounds --p-best) silently turns the bounds back on")
 def test_turning_a_rule_off_is_not_overridden_by_its_parameter():
     try:
         colony = preset("paper", bounds=False, p_best=0.1)
@@ -380,9 +374,6 @@ def test_turning_a_rule_off_is_not_overridden_by_its_parameter():
     assert colony.bounds is None
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the on/off switches of optional rules take any "
-                   "truthy value: preset('paper', bounds='no') keeps the bounds on, "
-                   "local_update='off' turns eq. 6 on")
 @pytest.mark.parametrize("switch", [{"bounds": "no"}, {"local_update": "off"},
                                     {"local_search": 1.5}])
 def test_rule_switches_must_be_booleans(switch):
@@ -390,9 +381,6 @@ def test_rule_switches_must_be_booleans(switch):
         preset("paper", **switch)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: AntColony.solve does not check its arguments: "
-                   "a non-Problem gives an AttributeError, a non-callable callback a TypeError "
-                   "after the first iteration has run")
 @pytest.mark.parametrize("bad", [{"problem": "lab"}, {"callback": 5}])
 def test_solve_rejects_bad_arguments_clearly(bad):
     args = {"problem": corridor(4), "callback": None, **bad}
@@ -409,9 +397,6 @@ def test_transition_and_rules_validate_on_their_own():
 
 
 # ================================================================== numerics of eq. 4
-@pytest.mark.xfail(strict=True, reason="bug: eta**beta overflows to inf for small cells and "
-                   "large beta (eta_pow_table(cell 0.1 m, beta=1000)); the greedy/roulette "
-                   "rule then takes the first/last inf candidate instead of the nearest cell")
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_large_beta_still_prefers_the_cell_nearest_the_goal():
     problem = ap.Problem(ap.VoxelGrid(np.zeros((12, 3, 1), bool), cell_size=0.1), (0, 1, 0),
@@ -421,9 +406,6 @@ def test_large_beta_still_prefers_the_cell_nearest_the_goal():
 
 
 # ================================================================== tabu bookkeeping
-@pytest.mark.xfail(strict=True, reason="bug: the colony's tabu stamp grows by m per iteration "
-                   "without bound but tabu is int32; past 2**31 ants in one run the stamp "
-                   "wraps, tabu is lost and tours revisit cells")
 def test_tabu_holds_for_every_stamp_a_long_run_reaches():
     problem = ap.Problem(ap.VoxelGrid(np.zeros((6, 6, 1), bool)), (0, 0, 0), (5, 5, 0))
     px, py, _ = problem.padded_shape
@@ -435,16 +417,13 @@ def test_tabu_holds_for_every_stamp_a_long_run_reaches():
             problem.blocked, px, px * py, problem.start_flat, problem.goal_flat,
             problem.move_offsets, problem.check_offsets, problem.check_counts,
             problem.move_costs, np.full(n, -1, np.int32), np.empty((4, 26)), 0, 1.0, 1.0,
-            eta_pow_table(problem.grid.shape, 1.0, 0.0), 0.0, tabu, stamp, np.uint64(7),
+            eta_pow_table(problem.grid.shape, 1.0, 0.0), False, 0.0, tabu, stamp, np.uint64(7),
             199, True, 0.0, 0.0, cells, dirs)
         assert ok
         assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
 
 
 # ================================================================== step cap
-@pytest.mark.xfail(strict=True, reason="bug: the default step cap min(2*free, 1000 + "
-                   "100*octile) is below the only path's 1400 moves in a U-shaped 1-cell "
-                   "corridor, so a choice-free problem ends not_found")
 def test_default_step_cap_lets_an_ant_through_a_long_corridor():
     occ = np.zeros((700, 3, 1), bool)
     occ[:699, 1, 0] = True       # a wall between two rows, open only at the far end
@@ -501,18 +480,12 @@ def test_cli_bad_colony_values_are_one_line_exit_2(capsys, argv):
     assert len(err.strip().splitlines()) == 1, err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a huge --ants or --max-steps (1e20) crashes "
-                   "in np.empty with a ValueError traceback and exit 1 (the no-path code) "
-                   "instead of a one-line exit 2")
 @pytest.mark.parametrize("flag", ["--ants", "--max-steps"])
 def test_cli_huge_counts_are_bad_input(capsys, flag):
     code, out, err = run(capsys, *BASE, "--iterations", 1, flag, 10**20)
     assert code == 2 and len(err.strip().splitlines()) == 1, err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the CLI has no flag for the colony parameters "
-                   "branching (MAX-MIN avg) and local_tau0 (eq. 6's tau0); the issue asks "
-                   "for every parameter as a flag")
 def test_every_colony_parameter_has_a_cli_flag():
     parser = cli.build_parser()
     plan = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction") \

@@ -272,7 +272,7 @@ _MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz
 @njit(cache=True)
 def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, check_counts,
                       tabu, stamp, slot, rows, background, alpha, eta_pow_by_d2,
-                      out_dirs, out_weights):
+                      log_weights, out_dirs, out_weights):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
     A move is allowed when its target is free, not tabu (``tabu[v] == stamp``) and legal under
@@ -284,6 +284,10 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
     The visibility eta_j = 1 / d(j, goal) enters as a lookup: cells have integer
     coordinates, so d(j, goal)**2 is an integer, and the colony passes
     ``eta_pow_by_d2[d2] = (cell_size * sqrt(d2))**-beta`` for every d2 in the grid.
+
+    With ``log_weights`` the table holds ``log(eta**beta)`` instead and the weights are formed
+    in log space and scaled by the largest before ``exp`` -- the same probabilities, without
+    overflow or underflow when beta (or alpha) is large.
     """
     ux, uy, uz = _coords(u, px, pxy)
     gx, gy, gz = _coords(goal, px, pxy)
@@ -304,8 +308,18 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
         az = ez + _MOVES[d, 2]
         eta = eta_pow_by_d2[ax * ax + ay * ay + az * az]
         out_dirs[n] = d
-        out_weights[n] = (t if alpha == 1.0 else t ** alpha) * eta
+        if log_weights:
+            out_weights[n] = alpha * np.log(t) + eta
+        else:
+            out_weights[n] = (t if alpha == 1.0 else t ** alpha) * eta
         n += 1
+    if log_weights and n > 0:
+        top = out_weights[0]
+        for i in range(1, n):
+            if out_weights[i] > top:
+                top = out_weights[i]
+        for i in range(n):
+            out_weights[i] = np.exp(out_weights[i] - top)
     return n
 
 
@@ -341,14 +355,18 @@ def choose(out_weights, n, q0, state):
 
 @njit(cache=True)
 def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-             move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
-             stamp, seed, max_steps, backtrack, local_xi, local_tau0, path_cells, path_dirs):
+             move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
+             tabu, stamp, seed, max_steps, backtrack, local_xi, local_tau0, path_cells,
+             path_dirs):
     """One ant's tour from ``start`` (paper sec. 3.2).
 
-    The tour is kept as a stack in ``path_cells`` / ``path_dirs``; a dead end either pops the
-    stack (backtracking; the dead cell stays tabu) or ends the ant (discard).  At most
-    ``max_steps`` moves (forward or back) are made.  With ``local_xi > 0`` the ACS local update
-    tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is crossed.
+    The tour is kept as a stack in ``path_cells`` / ``path_dirs`` (each at least
+    ``min(max_steps, free cells) + 1`` long); a dead end either pops the stack (backtracking;
+    the dead cell stays tabu) or ends the ant (discard).  At most ``max_steps`` moves (forward
+    or back) are made.  A cell is tabu when ``tabu[cell]`` holds this ant's stamp; the stamp is
+    stored once and read back, so it is compared in the tabu array's own integer type.  With
+    ``local_xi > 0`` the ACS local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is
+    applied to each edge as it is crossed.
 
     Returns ``(length_of_stack, reached, cost, rows, nrows)``.
     """
@@ -358,6 +376,7 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
     top = 0
     path_cells[0] = start
     tabu[start] = stamp
+    stamp = tabu[start]
     u = start
     steps = 0
     reached = False
@@ -365,7 +384,7 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
         steps += 1
         n = candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets,
                               check_counts, tabu, stamp, slot, rows, background, alpha,
-                              eta_pow_by_d2, dirs, weights)
+                              eta_pow_by_d2, log_weights, dirs, weights)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -398,20 +417,40 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
 
 @njit(cache=True)
 def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-              move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
-              stamp0, seeds, max_steps, backtrack, local_xi, local_tau0, paths, dirs, lengths,
-              reached, costs):
-    """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones)."""
+              move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights,
+              q0, tabu, stamp0, seeds, max_steps, backtrack, local_xi, local_tau0, work_cells,
+              work_dirs, store_cells, store_dirs, offsets, reached, costs):
+    """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones).
+
+    Each tour is built in the shared work stack; the tours that reached the goal are copied
+    one after another into ``store_cells`` / ``store_dirs`` (grown as needed), ant ``k``'s at
+    ``offsets[k]:offsets[k + 1]``, so memory follows the tours, not ants x step cap.
+
+    Returns ``(rows, nrows, store_cells, store_dirs)``.
+    """
+    pos = 0
     for k in range(seeds.shape[0]):
         n, ok, c, rows, nrows = walk_ant(
             blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-            move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, q0, tabu,
-            stamp0 + k, seeds[k], max_steps, backtrack, local_xi, local_tau0, paths[k],
-            dirs[k])
-        lengths[k] = n
+            move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
+            tabu, stamp0 + k, seeds[k], max_steps, backtrack, local_xi, local_tau0,
+            work_cells, work_dirs)
         reached[k] = ok
         costs[k] = c
-    return rows, nrows
+        offsets[k] = pos
+        if ok:
+            if pos + n > store_cells.shape[0]:
+                cap = max(2 * store_cells.shape[0], pos + n)
+                grown_c = np.empty(cap, np.int64)
+                grown_d = np.empty(cap, np.int64)
+                grown_c[:pos] = store_cells[:pos]
+                grown_d[:pos] = store_dirs[:pos]
+                store_cells, store_dirs = grown_c, grown_d
+            store_cells[pos:pos + n] = work_cells[:n]
+            store_dirs[pos:pos + n - 1] = work_dirs[:n - 1]
+            pos += n
+    offsets[seeds.shape[0]] = pos
+    return rows, nrows, store_cells, store_dirs
 
 
 @njit(cache=True)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, fields
 
+import numpy as np
+
 from .errors import InvalidParameterError
 
 __all__ = [
@@ -35,6 +37,8 @@ def _num(owner, name, value, *, lo=None, hi=None, lo_open=False, hi_open=False,
          allow_none=False):
     if value is None and allow_none:
         return None
+    if isinstance(value, bool | np.bool_):
+        raise InvalidParameterError(f"{owner}: {name} must be a number, got {value!r}")
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -51,14 +55,24 @@ def _num(owner, name, value, *, lo=None, hi=None, lo_open=False, hi_open=False,
     return v
 
 
+#: Upper limit of every count (iterations, steps, patience...): far beyond any real run,
+#: low enough that buffers sized by it cannot overflow.
+MAX_COUNT = 2**31 - 1
+
+
 def _int(owner, name, value, *, lo=1, allow_none=False):
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value):
+    ok = not isinstance(value, bool | np.bool_) and isinstance(value, int | float | np.number)
+    if ok and isinstance(value, float | np.floating):
+        ok = math.isfinite(value) and float(value).is_integer()
+    if not ok:
         raise InvalidParameterError(f"{owner}: {name} must be a whole number, got {value!r}")
-    if int(value) < lo:
-        raise InvalidParameterError(f"{owner}: {name} must be >= {lo}, got {value!r}")
-    return int(value)
+    v = int(value)
+    if not lo <= v <= MAX_COUNT:
+        raise InvalidParameterError(
+            f"{owner}: {name} must be in {lo}..{MAX_COUNT:,}, got {value!r}")
+    return v
 
 
 def _choice(owner, name, value, options):

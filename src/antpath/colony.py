@@ -130,14 +130,22 @@ class AntColony:
 
     def _check(self):
         if isinstance(self.ants, bool) or not isinstance(self.ants, int | np.integer) \
-                or self.ants < 1:
-            raise InvalidParameterError(f"ants must be a whole number >= 1, got {self.ants!r}")
+                or not 1 <= self.ants <= MAX_ANTS:
+            raise InvalidParameterError(
+                f"ants must be a whole number in 1..{MAX_ANTS:,}, got {self.ants!r}")
         for attr, typ in _RULE_TYPES.items():
             val = getattr(self, attr)
             if val is not None and not isinstance(val, typ):
                 raise InvalidParameterError(f"{attr} must be a {typ.__name__}")
-        if self.tau0 is not None and not (math.isfinite(self.tau0) and self.tau0 > 0):
-            raise InvalidParameterError(f"tau0 must be a positive number, got {self.tau0!r}")
+        if self.tau0 is not None:
+            if isinstance(self.tau0, bool) or not isinstance(self.tau0, int | float | np.number) \
+                    or not (math.isfinite(self.tau0) and self.tau0 > 0):
+                raise InvalidParameterError(
+                    f"tau0 must be a positive number, got {self.tau0!r}")
+            if self.bounds is not None:
+                raise InvalidParameterError(
+                    "tau0 sets the initial pheromone without bounds; with MAX-MIN bounds "
+                    "pheromone starts at tau_max (turn bounds off or drop tau0)")
 
     # ------------------------------------------------------------ parameters
     def get_params(self) -> dict:
@@ -160,11 +168,17 @@ class AntColony:
         """
         kw = {a: getattr(self, a) for a in _RULE_TYPES}
         ants, tau0, name = self.ants, self.tau0, self.name
+        switched_off = set()
         for attr in _OPTIONAL_RULES:
             if attr in params:
                 on = params.pop(attr)
+                if not isinstance(on, bool | np.bool_):
+                    raise InvalidParameterError(
+                        f"{attr} switches a rule on or off and must be True or False, "
+                        f"got {on!r}")
                 if not on:
                     kw[attr] = None
+                    switched_off.add(attr)
                 elif kw[attr] is None:
                     kw[attr] = _RULE_TYPES[attr]()
         changes: dict[str, dict] = {}
@@ -179,6 +193,9 @@ class AntColony:
                 attr, fld = FLAT_PARAMS[key]
                 if value is None and attr in _OPTIONAL_RULES and kw[attr] is None:
                     continue
+                if attr in switched_off:
+                    raise InvalidParameterError(
+                        f"{key} belongs to {attr}, which the same call turns off")
                 changes.setdefault(attr, {})[fld] = value
             else:
                 raise InvalidParameterError(
@@ -213,6 +230,11 @@ class AntColony:
             goal (which proves nothing about reachability).
         """
         t0 = time.perf_counter()
+        if not isinstance(problem, Problem):
+            raise InvalidParameterError(
+                f"solve() needs a Problem, got {type(problem).__name__}")
+        if callback is not None and not callable(callback):
+            raise InvalidParameterError(f"callback must be callable, got {callback!r}")
         seed = resolve_seed(seed)
         rng = np.random.default_rng(seed)
         params = self.get_params()
@@ -240,12 +262,14 @@ class AntColony:
         if self.local_update is not None:
             local_tau0 = self.local_update.tau0 if self.local_update.tau0 is not None \
                 else tau_init
+        n_free = problem.grid.n_cells - problem.grid.n_occupied
         max_steps = self.construction.max_steps
         if max_steps is None:
-            n_free = problem.grid.n_cells - problem.grid.n_occupied
             octile = CostModel(climb_weight=0).lower_bound(problem.start, problem.goal)
-            max_steps = int(min(2 * n_free, 1000 + 100 * math.ceil(octile)))
+            max_steps = default_max_steps(n_free, octile)
         backtrack = self.construction.dead_end == "backtrack"
+        # a tour is a simple path, so its stack never holds more than the free cells
+        stack = min(max_steps, n_free) + 1
 
         n = problem.blocked.shape[0]
         slot = np.full(n, -1, np.int32)  # int32: 4 bytes a cell even on 60 M-cell maps
@@ -254,12 +278,15 @@ class AntColony:
         background = tau_init
         tabu = np.zeros(n, np.int32)
         stamp = 1
-        paths = np.empty((m, max_steps + 1), np.int64)
-        dirs = np.empty((m, max_steps + 1), np.int64)
-        lengths = np.empty(m, np.int64)
+        work_cells = np.empty(stack, np.int64)
+        work_dirs = np.empty(stack, np.int64)
+        store_cells = np.empty(1024, np.int64)
+        store_dirs = np.empty(1024, np.int64)
+        offsets = np.empty(m + 1, np.int64)
         reached = np.empty(m, np.bool_)
         costs = np.empty(m, np.float64)
-        eta_pow = eta_pow_table(problem.grid.shape, cs, tr.beta)
+        log_weights = needs_log_weights(problem.grid.shape, cs, tr.alpha, tr.beta)
+        eta_pow = eta_pow_table(problem.grid.shape, cs, tr.beta, log=log_weights)
         dir_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
 
         best_cost = math.inf
@@ -274,12 +301,16 @@ class AntColony:
         it = 0
         for it in range(1, stop.iterations + 1):
             seeds = rng.integers(0, 2**63 - 1, size=m, dtype=np.int64).astype(np.uint64)
-            rows, nrows = _kernels.construct(
+            if stamp + m >= 2**31:  # int32 stamps: start afresh long before they wrap
+                tabu[:] = 0
+                stamp = 1
+            rows, nrows, store_cells, store_dirs = _kernels.construct(
                 problem.blocked, px, pxy, problem.start_flat, problem.goal_flat,
                 problem.move_offsets, problem.check_offsets, problem.check_counts,
-                problem.move_costs, slot, rows, nrows, background, tr.alpha, eta_pow, tr.q0,
-                tabu, stamp, seeds, max_steps, backtrack, local_xi, local_tau0, paths, dirs,
-                lengths, reached, costs)
+                problem.move_costs, slot, rows, nrows, background, tr.alpha, eta_pow,
+                log_weights, tr.q0, tabu, stamp, seeds, max_steps, backtrack, local_xi,
+                local_tau0, work_cells, work_dirs, store_cells, store_dirs, offsets, reached,
+                costs)
             stamp += m
             ok = np.flatnonzero(reached)
             it_cost = math.inf
@@ -287,8 +318,8 @@ class AntColony:
             if ok.size:
                 k = int(ok[np.argmin(costs[ok])])
                 it_cost = float(costs[k])
-                it_cells = paths[k, :lengths[k]].copy()
-                it_dirs = dirs[k, :lengths[k] - 1].copy()
+                it_cells = store_cells[offsets[k]:offsets[k + 1]].copy()
+                it_dirs = store_dirs[offsets[k]:offsets[k + 1] - 1].copy()
                 if self.local_search is not None:
                     improved = _corridor_search(problem, it_cells, self.local_search.radius)
                     if improved is not None and improved[1] < it_cost:
@@ -307,7 +338,8 @@ class AntColony:
             # ---- global update: evaporation (eq. 7), then deposits (eqs. 8-9)
             _kernels.evaporate(rows, nrows, gu.rho)
             background *= gu.rho
-            for cells_k, dirs_k, cost_k in self._depositors(ok, paths, dirs, lengths, costs,
+            for cells_k, dirs_k, cost_k in self._depositors(ok, store_cells, store_dirs,
+                                                            offsets, costs,
                                                             it_cells, it_dirs, it_cost,
                                                             best_cells, best_dirs, best_cost):
                 amount = self._deposit_amounts(dirs_k, cost_k, problem.move_costs)
@@ -369,12 +401,13 @@ class AntColony:
                       parts.climb, seed, params, elapsed, history=history, stats=stats)
 
     # ------------------------------------------------------------ helpers
-    def _depositors(self, ok, paths, dirs, lengths, costs, it_cells, it_dirs, it_cost,
-                    best_cells, best_dirs, best_cost):
+    def _depositors(self, ok, store_cells, store_dirs, offsets, costs, it_cells, it_dirs,
+                    it_cost, best_cells, best_dirs, best_cost):
         who = self.global_update.depositors
         if who == "all":
             for k in ok:
-                yield paths[k, :lengths[k]], dirs[k, :lengths[k] - 1], float(costs[k])
+                a, b = offsets[k], offsets[k + 1]
+                yield store_cells[a:b], store_dirs[a:b - 1], float(costs[k])
         elif who == "iteration_best":
             if it_cells is not None:
                 yield it_cells, it_dirs, it_cost
@@ -390,11 +423,40 @@ class AntColony:
         return np.full(len(dirs_k), gu.q)
 
 
-def eta_pow_table(shape, cell_size: float, beta: float) -> np.ndarray:
-    """``eta**beta = d**-beta`` (paper eq. 4) for every squared cell distance in the grid."""
+MAX_ANTS = 1_000_000
+
+
+def default_max_steps(n_free: int, octile: float) -> int:
+    """Default step cap of an ant: ``min(2 * free cells, max(20000, 1000 + 100 * octile))``.
+
+    With backtracking a tour is a depth-first search, which reaches every reachable goal
+    within 2 x free cells moves; the cap keeps that completeness on maps of up to 10,000
+    free cells and bounds the time an ant can lose in a large map.
+    """
+    return int(min(2 * n_free, max(20_000, 1000 + 100 * math.ceil(octile))))
+
+
+def _log_eta(shape, cell_size: float):
     d2max = sum((int(s) - 1) ** 2 for s in shape)
     with np.errstate(divide="ignore"):
-        table = (cell_size * np.sqrt(np.arange(d2max + 1, dtype=np.float64))) ** (-beta)
+        return np.log(cell_size * np.sqrt(np.arange(d2max + 1, dtype=np.float64)))
+
+
+def needs_log_weights(shape, cell_size: float, alpha: float, beta: float) -> bool:
+    """Whether ``tau**alpha * eta**beta`` could leave float range (then weigh in log space)."""
+    logs = _log_eta(shape, cell_size)[1:]
+    span = beta * float(np.abs(logs).max()) if logs.size else 0.0
+    return span > 300 or alpha > 20
+
+
+def eta_pow_table(shape, cell_size: float, beta: float, *, log: bool = False) -> np.ndarray:
+    """``eta**beta = d**-beta`` (paper eq. 4) for every squared cell distance in the grid.
+
+    With ``log`` the table holds ``-beta * log(d)`` for the kernel's log-space weighing.
+    """
+    logd = _log_eta(shape, cell_size)
+    with np.errstate(invalid="ignore"):  # d = 0 (index 0) with beta = 0; overwritten below
+        table = -beta * logd if log else np.exp(-beta * logd)
     table[0] = np.inf  # never read: the goal itself is taken, not weighed
     return table
 
