@@ -9,6 +9,7 @@ nearest point of a box found by clamping, sharing no code with the module.
 
 import itertools
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -25,18 +26,25 @@ def box_gap_1d(lo1, hi1, lo2, hi2):
     return max(lo2 - hi1, lo1 - hi2, 0.0)
 
 
+def oracle_distance_sq(free_cell, occ_cell, cell_size, measure) -> Fraction:
+    """Exact squared distance in m² between a free cell (its centre, or its cube) and an
+    occupied cube, in rationals so that ties are decided right."""
+    cs = Fraction(cell_size)
+    total = Fraction(0)
+    for f, o in zip(free_cell, occ_cell, strict=True):
+        o_lo, o_hi = o * cs, (o + 1) * cs
+        if measure == "centre":
+            p = (f + Fraction(1, 2)) * cs
+            g = Fraction(box_gap_1d(p, p, o_lo, o_hi))
+        else:
+            g = Fraction(box_gap_1d(f * cs, (f + 1) * cs, o_lo, o_hi))
+        total += g * g
+    return total
+
+
 def oracle_distance(free_cell, occ_cell, cell_size, measure):
     """Distance in metres between a free cell (its centre, or its cube) and an occupied cube."""
-    total = 0.0
-    for f, o in zip(free_cell, occ_cell, strict=True):
-        o_lo, o_hi = o * cell_size, (o + 1) * cell_size
-        if measure == "centre":
-            p = (f + 0.5) * cell_size
-            g = box_gap_1d(p, p, o_lo, o_hi)
-        else:
-            g = box_gap_1d(f * cell_size, (f + 1) * cell_size, o_lo, o_hi)
-        total += g * g
-    return math.sqrt(total)
+    return math.sqrt(oracle_distance_sq(free_cell, occ_cell, cell_size, measure))
 
 
 def oracle_inflate(occ, r, cell_size, measure):
@@ -45,7 +53,8 @@ def oracle_inflate(occ, r, cell_size, measure):
     for c in itertools.product(*(range(n) for n in occ.shape)):
         if occ[c]:
             continue
-        if any(oracle_distance(c, o, cell_size, measure) < r for o in occupied):
+        if any(oracle_distance_sq(c, o, cell_size, measure) < Fraction(r) ** 2
+               for o in occupied):
             out[c] = True
     return out
 
@@ -65,7 +74,7 @@ def test_inflation_matches_the_definition(occ, r, cell, measure):
     # the guarantee itself: every free cell is >= r from every originally occupied cube
     for c in zip(*np.nonzero(~inflated.occupancy), strict=True):
         for o in zip(*np.nonzero(occ), strict=True):
-            assert oracle_distance(c, o, cell, measure) >= r
+            assert oracle_distance_sq(c, o, cell, measure) >= Fraction(r) ** 2
 
 
 @settings(max_examples=40, deadline=None)
@@ -115,6 +124,31 @@ def test_placement_is_kept_and_input_untouched():
     assert out.cell_size == 0.25 and np.array_equal(out.origin, g.origin) and out.name == "room"
     assert g.n_occupied == 1 and out.n_occupied > 1
     assert inflate(g, 0.0) is g
+
+
+def test_ties_are_decided_exactly():
+    # cell 0.3 m: the neighbour's centre is 0.15 m from the cube, the diagonal one
+    # sqrt(2)·0.15 m; a clearance equal to the float nearest each distance blocks the cell
+    # iff the exact distance is below it
+    occ = np.zeros((3, 3, 1), bool)
+    occ[0, 0, 0] = True
+    for cs in (0.3, 1.0, 0.1, 0.7):
+        g = VoxelGrid(occ, cell_size=cs)
+        for cell in [(1, 0, 0), (1, 1, 0), (2, 1, 0), (2, 2, 0)]:
+            exact = oracle_distance_sq(cell, (0, 0, 0), cs, "centre")
+            r = math.sqrt(exact)
+            for clearance in (r, math.nextafter(r, 0), math.nextafter(r, 9)):
+                want = exact < Fraction(clearance) ** 2
+                assert bool(inflate(g, clearance).occupancy[cell]) == want, (cs, cell)
+
+
+def test_a_huge_clearance_blocks_everything_and_an_overflowing_one_is_refused():
+    occ = np.zeros((5, 4, 3), bool)
+    occ[2, 1, 1] = True
+    g = VoxelGrid(occ, cell_size=1e-3)
+    assert inflate(g, 1e306).n_occupied == occ.size  # 1e309 cells: reach capped at the grid
+    with pytest.raises(InvalidParameterError, match="overflows"):
+        inflate(g, 1e308, margin=1e308)
 
 
 @pytest.mark.parametrize("kwargs", [dict(radius=-1), dict(radius=float("nan")),

@@ -161,9 +161,6 @@ def test_octomap_round_trip_keeps_cell_size_and_origin(tmp_path):
 
 
 # ------------------------------------------------------------------ inflation
-@pytest.mark.xfail(strict=True, reason="bug: inflate compares the rounded float sqrt of the "
-                   "squared distance, so a clearance of sqrt(0.5) leaves free a cell whose exact "
-                   "centre distance sqrt(1/2) is below it (documented guarantee is exact)")
 def test_inflation_guarantee_holds_exactly_at_a_rounding_tie():
     occ = np.zeros((3, 3, 1), bool)
     occ[0, 0, 0] = True
@@ -288,9 +285,6 @@ def test_failing_writer_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
 
 
 # ------------------------------------------------------------------ CLI
-@pytest.mark.xfail(strict=True, reason="bug: --uav-radius 1e308 --margin 1e308 sums to an "
-                   "infinite clearance and inflate raises OverflowError out of cli.main "
-                   "(traceback, not exit 2)")
 def test_cli_infinite_clearance_is_exit_2(capsys):
     rc = main([*PLAN, "--uav-radius", "1e308", "--margin", "1e308"])
     assert rc == 2

@@ -32,6 +32,7 @@ it.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -59,7 +60,31 @@ def _check(radius: float, margin: float, measure: str) -> float:
     if measure not in MEASURES:
         raise InvalidParameterError(
             f"clearance measure must be one of {', '.join(MEASURES)}, got {measure!r}")
-    return float(radius) + float(margin)
+    clearance = float(radius) + float(margin)
+    if not math.isfinite(clearance):
+        raise InvalidParameterError(f"the clearance radius {float(radius):g} m + margin "
+                                    f"{float(margin):g} m overflows; it must be a finite "
+                                    f"number of metres")
+    return clearance
+
+
+def _blocked(d2: np.ndarray, clearance: float, cell_size: float) -> np.ndarray:
+    """Exactly ``sqrt(d2) · cell_size < clearance``, without rounding at a tie.
+
+    ``d2`` holds exact squared distances in cell units (sums of squares of whole or half
+    cells, so ``4 · d2`` is a whole number).  Comparing rounded square roots -- or rounded
+    squares -- can fall on the wrong side when the distance equals the clearance to the last
+    bit (``clearance = sqrt(0.5)`` m against a cell ``sqrt(1/2)`` m away); instead the
+    threshold ``4 · clearance² / cell_size²`` is computed in exact rationals and the whole
+    numbers ``4 · d2`` are compared with it.
+    """
+    quarter_limit = 4 * Fraction(clearance) ** 2 / Fraction(cell_size) ** 2
+    # 4·d2 < limit  <=>  4·d2 <= ceil(limit) - 1, for the whole number 4·d2
+    most = math.ceil(quarter_limit) - 1
+    finite = np.isfinite(d2)
+    if most >= 2**53:  # beyond every distance a grid can hold: all found obstacles block
+        return finite
+    return finite & (4.0 * d2 <= float(most))
 
 
 def clearance_sq_cells(occupancy, *, reach: int, measure: str = "centre") -> np.ndarray:
@@ -130,10 +155,11 @@ def inflate(grid: VoxelGrid, radius: float, *, margin: float = 0.0,
     if clearance == 0 or grid.n_occupied == 0:
         return grid
     r_cells = clearance / grid.cell_size
-    reach = int(math.ceil(r_cells + 1.0))
+    # offsets beyond the grid cannot matter, so a huge clearance needs no huge reach
+    longest = max(grid.shape)
+    reach = longest if not r_cells < longest else int(math.ceil(r_cells + 1.0))
     d2 = clearance_sq_cells(grid.occupancy, reach=reach, measure=measure)
-    # compare distances, not squares: a tiny clearance must still block touching cells
-    return grid.with_occupancy(grid.occupancy | (np.sqrt(d2) * grid.cell_size < clearance))
+    return grid.with_occupancy(grid.occupancy | _blocked(d2, clearance, grid.cell_size))
 
 
 def distance_to_obstacles(grid: VoxelGrid, cell, *, measure: str = "centre") -> float:
