@@ -57,6 +57,9 @@ class _ExactPlanner:
 
     def solve(self, problem: Problem, *, seed: int | None = None, callback=None) -> Result:
         """Find an optimal path.  ``seed`` is recorded only; ``callback`` is unused."""
+        if not isinstance(problem, Problem):
+            raise InvalidParameterError(
+                f"solve() needs a Problem, got {type(problem).__name__}")
         t0 = time.perf_counter()
         path, cost, expanded = solve_exact(problem, heuristic=self._heuristic)
         elapsed = time.perf_counter() - t0
