@@ -190,9 +190,6 @@ def test_inflation_guarantee_with_cell_size_and_origin_exact_oracle():
 
 
 # ------------------------------------------------------------------ smoothing
-@pytest.mark.xfail(strict=True, reason="bug: spline smoothing makes the path longer than the "
-                   "planner's cell path (2.059 m vs 2.0 m around one corner); issue 5 requires "
-                   "smoothing never to lengthen the path")
 def test_spline_never_lengthens_the_cell_path():
     occ = np.zeros((4, 4, 1), bool)
     occ[1, 2, 0] = True

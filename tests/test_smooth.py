@@ -161,6 +161,19 @@ def test_spline_properties(data, radius):
     chords = np.sqrt((np.diff(pts, axis=0) ** 2).sum(axis=1))
     assert chords.max() <= grid.cell_size  # the fine step
     assert s.length_before == pytest.approx(r.length)
+    assert s.length <= s.length_before + 1e-9  # never longer than the planner's cell path
+
+
+def test_spline_around_a_single_corner_is_tightened_to_the_cell_path():
+    # the diagonal through the blocked corner is refused, so the shortcut is the cell path
+    # itself (2 m); any curve through its turning point is longer, so it is straightened
+    occ = np.zeros((4, 4, 1), bool)
+    occ[1, 2, 0] = True
+    r = AStar().solve(Problem(VoxelGrid(occ), (1, 1, 0), (2, 2, 0)))
+    s = spline(r)
+    assert s.length_before == pytest.approx(2.0) and s.length == pytest.approx(2.0)
+    assert s.stats["tightened_intervals"] == 2
+    assert polyline_is_free(occ, to_index(VoxelGrid(occ), s.waypoints_m))
 
 
 def test_spline_is_curvature_continuous_where_no_fallback():

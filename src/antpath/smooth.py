@@ -13,7 +13,10 @@ the Result itself is never modified.  Smoothing lives outside the planners.
   shortcut waypoints, chord-length parametrised, sampled at a fine step.  Each chord between
   consecutive samples is checked conservatively (every cell its bounding box touches must be
   free); where the curve would collide the waypoints are refined along the shortcut, and
-  what still collides falls back to the straight shortcut segment.
+  what still collides falls back to the straight shortcut segment.  The curve is never longer
+  than the planner's cell path: a curve through a waypoint where the path turns is longer
+  than the polyline there, so where the spline would exceed the cell path's length the
+  intervals that lengthen it most are straightened (to their shortcut segments) until it fits.
 
 Pass the grid the path was planned on (by default ``result.problem.grid`` -- the inflated
 grid when ``--uav-radius`` was used), so the smoothed path respects the same clearance.
@@ -290,6 +293,12 @@ def spline(result, *, grid: VoxelGrid | None = None, step: float | None = None,
         collision-free: spline chords by the conservative bounding-box check, and intervals
         that still collided after ``max_rounds`` by falling back to the straight shortcut
         segment (``stats["fallback_intervals"]``), which the exact traversal proved free.
+        Never longer than the planner's cell path (``length <= length_before``, up to float
+        rounding): where the spline would be, the intervals whose curve exceeds its chord the
+        most are replaced by their shortcut segments, largest excess first, until it is not
+        (``stats["tightened_intervals"]``; all of them gives the shortcut path, which the
+        triangle inequality keeps within the cell path).  Curvature is continuous except at
+        the joins of straightened or fallback intervals.
     """
     g = _checked(result, grid)
     cs = g.cell_size
@@ -309,25 +318,41 @@ def spline(result, *, grid: VoxelGrid | None = None, step: float | None = None,
         bad_chord = ~_chords_free(g, samples)
         bad = np.unique(owner[bad_chord])
         stats["rounds"] = rnd
-        if bad.size == 0:
-            stats["samples"] = len(samples)
-            stats["waypoints"] = len(pts)
-            return _make(result, "spline", samples, stats)
-        if rnd == max_rounds:
+        if bad.size == 0 or rnd == max_rounds:
             break
         mids = (pts[bad] + pts[bad + 1]) / 2  # on the (free) shortcut segment
         pts = np.insert(pts, bad + 1, mids, axis=0)
-    # fall back to straight chords on the intervals that still collide
-    bad_set = set(bad.tolist())
-    pieces = [pts[:1]]
-    for k in range(len(pts) - 1):
-        if k in bad_set:
-            pieces.append(_line_samples(pts[k:k + 2], step)[1:])
-        else:
-            pieces.append(samples[1:][owner == k])
-    samples = np.concatenate(pieces, axis=0)
-    stats.update(fallback_intervals=len(bad_set), samples=len(samples), waypoints=len(pts))
+    # intervals that still collide fall back to their straight shortcut segment
+    curve = [samples[1:][owner == k] for k in range(len(pts) - 1)]
+    straight = set(bad.tolist())
+    stats["fallback_intervals"] = len(straight)
+    # never longer than the planner's cell path: a curve through a waypoint where the path
+    # turns is longer than the two segments meeting there, and around a single corner the
+    # shortcut can be as long as the cell path itself.  Straighten the intervals whose curve
+    # exceeds its chord the most until the whole path fits (all straight is the shortcut,
+    # which the triangle inequality keeps within the cell path).
+    limit = sc.length_before
+    n = len(pts) - 1
+    lines = [_line_samples(pts[k:k + 2], step)[1:] for k in range(n)]
+    curve_len = [_piece_length(pts[k], curve[k]) for k in range(n)]
+    line_len = [_piece_length(pts[k], lines[k]) for k in range(n)]
+    total = sum(line_len[k] if k in straight else curve_len[k] for k in range(n))
+    tightened = 0
+    for k in sorted(range(n), key=lambda k: line_len[k] - curve_len[k]):  # most excess first
+        if total <= limit:
+            break
+        if k not in straight:
+            straight.add(k)
+            total += line_len[k] - curve_len[k]
+            tightened += 1
+    samples = np.concatenate([pts[:1]] + [lines[k] if k in straight else curve[k]
+                                          for k in range(n)], axis=0)
+    stats.update(tightened_intervals=tightened, samples=len(samples), waypoints=len(pts))
     return _make(result, "spline", samples, stats)
+
+
+def _piece_length(first: np.ndarray, piece: np.ndarray) -> float:
+    return polyline_length(np.concatenate([first[None, :], piece], axis=0))
 
 
 def _line_samples(pts: np.ndarray, step: float) -> np.ndarray:
