@@ -288,8 +288,6 @@ def test_cli_infinite_clearance_is_exit_2(capsys):
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
-@pytest.mark.xfail(strict=True, reason="bug: when --html (or --plot) cannot be written the "
-                   "plan exits 2 but the --export file was already written")
 @pytest.mark.parametrize("flag", ["--html", "--plot"])
 def test_cli_unwritable_view_output_leaves_no_export_file(tmp_path, capsys, flag):
     blocker = tmp_path / "blocker"
@@ -304,8 +302,6 @@ def test_cli_unwritable_view_output_leaves_no_export_file(tmp_path, capsys, flag
     assert not out.exists()
 
 
-@pytest.mark.xfail(strict=True, reason="bug: the error for an --html path that is a folder "
-                   "names the hidden temporary file (.NAME.xxxx.tmp), not the path given")
 def test_cli_html_into_a_folder_names_the_given_path(tmp_path, capsys):
     folder = tmp_path / "view"
     folder.mkdir()

@@ -82,6 +82,30 @@ def test_write_html_is_self_contained(tmp_path):
     assert len(html) > 1_000_000               # plotly.js itself is embedded
 
 
+def test_write_html_into_a_folder_names_the_path_given(tmp_path):
+    from antpath import InvalidParameterError
+
+    g = _tiny()
+    folder = tmp_path / "view"
+    folder.mkdir()
+    with pytest.raises(InvalidParameterError, match="is a folder") as exc:
+        V.write_html(V.scene_figure(g), folder)
+    assert str(folder) in str(exc.value) and ".tmp" not in str(exc.value)
+    assert [p.name for p in tmp_path.iterdir()] == ["view"]
+
+
+def test_cli_compare_checks_its_outputs_before_running(tmp_path, capsys):
+    from antpath.cli import main
+
+    blocker = tmp_path / "blocker"
+    blocker.write_text("x")
+    for extra in (["--out", str(blocker)], ["--html", str(tmp_path)]):
+        rc = main(["compare", "lab", "--pair", "case1", "--planners", "astar", "-q", *extra])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert rc == 2 and len(err) == 1
+    assert [p.name for p in tmp_path.iterdir()] == ["blocker"]
+
+
 # ------------------------------------------------------------------ the real browser
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium"
                                         if os.path.exists("/usr/bin/chromium") else None)

@@ -83,6 +83,7 @@ def _check_export_args(args) -> None:
                                     f"of {', '.join(EXPORT_SUFFIXES)}")
     if suffix in (".plan", ".waypoints") and args.home is None:
         raise InvalidParameterError(f"exporting {args.export!r} needs --home LAT,LON,ALT")
+    cli.check_output_path(args.export)
 
 
 def _plan_scene(args, scene: Scene) -> Scene:

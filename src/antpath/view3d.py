@@ -9,6 +9,7 @@ index, the paper's 1-based cell number and the cost so far (W, L and h up to tha
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 import plotly.graph_objects as go
@@ -188,6 +189,11 @@ def write_html(fig: go.Figure, path) -> None:
     The file is written whole or not at all; the plot's ``<div>`` has the id
     :data:`DIV_ID`.
     """
+    if Path(path).is_dir():  # else the rename fails naming the hidden temporary file
+        raise InvalidParameterError(f"{path}: is a folder, not a file")
     html = fig.to_html(include_plotlyjs=True, full_html=True, div_id=DIV_ID,
                        config={"displaylogo": False, "responsive": True})
-    write_text_atomic(path, html)
+    try:
+        write_text_atomic(path, html)
+    except OSError as exc:  # name the file asked for, not the temporary one
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
