@@ -232,3 +232,20 @@ def test_progress_is_quiet_when_not_a_terminal(capsys):
         bar.colony_callback()({"iteration": 1, "iterations": 3, "best_cost": 1.0})
         bar.advance(3)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("rows, overall", [
+    (["agrees", "agrees"], "agrees"),
+    (["agrees", "not shown"], "partly"),
+    (["agrees", "disagrees"], "partly"),
+    (["partly", "not shown"], "partly"),
+    (["disagrees", "not shown"], "disagrees"),
+    (["disagrees"], "disagrees"),
+    (["not shown", "not shown"], "not shown"),
+    ([], "not shown"),
+])
+def test_overall_verdict_from_the_rows(rows, overall):
+    from antpath.experiment import _verdict
+
+    got = _verdict("k", "claim", "measure", [{"verdict": v} for v in rows], lambda r: "row")
+    assert got["verdict"] == overall

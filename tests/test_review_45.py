@@ -335,9 +335,6 @@ def _study(rates: dict[str, int], n: int = 30) -> dict:
                              "runs": _runs(s, n)} for v, s in rates.items()}}
 
 
-@pytest.mark.xfail(strict=True, reason="bug: evaluate_claims reports the overall verdict "
-                   "'partly' for rows that only disagree or are not shown, although no row "
-                   "agrees with the paper")
 def test_overall_verdict_is_not_partly_when_nothing_agrees():
     data = {"config": {"variants": ["paper", "ant_system", "ant_colony_system"]},
             "studies": {"case1": _study({"paper": 0, "ant_system": 30,

@@ -449,12 +449,12 @@ def _verdict(key: str, claim: str, measure: str, rows: list[dict],
     verdicts = {r["verdict"] for r in rows}
     if verdicts == {"agrees"}:
         overall = "agrees"
-    elif verdicts == {"disagrees"}:
-        overall = "disagrees"
-    elif verdicts <= {"not shown"}:
-        overall = "not shown"
-    else:
+    elif verdicts & {"agrees", "partly"}:  # some support, not everywhere
         overall = "partly"
+    elif "disagrees" in verdicts:  # nothing supports it and something contradicts it
+        overall = "disagrees"
+    else:
+        overall = "not shown"
     return {"key": key, "claim": claim, "measure": measure, "verdict": overall,
             "rows": rows, "evidence": [f"{line(r)}: {r['verdict']}" for r in rows]}
 
