@@ -108,6 +108,8 @@ def test_qgc_wpl_110(tmp_path):
     assert fields[0][2] == "0" and float(fields[0][10]) == HOME.alt      # home AMSL
     assert [int(f[3]) for f in fields[1:]] == [22] + [16] * (len(WPTS) - 1)
     assert all(f[2] == "3" and f[11] == "1" for f in fields[1:])
+    assert all(f[7] == "0.0" for f in fields)  # yaw 0: readers refuse "nan" in this format
+    assert "nan" not in path.read_text().lower()
     home, rows = read_qgc_wpl(path)
     assert home == (HOME.lat, HOME.lon, HOME.alt)
     assert np.allclose(read_waypoints_file(path, heading_deg=30.0), WPTS, atol=1e-6)

@@ -8,7 +8,7 @@ suffix         content
 ``.plan``      QGroundControl plan (JSON): a takeoff item at the first waypoint, then one
                ``MAV_CMD_NAV_WAYPOINT`` per waypoint, ``MAV_FRAME_GLOBAL_RELATIVE_ALT``
 ``.waypoints`` MAVLink plain-text mission ``QGC WPL 110``: line 0 the home position, then the
-               same items as the ``.plan``
+               same items as the ``.plan`` (yaw 0 where the ``.plan`` has ``null``)
 =============  ==============================================================================
 
 Local metres become latitude/longitude/altitude through a :class:`GeoReference`: the map's
@@ -150,7 +150,7 @@ def _items(geo: GeoReference, pts: np.ndarray) -> list[tuple[int, list[float]]]:
     out = []
     for k, (lat, lon, alt) in enumerate(g.tolist()):
         cmd = MAV_CMD_NAV_TAKEOFF if k == 0 else MAV_CMD_NAV_WAYPOINT
-        # yaw NaN: keep the vehicle's yaw behaviour (MAV_CMD docs)
+        # yaw NaN: "use the current system yaw heading mode" (MAV_CMD_NAV_WAYPOINT param 4)
         out.append((cmd, [0.0, 0.0, 0.0, math.nan, lat, lon, alt]))
     return out
 
@@ -194,9 +194,16 @@ def plan_document(pts, geo: GeoReference, *, firmware: str = "px4",
 
 
 def qgc_wpl_text(pts, geo: GeoReference) -> str:
-    """MAVLink plain-text mission ``QGC WPL 110`` (tab-separated) for waypoints ``pts``."""
+    """MAVLink plain-text mission ``QGC WPL 110`` (tab-separated) for waypoints ``pts``.
+
+    The yaw (param 4) is written as 0, not NaN: MAVLink documents NaN as "use the system's
+    yaw heading mode", but Mission Planner refuses a ``.waypoints`` line holding ``nan`` and
+    ArduPilot (the main user of this format, which does not use a waypoint's yaw, per
+    mavlink/mavlink#695) rejects NaN in places; its maintainers advise 0 (pymavlink issue
+    #1096).  The ``.plan`` keeps QGroundControl's own encoding of NaN, ``null``.
+    """
     def fmt(v: float) -> str:
-        return "nan" if math.isnan(v) else repr(float(v))
+        return repr(float(0.0 if math.isnan(v) else v))
 
     rows = ["QGC WPL 110"]
     home = [0.0, 0.0, 0.0, 0.0, geo.lat, geo.lon, geo.alt]
