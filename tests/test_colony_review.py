@@ -1,6 +1,6 @@
 """Independent review of the ant colony against issue 3 and paper sec. 3.
 
-Known defects are ``xfail(strict=True)`` with the bug in ``reason``; the unmarked tests add
+Tests that first pinned defects found in review (now fixed) stand beside ones that add
 coverage the other colony tests lack (a plain-Python reference of the pheromone bookkeeping,
 hand computations of eqs. 6-9 and the MAX-MIN bounds, edge cases, the CLI).
 """

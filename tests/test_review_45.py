@@ -1,6 +1,6 @@
 """Independent review of issues 4 (figures, 3D view, experiment) and 5 (map formats, UAV size,
-smoothing, export).  Each ``xfail(strict=True)`` test pins a defect found in review; the others
-add coverage of behaviour that was checked and found right."""
+smoothing, export).  Many tests here pinned defects found in review (now fixed); the others add
+coverage of behaviour that was checked and found right."""
 
 import itertools
 import json
