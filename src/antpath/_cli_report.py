@@ -42,24 +42,11 @@ def _plan_options(plan) -> None:
                    help="figure formats for --plot (default png,svg)")
 
 
-def check_output_folder(path) -> None:
-    """Fail before a long run, not after it, when the folder ``path`` cannot be created
-    (a file stands where it or one of its parents should be)."""
-    p = Path(path)
-    if p.exists() and not p.is_dir():
-        raise InvalidParameterError(f"{p}: is a file, not a folder")
-    parent = p.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not parent.is_dir():
-        raise InvalidParameterError(f"{p}: cannot be created, {parent} is not a folder")
-
-
 def _plan_check_outputs(args, scene):
     """Check ``--plot`` and ``--html`` before any planning time is spent (and before
     ``--export`` is written), like ``--out``."""
     if getattr(args, "plot", None):
-        check_output_folder(args.plot)
+        cli.check_output_folder(args.plot)
     if getattr(args, "html", None):
         cli.check_output_path(args.html)
     return scene
@@ -126,7 +113,7 @@ def _run_experiment(args) -> int:
     from .experiment import N_FIGURES, n_runs, run_paper_experiment, write_report
     if args.experiment != "paper":  # pragma: no cover - argparse restricts the choice
         raise InvalidParameterError(f"unknown experiment {args.experiment!r}")
-    check_output_folder(args.out)
+    cli.check_output_folder(args.out)
     total = n_runs(args.seeds, args.variants)
     with Progress(total, "experiment paper", quiet=args.quiet) as bar:
         exp = run_paper_experiment(seeds=args.seeds, ants=args.ants,
@@ -172,7 +159,7 @@ def _run_compare(args) -> int:
     from .exact import AStar
     from .experiment import compare, compare_rows, compare_table, write_compare
     if args.out:
-        check_output_folder(args.out)
+        cli.check_output_folder(args.out)
     if args.html:
         cli.check_output_path(args.html)
     scene = load_scene(args.map)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from pathlib import Path
 
 from . import scenes
 from .cost import CLIMB_MODES, CostModel
@@ -208,18 +209,29 @@ def summary(result: Result) -> str:
             f"seed {result.seed}\n  cells: {shown}")
 
 
-def check_output_path(path) -> None:
-    """Fail before a long run, not after it, when ``path`` cannot be written."""
-    from pathlib import Path
-
-    p = Path(path)
-    if p.is_dir():
-        raise InvalidParameterError(f"{p}: is a folder, not a file")
+def _check_creatable(p: Path) -> None:
     parent = p.parent
     while not parent.exists() and parent != parent.parent:
         parent = parent.parent
     if not parent.is_dir():
         raise InvalidParameterError(f"{p}: cannot be created, {parent} is not a folder")
+
+
+def check_output_path(path) -> None:
+    """Fail before a long run, not after it, when the file ``path`` cannot be written."""
+    p = Path(path)
+    if p.is_dir():
+        raise InvalidParameterError(f"{p}: is a folder, not a file")
+    _check_creatable(p)
+
+
+def check_output_folder(path) -> None:
+    """Fail before a long run, not after it, when the folder ``path`` cannot be created
+    (a file stands where it or one of its parents should be)."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InvalidParameterError(f"{p}: is a file, not a folder")
+    _check_creatable(p)
 
 
 def cmd_plan(args) -> int:
