@@ -63,6 +63,13 @@ def _less(hf, hg, i, j):
     return hf[i] < hf[j] or (hf[i] == hf[j] and hg[i] > hg[j])
 
 
+@njit(cache=True, inline="always")
+def _swap(hf, hg, hn, i, j):
+    hf[i], hf[j] = hf[j], hf[i]
+    hg[i], hg[j] = hg[j], hg[i]
+    hn[i], hn[j] = hn[j], hn[i]
+
+
 @njit(cache=True)
 def _heap_push(hf, hg, hn, size, f, g, node):
     if size == hf.shape[0]:
@@ -81,9 +88,7 @@ def _heap_push(hf, hg, hn, size, f, g, node):
     while i > 0:
         parent = (i - 1) >> 1
         if _less(hf, hg, i, parent):
-            hf[i], hf[parent] = hf[parent], hf[i]
-            hg[i], hg[parent] = hg[parent], hg[i]
-            hn[i], hn[parent] = hn[parent], hn[i]
+            _swap(hf, hg, hn, i, parent)
             i = parent
         else:
             break
@@ -108,9 +113,7 @@ def _heap_pop(hf, hg, hn, size):
         if right < size and _less(hf, hg, right, left):
             best = right
         if _less(hf, hg, best, i):
-            hf[i], hf[best] = hf[best], hf[i]
-            hg[i], hg[best] = hg[best], hg[i]
-            hn[i], hn[best] = hn[best], hn[i]
+            _swap(hf, hg, hn, i, best)
             i = best
         else:
             break
