@@ -108,7 +108,10 @@ def fmt_t(s: float) -> str:
 
 
 def fmt_pct(x: float, digits: int = 2) -> str:
-    return "-" if not math.isfinite(x) else f"{100 * x:.{digits}f} %"
+    if not math.isfinite(x):
+        return "-"
+    text = f"{100 * x:.{digits}f}"
+    return f"{text.lstrip('-') if float(text) == 0 else text} %"  # no "-0.00 %"
 
 
 def fmt_num(x: float, digits: int = 3) -> str:
