@@ -27,18 +27,22 @@ def _legal(blocked, p, d, check_offsets, check_counts):
     return True
 
 
+# The 26 moves (dx, dy, dz) in the order of antpath.problem.MOVES.
+_MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                   if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
+
+
 @njit(cache=True, inline="always")
 def _coords(p, px, pxy):
     return p % px, (p // px) % (pxy // px), p // pxy
 
 
 @njit(cache=True, inline="always")
-def _lower_bound(p, goal, px, pxy, cell_size, climb_weight, climb_abs):
-    x, y, z = _coords(p, px, pxy)
-    gx, gy, gz = _coords(goal, px, pxy)
-    a = abs(x - gx)
-    b = abs(y - gy)
-    c = abs(z - gz)
+def _lower_bound(a, b, c, dz, cell_size, climb_weight, climb_abs):
+    """Consistent lower bound on W for offsets |a|, |b|, |c| to the goal and climb dz to go."""
+    a = abs(a)
+    b = abs(b)
+    c = abs(c)
     # sort so that a >= b >= c
     if a < b:
         a, b = b, a
@@ -47,7 +51,6 @@ def _lower_bound(p, goal, px, pxy, cell_size, climb_weight, climb_abs):
     if a < b:
         a, b = b, a
     octile = 1.7320508075688772 * c + 1.4142135623730951 * (b - c) + (a - b)
-    dz = gz - z
     if climb_abs:
         climb = abs(dz)
     else:
@@ -70,21 +73,15 @@ def _swap(hf, hg, hn, i, j):
     hn[i], hn[j] = hn[j], hn[i]
 
 
-@njit(cache=True)
-def _heap_push(hf, hg, hn, size, f, g, node):
-    if size == hf.shape[0]:
-        cap = hf.shape[0] * 2
-        nf = np.empty(cap, np.float64)
-        ng = np.empty(cap, np.float64)
-        nn = np.empty(cap, np.int64)
-        nf[:size] = hf[:size]
-        ng[:size] = hg[:size]
-        nn[:size] = hn[:size]
-        hf, hg, hn = nf, ng, nn
-    i = size
-    hf[i] = f
-    hg[i] = g
-    hn[i] = node
+@njit(cache=True, inline="always")
+def _grow(a, size):
+    out = np.empty(a.shape[0] * 2, a.dtype)
+    out[:size] = a[:size]
+    return out
+
+
+@njit(cache=True, inline="always")
+def _sift_up(hf, hg, hn, i):
     while i > 0:
         parent = (i - 1) >> 1
         if _less(hf, hg, i, parent):
@@ -92,17 +89,10 @@ def _heap_push(hf, hg, hn, size, f, g, node):
             i = parent
         else:
             break
-    return hf, hg, hn, size + 1
 
 
-@njit(cache=True)
-def _heap_pop(hf, hg, hn, size):
-    node = hn[0]
-    g = hg[0]
-    size -= 1
-    hf[0] = hf[size]
-    hg[0] = hg[size]
-    hn[0] = hn[size]
+@njit(cache=True, inline="always")
+def _sift_down(hf, hg, hn, size):
     i = 0
     while True:
         left = 2 * i + 1
@@ -117,7 +107,10 @@ def _heap_pop(hf, hg, hn, size):
             i = best
         else:
             break
-    return node, g, size
+
+
+# The heap is three parallel arrays (f, g, node) grown by doubling in the search loop itself;
+# pushes and pops are inlined sifts, which keeps the arrays out of function returns.
 
 
 # ============================================================ exact search
@@ -146,14 +139,22 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
     g[start] = 0.0
     parent[start] = -1
     state[start] = 1
+    gx, gy, gz = _coords(goal, px, pxy)
+    ux = uy = uz = 0
     h0 = 0.0
     if use_heuristic:
-        h0 = _lower_bound(start, goal, px, pxy, cell_size, climb_weight, climb_abs)
-    hf, hg, hn, size = _heap_push(hf, hg, hn, size, h0, 0.0, start)
+        sx, sy, sz = _coords(start, px, pxy)
+        h0 = _lower_bound(sx - gx, sy - gy, sz - gz, gz - sz, cell_size, climb_weight,
+                          climb_abs)
+    hf[0], hg[0], hn[0] = h0, 0.0, start
+    size = 1
     expanded = 0
     found = False
     while size > 0:
-        u, gu, size = _heap_pop(hf, hg, hn, size)
+        u, gu = hn[0], hg[0]
+        size -= 1
+        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
+        _sift_down(hf, hg, hn, size)
         if state[u] == 2:
             continue
         state[u] = 2
@@ -161,6 +162,8 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
         if u == goal:
             found = True
             break
+        if use_heuristic:
+            ux, uy, uz = _coords(u, px, pxy)
         for d in range(26):
             v = u + move_offsets[d]
             sv = state[v]
@@ -175,8 +178,16 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
                 parent[v] = u
                 f = gv
                 if use_heuristic:
-                    f += _lower_bound(v, goal, px, pxy, cell_size, climb_weight, climb_abs)
-                hf, hg, hn, size = _heap_push(hf, hg, hn, size, f, gv, v)
+                    vx = ux + _MOVES[d, 0]
+                    vy = uy + _MOVES[d, 1]
+                    vz = uz + _MOVES[d, 2]
+                    f += _lower_bound(vx - gx, vy - gy, vz - gz, gz - vz, cell_size,
+                                      climb_weight, climb_abs)
+                if size == hf.shape[0]:
+                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+                hf[size], hg[size], hn[size] = f, gv, v
+                _sift_up(hf, hg, hn, size)
+                size += 1
     if not found:
         return np.empty(0, np.int64), _INF, expanded
     length = 0
@@ -209,9 +220,13 @@ def cost_to_go(blocked, goal, move_offsets, check_offsets, check_counts, move_co
     hn = np.empty(cap, np.int64)
     size = 0
     dist[goal] = 0.0
-    hf, hg, hn, size = _heap_push(hf, hg, hn, size, 0.0, 0.0, goal)
+    hf[0], hg[0], hn[0] = 0.0, 0.0, goal
+    size = 1
     while size > 0:
-        v, dv, size = _heap_pop(hf, hg, hn, size)
+        v, dv = hn[0], hg[0]
+        size -= 1
+        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
+        _sift_down(hf, hg, hn, size)
         if closed[v]:
             continue
         closed[v] = 1
@@ -225,7 +240,11 @@ def cost_to_go(blocked, goal, move_offsets, check_offsets, check_counts, move_co
             du = dv + move_costs[d]
             if du < dist[u]:
                 dist[u] = du
-                hf, hg, hn, size = _heap_push(hf, hg, hn, size, du, du, u)
+                if size == hf.shape[0]:
+                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+                hf[size], hg[size], hn[size] = du, du, u
+                _sift_up(hf, hg, hn, size)
+                size += 1
     return dist
 
 
@@ -265,11 +284,6 @@ def ensure_row(slot, rows, nrows, u, background):
         rows[nrows, d] = background
     slot[u] = nrows
     return rows, nrows + 1, nrows
-
-
-# The 26 moves (dx, dy, dz) in the order of antpath.problem.MOVES.
-_MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                   if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
 
 
 @njit(cache=True)
