@@ -117,20 +117,20 @@ def _sift_down(hf, hg, hn, size):
 @njit(cache=True)
 def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets,
                       check_counts, move_costs, cell_size, climb_weight, climb_abs,
-                      use_heuristic):
+                      use_heuristic, state, g, parent):
     """A* (``use_heuristic``) or Dijkstra from ``start`` to ``goal``.
+
+    ``state``, ``g`` and ``parent`` are the caller's workspace, as long as ``blocked``:
+    ``state`` must be all zero (0 unseen, 1 open, 2 closed) and is left all zero again;
+    ``g`` and ``parent`` are read only where ``state > 0``.  So a search touches memory in
+    proportion to what it visits, and one workspace serves query after query.
 
     Returns ``(path, cost, expanded)``: the flat cells of an optimal path (empty when the
     goal is unreachable), its cost W accumulated edge by edge along the path, and the
     number of expanded nodes.
     """
-    n = blocked.shape[0]
-    # state: 0 unseen, 1 open, 2 closed.  np.zeros maps zeroed pages lazily, and g/parent are
-    # read only where state > 0, so a search touches memory in proportion to what it visits
-    # rather than to the map (a full np.full(n, inf) alone costs tens of ms on large maps).
-    state = np.zeros(n, np.uint8)
-    g = np.empty(n, np.float64)
-    parent = np.empty(n, np.int64)
+    touched = np.empty(1024, np.int64)
+    n_touched = 0
     cap = 1024
     hf = np.empty(cap, np.float64)
     hg = np.empty(cap, np.float64)
@@ -139,6 +139,8 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
     g[start] = 0.0
     parent[start] = -1
     state[start] = 1
+    touched[0] = start
+    n_touched = 1
     gx, gy, gz = _coords(goal, px, pxy)
     ux = uy = uz = 0
     h0 = 0.0
@@ -173,6 +175,11 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
                 continue
             gv = gu + move_costs[d]
             if sv == 0 or gv < g[v]:
+                if sv == 0:
+                    if n_touched == touched.shape[0]:
+                        touched = _grow(touched, n_touched)
+                    touched[n_touched] = v
+                    n_touched += 1
                 state[v] = 1
                 g[v] = gv
                 parent[v] = u
@@ -189,7 +196,11 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
                 _sift_up(hf, hg, hn, size)
                 size += 1
     if not found:
+        for i in range(n_touched):
+            state[touched[i]] = 0
         return np.empty(0, np.int64), _INF, expanded
+    for i in range(n_touched):
+        state[touched[i]] = 0
     length = 0
     v = goal
     while v != -1:

@@ -9,6 +9,7 @@ plus k times the remaining climb), so both return the optimum W, or the status
 from __future__ import annotations
 
 import math
+import threading
 import time
 
 import numpy as np
@@ -21,14 +22,36 @@ from .result import Result
 __all__ = ["AStar", "Dijkstra", "solve_exact", "cost_to_go"]
 
 
+class _Workspace(threading.local):
+    """Search arrays kept between queries on maps of the same size (one set per thread).
+
+    The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
+    the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
+    the search itself.
+    """
+
+    def __init__(self):
+        self.arrays = None
+
+    def get(self, n: int):
+        if self.arrays is None or self.arrays[0].shape[0] != n:
+            self.arrays = (np.zeros(n, np.uint8), np.empty(n, np.float64),
+                           np.empty(n, np.int64))
+        return self.arrays
+
+
+_WORKSPACE = _Workspace()
+
+
 def solve_exact(problem: Problem, *, heuristic: bool = True):
     """Run the exact kernel; return ``(path_cells (n, 3), cost W, expanded)``."""
     px, py, _ = problem.padded_shape
+    state, g, parent = _WORKSPACE.get(problem.blocked.shape[0])
     flat, cost, expanded = _kernels.best_first_search(
         problem.blocked, px, px * py, problem.start_flat, problem.goal_flat,
         problem.move_offsets, problem.check_offsets, problem.check_counts,
         problem.move_costs, problem.grid.cell_size, problem.cost.climb_weight,
-        problem.cost.climb == "abs", heuristic)
+        problem.cost.climb == "abs", heuristic, state, g, parent)
     return problem.from_flat(flat).reshape(-1, 3), float(cost), int(expanded)
 
 

@@ -209,6 +209,22 @@ class VoxelGrid:
         p = np.asarray(points, dtype=float)
         return np.floor((p - self.origin) / self.cell_size).astype(np.int64)
 
+    def padded_blocked(self) -> np.ndarray:
+        """Occupancy with a one-cell blocked border, flat, x fastest, as ``uint8``.
+
+        The kernels' view of the map; computed once per grid (grids are immutable) and
+        read-only, so every problem on this grid shares it.
+        """
+        cached = getattr(self, "_padded", None)
+        if cached is None:
+            nx, ny, nz = self.shape
+            pad = np.ones((nx + 2, ny + 2, nz + 2), dtype=np.uint8, order="F")
+            pad[1:-1, 1:-1, 1:-1] = self._occ
+            cached = pad.ravel(order="F")  # a view: x varies fastest
+            cached.setflags(write=False)
+            self._padded = cached
+        return cached
+
     # --------------------------------------------------------------- helpers
     def with_occupancy(self, occupancy, *, name: str | None = None) -> VoxelGrid:
         """A new grid with the same placement and a different occupancy array."""

@@ -93,9 +93,7 @@ class Problem:
         px, py, _ = self.padded_shape
         self.strides = np.array([1, px, px * py], dtype=np.int64)
         # Blocked border: anything outside the grid counts as occupied.
-        pad = np.ones(self.padded_shape, dtype=np.uint8, order="F")
-        pad[1:-1, 1:-1, 1:-1] = self.grid.occupancy
-        self.blocked = pad.ravel(order="F")  # a view: x varies fastest
+        self.blocked = self.grid.padded_blocked()
         self.move_offsets = MOVES @ self.strides
         checks = np.zeros((26, 7), dtype=np.int64)
         counts = np.zeros(26, dtype=np.int64)
@@ -112,7 +110,7 @@ class Problem:
         self.start_flat = self.to_flat(self.start)
         self.goal_flat = self.to_flat(self.goal)
         # planners share a Problem: none may change its tables
-        for table in (self.blocked, self.strides, self.move_offsets, self.check_offsets,
+        for table in (self.strides, self.move_offsets, self.check_offsets,
                       self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
             table.setflags(write=False)
 
