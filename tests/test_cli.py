@@ -260,3 +260,16 @@ def test_module_entry_point_runs():
     p = subprocess.run([sys.executable, "-m", "antpath.cli", "scenes"], capture_output=True,
                        text=True, timeout=120)
     assert p.returncode == 0 and "lab: 10x10x5" in p.stdout
+
+
+def test_negative_values_stay_with_their_option(capsys, tmp_path):
+    # argparse alone would read "-1,0,0" as an unknown option
+    code, _, err = run(capsys, "plan", "lab", "--start", "-1,0,0", "--goal", "1,1,1",
+                       "--planner", "astar")
+    assert code == 2 and "start -1,0,0 is outside" in err
+    plan = tmp_path / "m.plan"
+    code, _, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar", "-q",
+                       "--export", plan, "--home", "-33.86,151.2,10", "--heading", "-30")
+    assert code == 0, err
+    home = json.loads(plan.read_text())["mission"]["plannedHomePosition"]
+    assert home[0] == pytest.approx(-33.86) and home[1] == pytest.approx(151.2)

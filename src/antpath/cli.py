@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -293,6 +294,28 @@ def register_command(name: str, setup, run) -> None:
 _EXTRA_COMMANDS: list = []
 
 
+def _join_negative_values(argv):
+    """``--opt -1,2,3`` -> ``--opt=-1,2,3``: argparse would take ``-1,2,3`` for an option.
+
+    Coordinates and numbers may well be negative (a southern latitude for ``--home``, a
+    heading of -30 degrees), so a value that looks like a negative number is kept with its
+    option.
+    """
+    out = []
+    it = iter(str(a) for a in argv)
+    for tok in it:
+        out.append(tok)
+        if tok.startswith("--") and "=" not in tok:
+            nxt = next(it, None)
+            if nxt is None:
+                break
+            if re.match(r"^-\.?\d", nxt):
+                out[-1] = f"{tok}={nxt}"
+            else:
+                out.append(nxt)
+    return out
+
+
 def main(argv=None) -> int:
     from . import _cli_ext  # noqa: F401  (modules that register options and commands)
 
@@ -302,7 +325,7 @@ def main(argv=None) -> int:
         for setup in _EXTRA_COMMANDS:
             setup(sub)
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
         return COMMANDS[args.command](args)
     except AntpathError as exc:
         msg = str(exc)

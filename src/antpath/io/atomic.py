@@ -11,7 +11,15 @@ __all__ = ["atomic_write", "write_text_atomic", "write_bytes_atomic"]
 
 
 def _umask() -> int:
-    mask = os.umask(0)
+    """The process umask, read without changing it where the OS allows (Linux)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0)  # elsewhere: briefly set and restore it
     os.umask(mask)
     return mask
 

@@ -63,7 +63,8 @@ _PAIR_KEYS = ("name", "start", "goal", "start_cell", "goal_cell")
 
 def _toml_str(value: str) -> str:
     """A TOML basic string; JSON's escapes are valid TOML escapes."""
-    return json.dumps(str(value), ensure_ascii=False).replace("\x7f", "\\u007f")
+    text = str(value).encode("utf-8", "replace").decode("utf-8")  # lone surrogates -> ?
+    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")
 
 
 def _line_of(text: str, header: str, index: int) -> int | None:
