@@ -11,11 +11,15 @@ import argparse
 import math
 import re
 import sys
+import time
 from pathlib import Path
+
+import numpy as np
 
 from . import scenes
 from .cost import CLIMB_MODES, CostModel
 from .errors import AntpathError, InvalidParameterError
+from .grid import VoxelGrid
 from .io.atomic import write_text_atomic
 from .io.maps import load_scene, save_map
 from .planners import make_planner, planner_names
@@ -192,6 +196,16 @@ def build_problem(args, scene) -> Problem:
     return Problem(scene.grid, start, goal, cost=cost, corner=args.corner)
 
 
+def warm_up(planner, problem: Problem) -> float:
+    """Solve a 3-cell problem with the same rules so that compiling (or loading) the numba
+    kernels is not timed as part of the real run; return the seconds it took."""
+    t0 = time.perf_counter()
+    tiny = Problem(VoxelGrid(np.zeros((3, 1, 1), bool)), (0, 0, 0), (2, 0, 0),
+                   cost=problem.cost, corner=problem.corner)
+    planner.solve(tiny, seed=0)
+    return time.perf_counter() - t0
+
+
 def default_planner() -> str:
     return "paper" if "paper" in planner_names() else "astar"
 
@@ -247,6 +261,7 @@ def cmd_plan(args) -> int:
     for hook in PLAN_PLANNER_PARAMS:
         params.update(hook(args, name))
     planner = make_planner(name, **params)
+    compile_s = warm_up(planner, problem)
     with Progress(1, f"plan {name}", quiet=args.quiet) as bar:
         result = planner.solve(problem, seed=args.seed, callback=bar.colony_callback())
         bar.advance()
@@ -259,6 +274,9 @@ def cmd_plan(args) -> int:
         write_text_atomic(args.out, to_json(result.to_dict()))
     if not args.quiet or not result.solved:
         print(summary(result))
+        if compile_s > 1.0:
+            print(f"  (first run of these kernels here: {compile_s:.1f} s to compile them, "
+                  f"not counted above; later runs load them from numba's disk cache)")
     return EXIT_OK if result.solved else EXIT_NO_PATH
 
 
