@@ -42,7 +42,8 @@ def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
     count = _kernels.candidate_weights(
         problem.blocked, px, px * py, u, problem.goal_flat, problem.move_offsets,
         problem.check_offsets, problem.check_counts, tabu, 1, slot, rows_arr, 1.0, alpha,
-        eta_pow_table(problem.grid.shape, problem.grid.cell_size, beta), False, dirs, w)
+        eta_pow_table(problem.grid.shape, problem.grid.cell_size, beta), False, dirs, w,
+        np.zeros(n, np.uint32))
     return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
                    for i, d in enumerate(dirs[:max(count, 0)])}
 

@@ -418,7 +418,7 @@ def test_tabu_holds_for_every_stamp_a_long_run_reaches():
             problem.move_offsets, problem.check_offsets, problem.check_counts,
             problem.move_costs, np.full(n, -1, np.int32), np.empty((4, 26)), 0, 1.0, 1.0,
             eta_pow_table(problem.grid.shape, 1.0, 0.0), False, 0.0, tabu, stamp, np.uint64(7),
-            199, True, 0.0, 0.0, cells, dirs)
+            199, True, 0.0, 0.0, cells, dirs, np.zeros(n, np.uint32))
         assert ok
         assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
 

@@ -300,7 +300,7 @@ def ensure_row(slot, rows, nrows, u, background):
 @njit(cache=True)
 def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, check_counts,
                       tabu, stamp, slot, rows, background, alpha, eta_pow_by_d2,
-                      log_weights, out_dirs, out_weights):
+                      log_weights, out_dirs, out_weights, move_mask):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
     A move is allowed when its target is free, not tabu (``tabu[v] == stamp``) and legal under
@@ -316,17 +316,29 @@ def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, ch
     With ``log_weights`` the table holds ``log(eta**beta)`` instead and the weights are formed
     in log space and scaled by the largest before ``exp`` -- the same probabilities, without
     overflow or underflow when beta (or alpha) is large.
+
+    ``move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d), with bit 26
+    marking the entry as filled; it starts all zero and is filled the first time an ant
+    stands on ``u``, so the corner-rule checks are made once per cell, not once per visit.
     """
+    mask = move_mask[u]
+    if mask == 0:
+        mask = np.uint32(1 << 26)
+        for d in range(26):
+            if not blocked[u + move_offsets[d]] and \
+                    _legal(blocked, u, d, check_offsets, check_counts):
+                mask |= np.uint32(1 << d)
+        move_mask[u] = mask
     ux, uy, uz = _coords(u, px, pxy)
     gx, gy, gz = _coords(goal, px, pxy)
     ex, ey, ez = ux - gx, uy - gy, uz - gz
     r = slot[u]
     n = 0
     for d in range(26):
-        v = u + move_offsets[d]
-        if blocked[v] or tabu[v] == stamp:
+        if not (mask >> d) & 1:
             continue
-        if not _legal(blocked, u, d, check_offsets, check_counts):
+        v = u + move_offsets[d]
+        if tabu[v] == stamp:
             continue
         if v == goal:
             return -1 - d
@@ -385,7 +397,7 @@ def choose(out_weights, n, q0, state):
 def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
              move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
              tabu, stamp, seed, max_steps, backtrack, local_xi, local_tau0, path_cells,
-             path_dirs):
+             path_dirs, move_mask):
     """One ant's tour from ``start`` (paper sec. 3.2).
 
     The tour is kept as a stack in ``path_cells`` / ``path_dirs`` (each at least
@@ -412,7 +424,7 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
         steps += 1
         n = candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets,
                               check_counts, tabu, stamp, slot, rows, background, alpha,
-                              eta_pow_by_d2, log_weights, dirs, weights)
+                              eta_pow_by_d2, log_weights, dirs, weights, move_mask)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -447,7 +459,7 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
 def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
               move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights,
               q0, tabu, stamp0, seeds, max_steps, backtrack, local_xi, local_tau0, work_cells,
-              work_dirs, store_cells, store_dirs, offsets, reached, costs):
+              work_dirs, store_cells, store_dirs, offsets, reached, costs, move_mask):
     """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones).
 
     Each tour is built in the shared work stack; the tours that reached the goal are copied
@@ -462,7 +474,7 @@ def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_
             blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
             move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
             tabu, stamp0 + k, seeds[k], max_steps, backtrack, local_xi, local_tau0,
-            work_cells, work_dirs)
+            work_cells, work_dirs, move_mask)
         reached[k] = ok
         costs[k] = c
         offsets[k] = pos

@@ -277,6 +277,7 @@ class AntColony:
         nrows = 0
         background = tau_init
         tabu = np.zeros(n, np.int32)
+        move_mask = np.zeros(n, np.uint32)  # legal moves per cell, filled as ants arrive
         stamp = 1
         work_cells = np.empty(stack, np.int64)
         work_dirs = np.empty(stack, np.int64)
@@ -310,7 +311,7 @@ class AntColony:
                 problem.move_costs, slot, rows, nrows, background, tr.alpha, eta_pow,
                 log_weights, tr.q0, tabu, stamp, seeds, max_steps, backtrack, local_xi,
                 local_tau0, work_cells, work_dirs, store_cells, store_dirs, offsets, reached,
-                costs)
+                costs, move_mask)
             stamp += m
             ok = np.flatnonzero(reached)
             it_cost = math.inf
