@@ -521,3 +521,40 @@ def clamp(rows, nrows, tau_min, tau_max):
                 rows[r, d] = tau_min
             elif t > tau_max:
                 rows[r, d] = tau_max
+
+
+@njit(cache=True)
+def global_update(slot, rows, nrows, background, persistence, cells, dirs, offsets, costs,
+                  model, q, move_costs, bounded, tau_min, tau_max):
+    """One iteration's global update (paper eqs. 7-9) and the MAX-MIN clamp, in one call.
+
+    Evaporates every stored edge and the background (``tau <- rho tau``), then adds each
+    depositing path's share: path ``k`` is ``cells[offsets[k]:offsets[k + 1]]`` with moves
+    ``dirs[offsets[k]:offsets[k + 1] - 1]`` and cost ``costs[k]``; ``model`` 0 ant-cycle
+    ``Q / W_k``, 1 ant-quantity ``Q / w_ij``, 2 ant-density ``Q``.  With ``bounded`` every
+    value, the background included, is then clamped to ``[tau_min, tau_max]``.
+
+    Returns ``(rows, nrows, background)``.
+    """
+    evaporate(rows, nrows, persistence)
+    background *= persistence
+    for k in range(offsets.shape[0] - 1):
+        a = offsets[k]
+        b = offsets[k + 1]
+        for i in range(a, b - 1):
+            u = cells[i]
+            d = dirs[i]
+            rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
+            if model == 0:
+                rows[r, d] += q / costs[k]
+            elif model == 1:
+                rows[r, d] += q / move_costs[d]
+            else:
+                rows[r, d] += q
+    if bounded:
+        clamp(rows, nrows, tau_min, tau_max)
+        if background < tau_min:
+            background = tau_min
+        elif background > tau_max:
+            background = tau_max
+    return rows, nrows, background

@@ -301,7 +301,11 @@ class AntColony:
         since_reinit = 0
         it = 0
         for it in range(1, stop.iterations + 1):
-            seeds = rng.integers(0, 2**63 - 1, size=m, dtype=np.int64).astype(np.uint64)
+            if (it - 1) % _SEED_BLOCK == 0:  # the same stream as one draw per iteration
+                block = rng.integers(0, 2**63 - 1, dtype=np.int64,
+                                     size=(min(_SEED_BLOCK, stop.iterations - it + 1), m))
+                block = block.astype(np.uint64)
+            seeds = block[(it - 1) % _SEED_BLOCK]
             if stamp + m >= 2**31:  # int32 stamps: start afresh long before they wrap
                 tabu[:] = 0
                 stamp = 1
@@ -336,21 +340,21 @@ class AntColony:
                 since_improvement += 1
                 since_reinit += 1
 
-            # ---- global update: evaporation (eq. 7), then deposits (eqs. 8-9)
-            _kernels.evaporate(rows, nrows, gu.rho)
-            background *= gu.rho
-            for cells_k, dirs_k, cost_k in self._depositors(ok, store_cells, store_dirs,
-                                                            offsets, costs,
-                                                            it_cells, it_dirs, it_cost,
-                                                            best_cells, best_dirs, best_cost):
-                amount = self._deposit_amounts(dirs_k, cost_k, problem.move_costs)
-                rows, nrows = _kernels.deposit(slot, rows, nrows, background, cells_k,
-                                               dirs_k, len(cells_k), amount)
-            if bounds is not None and best_cells is not None:
+            # ---- global update: evaporation (eq. 7), deposits (eqs. 8-9), MAX-MIN clamp
+            if gu.depositors == "all":  # ants that missed the goal hold empty ranges
+                dep = (store_cells, store_dirs, offsets, costs)
+            elif gu.depositors == "iteration_best":
+                dep = _one_path(it_cells, it_dirs, it_cost)
+            else:
+                dep = _one_path(best_cells, best_dirs, best_cost)
+            bounded = bounds is not None and best_cells is not None
+            if bounded:
                 tau_max = bounds.tau_max(gu.q, gu.rho, best_cost)
                 tau_min = bounds.tau_min(tau_max, len(best_cells) - 1)
-                _kernels.clamp(rows, nrows, tau_min, tau_max)
-                background = min(max(background, tau_min), tau_max)
+            rows, nrows, background = _kernels.global_update(
+                slot, rows, nrows, background, gu.rho, *dep, _MODEL_CODES[gu.model], gu.q,
+                problem.move_costs, bounded, tau_min, tau_max)
+            if bounded:
                 if bounds.reinit_after is not None and since_reinit >= bounds.reinit_after:
                     slot[slot >= 0] = -1
                     nrows = 0
@@ -402,26 +406,19 @@ class AntColony:
                       parts.climb, seed, params, elapsed, history=history, stats=stats)
 
     # ------------------------------------------------------------ helpers
-    def _depositors(self, ok, store_cells, store_dirs, offsets, costs, it_cells, it_dirs,
-                    it_cost, best_cells, best_dirs, best_cost):
-        who = self.global_update.depositors
-        if who == "all":
-            for k in ok:
-                a, b = offsets[k], offsets[k + 1]
-                yield store_cells[a:b], store_dirs[a:b - 1], float(costs[k])
-        elif who == "iteration_best":
-            if it_cells is not None:
-                yield it_cells, it_dirs, it_cost
-        elif best_cells is not None:
-            yield best_cells, best_dirs, best_cost
 
-    def _deposit_amounts(self, dirs_k, cost_k, move_costs):
-        gu = self.global_update
-        if gu.model == "ant_cycle":
-            return np.full(len(dirs_k), gu.q / cost_k)
-        if gu.model == "ant_quantity":
-            return gu.q / move_costs[dirs_k]
-        return np.full(len(dirs_k), gu.q)
+
+_SEED_BLOCK = 64  # iterations whose ant seeds are drawn at once
+_MODEL_CODES = {"ant_cycle": 0, "ant_quantity": 1, "ant_density": 2}
+_NO_PATH = (np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
+            np.empty(0, np.float64))
+
+
+def _one_path(cells, dirs, cost):
+    """One depositing path in the flat layout of :func:`antpath._kernels.global_update`."""
+    if cells is None:
+        return _NO_PATH
+    return cells, dirs, np.array([0, len(cells)], np.int64), np.array([cost], np.float64)
 
 
 MAX_ANTS = 1_000_000
