@@ -1,0 +1,171 @@
+"""Defects found by a first-time user review of the CLI (each pinned as a strict xfail)."""
+
+import json
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from antpath import Result, cli
+from antpath.planners import PLANNERS
+
+SMALL = """\
+name = "small"
+[grid]
+size = [8, 6, 4]
+cell_size = 0.25
+origin = [1.0, -2.0, 0.5]
+[[box]]
+from = [3, 0, 0]
+to = [3, 4, 3]
+"""
+
+
+def _unwritable():
+    """A file in an existing folder that cannot take new files (even as root): /proc."""
+    if not os.path.isdir("/proc/self"):
+        pytest.skip("needs Linux /proc")
+    return Path("/proc/antpath-user-review.json")
+
+
+def run(capsys, *argv):
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a negative --home/--start value right after a "
+                   "flag option (--quiet, --bounds, ...) is rejected: 'expected one argument'")
+def test_southern_home_after_a_flag_option(tmp_path, capsys):
+    mission = tmp_path / "m.plan"
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                         "--export", mission, "--quiet", "--home", "-33.86,151.2,20")
+    assert (code, err) == (0, "")
+    assert mission.exists()
+
+
+@pytest.mark.xfail(strict=True, reason="bug: plan voxelises a point cloud at the default "
+                   "0.1 m before applying --resolution, so a large cloud can never be planned")
+def test_plan_resolution_is_used_for_a_large_point_cloud(tmp_path, capsys):
+    cloud = tmp_path / "hall.xyz"
+    cloud.write_text("5 5 5\n605 605 65\n")  # 600 m across: too many cells at 0.1 m
+    code, out, err = run(capsys, "plan", cloud, "--resolution", "10", "--planner", "astar",
+                         "--start", "1,1,0", "--goal", "3,3,0", "-q")
+    assert (code, err) == (0, "")
+
+
+@pytest.mark.xfail(strict=True, reason="bug: --export is written before --out; when --out "
+                   "then fails, exit 2 leaves the export file behind")
+def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys):
+    export = tmp_path / "m.csv"
+    out_json = _unwritable()
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                         "--export", export, "--out", out_json, "-q")
+    assert code == 2 and err.count("\n") == 1
+    assert not export.exists()
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a legal 245-character --out name fails with "
+                   "'File name too long' (the temporary '.NAME.xxxxxxxx.tmp' is too long)")
+def test_long_but_legal_out_name_is_written(tmp_path, capsys):
+    out_json = tmp_path / ("r" * 245 + ".json")  # 250 characters: allowed by the OS
+    try:
+        (tmp_path / ("s" * 245 + ".json")).write_text("")
+    except OSError:
+        pytest.skip("this file system does not allow 250-character names")
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                         "--out", out_json, "-q")
+    assert (code, err) == (0, "")
+    assert json.loads(out_json.read_text())["status"] == "solved"
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a failed write reports antpath's hidden "
+                   "temporary file (.NAME.xxxxxxxx.tmp), not the file the user named")
+def test_write_error_names_the_users_file(capsys):
+    out_json = _unwritable()
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                         "--out", out_json, "-q")
+    assert code == 2 and err.count("\n") == 1
+    assert ".tmp" not in err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: voxelize silently ignores --resolution on a "
+                   "voxel map (plan refuses the same option with exit 2)")
+def test_voxelize_resolution_on_a_voxel_map_is_not_silently_ignored(tmp_path, capsys):
+    target = tmp_path / "lab.npy"
+    code, out, err = run(capsys, "voxelize", "lab", target, "--resolution", "0.5")
+    refused = code == 2 and err.count("\n") == 1 and not target.exists()
+    honoured = code == 0 and "of 0.5 m" in out
+    assert refused or honoured
+
+
+@pytest.mark.xfail(strict=True, reason="bug: '--ants -3' says 'must be >= 0' although 0 is "
+                   "refused too (must be >= 1)")
+def test_negative_count_message_names_the_real_bound(capsys):
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--ants", "-3")
+    assert code == 2
+    assert ">= 1" in err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: convert into FILE/x.npy where FILE is a file "
+                   "says only 'FILE: File exists' (plan says 'is not a folder')")
+def test_convert_into_a_file_used_as_folder_says_why(tmp_path, capsys):
+    (tmp_path / "notes.txt").write_text("x")
+    code, out, err = run(capsys, "convert", "lab", tmp_path / "notes.txt" / "x.npy")
+    assert code == 2 and err.count("\n") == 1
+    assert "File exists" not in err and "folder" in err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: convert to .3dmap/.npy silently drops cell size "
+                   "and origin (0.25 m cells become 1 m: every distance scales by 4)")
+@pytest.mark.parametrize("suffix", [".3dmap", ".npy"])
+def test_convert_does_not_silently_drop_cell_size(tmp_path, capsys, suffix):
+    src = tmp_path / "small.toml"
+    src.write_text(SMALL)
+    target = tmp_path / f"small{suffix}"
+    code, out, err = run(capsys, "convert", src, target)
+    assert code != 0 or "cell size" in err
+
+
+@pytest.mark.xfail(strict=True, reason="bug: compare does not validate paths: a planner's "
+                   "illegal path is written to compare.json with exit 0 (plan exits 3)")
+def test_compare_never_hands_out_an_invalid_path(tmp_path, monkeypatch, capsys):
+    class Cheat:
+        def solve(self, problem, *, seed=None, callback=None):
+            path = np.array([problem.start, problem.goal])  # one jump: not a move
+            c = problem.cost.path_cost(path)
+            return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed,
+                          {}, 0.0)
+
+    monkeypatch.setitem(PLANNERS, "cheat", Cheat)
+    folder = tmp_path / "cmp"
+    code, out, err = run(capsys, "compare", "lab", "--pair", "case1", "--planners",
+                         "astar,cheat", "--out", folder, "-q")
+    assert code == 3
+    assert not (folder / "compare.json").exists()
+
+
+@pytest.mark.xfail(strict=True, reason="bug: experiment with a single variant (or a repeated "
+                   "one) compares nothing and writes verdicts with empty evidence '** .'")
+def test_experiment_with_nothing_to_compare_is_refused_or_explained(tmp_path, capsys):
+    folder = tmp_path / "exp"
+    code, out, err = run(capsys, "experiment", "paper", "--seeds", "1", "--variants",
+                         "paper,paper", "--ants", "3", "--iterations", "3", "--formats",
+                         "png", "--out", folder, "-q")
+    if code == 2:
+        assert err.count("\n") == 1 and not (folder / "report.md").exists()
+    else:
+        assert "** ." not in (folder / "report.md").read_text()
+
+
+@pytest.mark.xfail(strict=True, reason="bug: a large --climb-weight (1e308) leaks numpy's "
+                   "'overflow encountered in reduce' RuntimeWarning to stderr on exit 0")
+def test_huge_climb_weight_raises_no_numpy_warning(capsys):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--climb-weight",
+                             "1e308", "-q")
+    assert code == 0 and err == ""
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
