@@ -36,8 +36,6 @@ def run(capsys, *argv):
     return code, out, err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a negative --home/--start value right after a "
-                   "flag option (--quiet, --bounds, ...) is rejected: 'expected one argument'")
 def test_southern_home_after_a_flag_option(tmp_path, capsys):
     mission = tmp_path / "m.plan"
     code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
@@ -56,8 +54,6 @@ def test_plan_resolution_is_used_for_a_large_point_cloud(tmp_path, capsys):
     assert (code, err) == (0, "")
 
 
-@pytest.mark.xfail(strict=True, reason="bug: --export is written before --out; when --out "
-                   "then fails, exit 2 leaves the export file behind")
 def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys):
     export = tmp_path / "m.csv"
     out_json = _unwritable()
@@ -67,8 +63,6 @@ def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys):
     assert not export.exists()
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a legal 245-character --out name fails with "
-                   "'File name too long' (the temporary '.NAME.xxxxxxxx.tmp' is too long)")
 def test_long_but_legal_out_name_is_written(tmp_path, capsys):
     out_json = tmp_path / ("r" * 245 + ".json")  # 250 characters: allowed by the OS
     try:
@@ -81,8 +75,6 @@ def test_long_but_legal_out_name_is_written(tmp_path, capsys):
     assert json.loads(out_json.read_text())["status"] == "solved"
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a failed write reports antpath's hidden "
-                   "temporary file (.NAME.xxxxxxxx.tmp), not the file the user named")
 def test_write_error_names_the_users_file(capsys):
     out_json = _unwritable()
     code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
@@ -101,16 +93,12 @@ def test_voxelize_resolution_on_a_voxel_map_is_not_silently_ignored(tmp_path, ca
     assert refused or honoured
 
 
-@pytest.mark.xfail(strict=True, reason="bug: '--ants -3' says 'must be >= 0' although 0 is "
-                   "refused too (must be >= 1)")
 def test_negative_count_message_names_the_real_bound(capsys):
     code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--ants", "-3")
     assert code == 2
     assert ">= 1" in err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: convert into FILE/x.npy where FILE is a file "
-                   "says only 'FILE: File exists' (plan says 'is not a folder')")
 def test_convert_into_a_file_used_as_folder_says_why(tmp_path, capsys):
     (tmp_path / "notes.txt").write_text("x")
     code, out, err = run(capsys, "convert", "lab", tmp_path / "notes.txt" / "x.npy")
@@ -118,8 +106,6 @@ def test_convert_into_a_file_used_as_folder_says_why(tmp_path, capsys):
     assert "File exists" not in err and "folder" in err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: convert to .3dmap/.npy silently drops cell size "
-                   "and origin (0.25 m cells become 1 m: every distance scales by 4)")
 @pytest.mark.parametrize("suffix", [".3dmap", ".npy"])
 def test_convert_does_not_silently_drop_cell_size(tmp_path, capsys, suffix):
     src = tmp_path / "small.toml"
@@ -160,12 +146,11 @@ def test_experiment_with_nothing_to_compare_is_refused_or_explained(tmp_path, ca
         assert "** ." not in (folder / "report.md").read_text()
 
 
-@pytest.mark.xfail(strict=True, reason="bug: a large --climb-weight (1e308) leaks numpy's "
-                   "'overflow encountered in reduce' RuntimeWarning to stderr on exit 0")
 def test_huge_climb_weight_raises_no_numpy_warning(capsys):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--climb-weight",
                              "1e308", "-q")
-    assert code == 0 and err == ""
+    # handled quietly, or refused as bad input in one line (k is capped far below overflow)
+    assert (code == 0 and err == "") or (code == 2 and err.count("\n") == 1), err
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]

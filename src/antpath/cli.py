@@ -20,7 +20,7 @@ from . import scenes
 from .cost import CLIMB_MODES, CostModel
 from .errors import AntpathError, InvalidParameterError
 from .grid import VoxelGrid
-from .io.atomic import write_text_atomic
+from .io.atomic import check_writable_folder, write_text_atomic
 from .io.maps import load_scene, save_map
 from .planners import make_planner, planner_names
 from .problem import CORNER_RULES, Problem
@@ -91,8 +91,11 @@ def nonneg_int(text: str) -> int:
 
 
 def positive_int(text: str) -> int:
-    v = nonneg_int(text)
-    if v == 0:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
         raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
     return v
 
@@ -129,7 +132,8 @@ def add_problem_arguments(p: argparse.ArgumentParser, *, with_endpoints: bool = 
         g.add_argument("--goal-cell", type=_cell_number, metavar="G",
                        help="goal cell, the paper's 1-based number")
         p.add_argument("--pair", metavar="NAME",
-                       help="a start/goal pair named in the scene (e.g. case1 for lab)")
+                       help="a start/goal pair named in the scene (e.g. case1 for lab); "
+                            "--start/--goal options given too replace its ends")
     p.add_argument("--corner", choices=CORNER_RULES, default="strict",
                    help="corner rule: strict (no cutting of occupied corners, default) or "
                         "loose (any free neighbour, the paper as written)")
@@ -149,8 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan = sub.add_parser("plan", help="plan a path on a map")
     add_problem_arguments(plan)
     plan.add_argument("--planner", default=None,
-                      help=f"planner: {', '.join(planner_names())} (default: the colony's "
-                           f"'paper' preset when available, else astar)")
+                      help=f"planner: {', '.join(planner_names())} (default: "
+                           f"{default_planner()}, the paper's modified ant colony)")
     plan.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
     plan.add_argument("--out", metavar="FILE", help="write the result as JSON")
     plan.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
@@ -230,6 +234,11 @@ def _check_creatable(p: Path) -> None:
         parent = parent.parent
     if not parent.is_dir():
         raise InvalidParameterError(f"{p}: cannot be created, {parent} is not a folder")
+    if parent == p.parent:  # the folder exists: make sure a file can really be made in it
+        try:
+            check_writable_folder(parent)
+        except OSError as exc:
+            raise InvalidParameterError(f"{p}: cannot be written ({exc.strerror})") from None
 
 
 def check_output_path(path) -> None:
@@ -268,22 +277,29 @@ def cmd_plan(args) -> int:
     if result.solved:
         # never hand out a path that breaks the rules, whoever produced it
         validate_path(problem, result.path, result.cost)
-    for hook in PLAN_RESULT_HOOKS:
-        hook(args, result, scene)
-    if args.out:
-        write_text_atomic(args.out, to_json(result.to_dict()))
+    result.stats["map_source"] = str(args.map)
     if not args.quiet or not result.solved:
         print(summary(result))
         if compile_s > 1.0:
             print(f"  (first run of these kernels here: {compile_s:.1f} s to compile them, "
                   f"not counted above; later runs load them from numba's disk cache)")
+    for hook in PLAN_RESULT_HOOKS:  # smoothing, export, figures: paths checked before solving
+        hook(args, result, scene)
+    if args.out:
+        write_text_atomic(args.out, to_json(result.to_dict()))
     return EXIT_OK if result.solved else EXIT_NO_PATH
 
 
 def cmd_convert(args) -> int:
+    check_output_path(args.target)
     scene = load_scene(args.source)
-    save_map(scene.grid, args.target, scene=scene)
     g = scene.grid
+    suffix = Path(args.target).suffix.lower()
+    if suffix in PLACEMENT_FREE_FORMATS and (g.cell_size != 1.0 or np.any(g.origin != 0)):
+        print(f"antpath: note: {suffix} keeps occupancy only; the cell size {g.cell_size:g} m "
+              f"and origin {tuple(float(v) for v in g.origin)} are not stored (reading it "
+              f"back gives 1 m cells at the origin)", file=sys.stderr)
+    save_map(scene.grid, args.target, scene=scene)
     print(f"wrote {args.target}: {'x'.join(map(str, g.shape))}, {g.n_occupied} occupied")
     return EXIT_OK
 
@@ -299,6 +315,9 @@ def cmd_scenes(args) -> int:
             print("  " + s.description.strip().splitlines()[0])
     return EXIT_OK
 
+
+#: formats that store occupancy only, without cell size and origin
+PLACEMENT_FREE_FORMATS = (".3dmap", ".npy")
 
 COMMANDS = {"plan": cmd_plan, "convert": cmd_convert, "scenes": cmd_scenes}
 
@@ -319,18 +338,18 @@ def _join_negative_values(argv):
     heading of -30 degrees), so a value that looks like a negative number is kept with its
     option.
     """
+    args = [str(a) for a in argv]
     out = []
-    it = iter(str(a) for a in argv)
-    for tok in it:
-        out.append(tok)
-        if tok.startswith("--") and "=" not in tok:
-            nxt = next(it, None)
-            if nxt is None:
-                break
-            if re.match(r"^-\.?\d", nxt):
-                out[-1] = f"{tok}={nxt}"
-            else:
-                out.append(nxt)
+    i = 0
+    while i < len(args):
+        tok = args[i]
+        if tok.startswith("--") and "=" not in tok and i + 1 < len(args) \
+                and re.match(r"^-\.?\d", args[i + 1]):
+            out.append(f"{tok}={args[i + 1]}")
+            i += 2
+        else:
+            out.append(tok)
+            i += 1
     return out
 
 

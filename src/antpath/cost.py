@@ -19,6 +19,10 @@ __all__ = ["CostModel", "PathCost", "CLIMB_MODES"]
 
 CLIMB_MODES = ("ascent", "abs")
 
+#: Largest climb weight k accepted: far past any meaningful trade-off (at 1e6 one metre of
+#: climb outweighs a thousand kilometres of flight) and far from float overflow.
+MAX_CLIMB_WEIGHT = 1e6
+
 
 @dataclass(frozen=True)
 class PathCost:
@@ -50,9 +54,11 @@ class CostModel:
             k = float(self.climb_weight)
         except (TypeError, ValueError):
             k = math.nan
-        if isinstance(self.climb_weight, bool) or not math.isfinite(k) or k < 0:
+        if isinstance(self.climb_weight, bool) or not math.isfinite(k) or not \
+                0 <= k <= MAX_CLIMB_WEIGHT:
             raise InvalidParameterError(
-                f"climb weight must be a finite number >= 0, got {self.climb_weight!r}")
+                f"climb weight must be a number in 0..{MAX_CLIMB_WEIGHT:g}, got "
+                f"{self.climb_weight!r}")
         object.__setattr__(self, "climb_weight", k)
         if self.climb not in CLIMB_MODES:
             raise InvalidParameterError(

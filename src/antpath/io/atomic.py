@@ -31,21 +31,37 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
     """
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        # a short temporary name: the user's name may already be near the 255-byte limit
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name[:40]}.", suffix=".tmp", dir=folder)
+    except OSError as exc:  # name the file the user asked for, not our temporary one
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
     os.close(fd)
     try:
         writer(tmp)
         # mkstemp makes the file private (0600); give it the mode a plain open() would
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError) and getattr(exc, "filename", None) == tmp:
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
     return path
+
+
+def check_writable_folder(folder) -> None:
+    """Raise ``OSError`` (naming ``folder``) unless a file can be created in ``folder``."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".antpath-check.", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(folder)) from None
+    os.close(fd)
+    os.unlink(tmp)
 
 
 def write_text_atomic(path, text: str) -> Path:
