@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from antpath import AStar, Problem
+from antpath import AStar, InvalidParameterError, Problem
 from antpath.cli import main
 from antpath.experiment import (
     N_FIGURES,
@@ -249,3 +249,44 @@ def test_overall_verdict_from_the_rows(rows, overall):
 
     got = _verdict("k", "claim", "measure", [{"verdict": v} for v in rows], lambda r: "row")
     assert got["verdict"] == overall
+
+
+def test_compare_warms_each_planner_up_before_timing_it():
+    from antpath.cli import warm_up
+    scene = load_scene("lab")
+    start, goal = scene.pairs["case1"]
+    problem = Problem(scene.grid, start, goal)
+    seen = []
+
+    class Spy:
+        def solve(self, p, *, seed=None, callback=None):
+            seen.append(p.grid.shape)
+            return AStar().solve(p)
+
+    import antpath.planners as planners
+    planners.PLANNERS["spy"] = Spy
+    try:
+        results = compare(problem, ["spy"], warm_up=warm_up)
+    finally:
+        del planners.PLANNERS["spy"]
+    assert seen == [(3, 1, 1), scene.grid.shape]  # the warm-up first, then the timed run
+    assert results[0].solved
+
+
+def test_experiment_needs_two_different_variants(capsys):
+    with pytest.raises(InvalidParameterError, match="nothing to compare"):
+        run_paper_experiment(seeds=1, variants=["paper", "paper"])
+    assert main(["experiment", "paper", "--seeds", "1", "--variants", "ant_system"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nothing to compare" in err
+
+
+def test_experiment_counts_figures_times_formats(tmp_path, capsys):
+    code = main(["experiment", "paper", "--seeds", "1", "--variants", "paper,ant_system",
+                 "--ants", "3", "--iterations", "2", "--formats", "png,svg",
+                 "--out", str(tmp_path / "e")])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "12 figures × 2 formats (png, svg) = 24 figure files (5 colony runs)" in out
+    assert len(list((tmp_path / "e").glob("*.png"))) + \
+        len(list((tmp_path / "e").glob("*.svg"))) == 24

@@ -328,3 +328,70 @@ def test_cli_plan_and_voxelize_at_a_resolution(tmp_path, capsys):
     assert main(["plan", "lab", "--resolution", "0.5", "--pair", "case1",
                  "--planner", "astar"]) == 2
     assert "apply to OctoMap" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ voxelisation options
+def test_point_cloud_scene_is_read_once_and_voxelised_at_the_chosen_resolution(tmp_path):
+    from antpath.io.pointcloud import DeferredScene
+    cloud = tmp_path / "hall.xyz"
+    cloud.write_text("5 5 5\n605 605 65\n")  # far too many cells at the default 0.1 m
+    scene = io.load_scene(cloud)
+    assert isinstance(scene, DeferredScene) and not scene.voxelised
+    grid = scene.voxelise(resolution=10)
+    assert grid.cell_size == 10 and grid.shape == (61, 61, 7)
+    assert scene.grid is grid
+    with pytest.raises(MapFormatError, match="coarser resolution"):
+        _ = io.load_scene(cloud).grid  # the default still refuses it
+    with pytest.raises(MapFormatError, match="no such file"):
+        io.load_scene(tmp_path / "missing.xyz")  # a missing file still fails at once
+
+
+def test_octomap_scene_takes_resolution_and_unknown(tmp_path):
+    occ = np.zeros((4, 4, 2), bool)
+    occ[1, 1, 0] = True
+    io.save_map(VoxelGrid(occ, cell_size=0.5), tmp_path / "m.bt")
+    scene = io.load_scene(tmp_path / "m.bt")
+    grid = scene.voxelise(resolution=1.0, unknown="occupied")
+    assert grid.cell_size == 1.0
+    assert grid == read_octomap(tmp_path / "m.bt", resolution=1.0, unknown="occupied")
+
+
+def test_plan_refuses_unknown_on_a_point_cloud(tmp_path, capsys):
+    cloud = tmp_path / "c.xyz"
+    cloud.write_text("0 0 0\n2 2 1\n")
+    code = main(["plan", str(cloud), "--resolution", "1", "--unknown", "occupied",
+                 "--planner", "astar", "--start", "0,1,0", "--goal", "1,0,0"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "--unknown does not apply" in err
+
+
+def test_plan_resolution_on_a_point_cloud_is_used(tmp_path, capsys):
+    cloud = tmp_path / "c.xyz"
+    cloud.write_text("0.5 0.5 0.5\n2.5 2.5 1.5\n")
+    out = tmp_path / "r.json"
+    code = main(["plan", str(cloud), "--resolution", "1", "--planner", "astar",
+                 "--start", "0,1,0", "--goal", "1,0,0", "--out", str(out), "-q"])
+    assert code == 0
+    import json
+    assert json.loads(out.read_text())["problem"]["cell_size"] == 1.0
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["lab", "--resolution", "0.5"], "--resolution does not apply to lab"),
+    (["c.xyz", "--unknown", "occupied"], "--unknown does not apply to c.xyz"),
+])
+def test_voxelize_refuses_options_the_map_cannot_take(tmp_path, capsys, monkeypatch, argv,
+                                                      needle):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "c.xyz").write_text("0 0 0\n1 1 1\n")
+    code = main(["voxelize", argv[0], "out.npy", *argv[1:]])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and needle in err
+    assert not (tmp_path / "out.npy").exists()
+
+
+def test_voxelize_point_cloud_at_a_resolution(tmp_path, capsys):
+    (tmp_path / "c.xyz").write_text("0 0 0\n1.9 1.9 0.9\n")
+    code = main(["voxelize", str(tmp_path / "c.xyz"), str(tmp_path / "c.npy"),
+                 "--resolution", "0.5"])
+    assert code == 0 and "4x4x2 cells of 0.5 m" in capsys.readouterr().out

@@ -193,3 +193,17 @@ def test_cli_path_keeps_the_clearance(tmp_path, measure):
     for cell in data["path"]:
         d = min(oracle_distance(cell, o, lab.cell_size, measure) for o in occupied)
         assert d >= 0.5
+
+
+def test_plan_warns_when_the_centre_clearance_blocks_no_cell(capsys):
+    from antpath.cli import main
+    code = main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.3",
+                 "--margin", "0.1", "-q"])
+    err = capsys.readouterr().err
+    assert code == 0
+    assert err == ("warning: clearance 0.4 m blocks no extra cell at 1 m cells with "
+                   "--clearance-measure centre; use --clearance-measure cell for a guarantee "
+                   "at every point\n")
+    # more than half a cell blocks cells: no warning
+    main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.6", "-q"])
+    assert "warning" not in capsys.readouterr().err

@@ -44,8 +44,6 @@ def test_southern_home_after_a_flag_option(tmp_path, capsys):
     assert mission.exists()
 
 
-@pytest.mark.xfail(strict=True, reason="bug: plan voxelises a point cloud at the default "
-                   "0.1 m before applying --resolution, so a large cloud can never be planned")
 def test_plan_resolution_is_used_for_a_large_point_cloud(tmp_path, capsys):
     cloud = tmp_path / "hall.xyz"
     cloud.write_text("5 5 5\n605 605 65\n")  # 600 m across: too many cells at 0.1 m
@@ -83,8 +81,6 @@ def test_write_error_names_the_users_file(capsys):
     assert ".tmp" not in err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: voxelize silently ignores --resolution on a "
-                   "voxel map (plan refuses the same option with exit 2)")
 def test_voxelize_resolution_on_a_voxel_map_is_not_silently_ignored(tmp_path, capsys):
     target = tmp_path / "lab.npy"
     code, out, err = run(capsys, "voxelize", "lab", target, "--resolution", "0.5")
@@ -115,8 +111,6 @@ def test_convert_does_not_silently_drop_cell_size(tmp_path, capsys, suffix):
     assert code != 0 or "cell size" in err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: compare does not validate paths: a planner's "
-                   "illegal path is written to compare.json with exit 0 (plan exits 3)")
 def test_compare_never_hands_out_an_invalid_path(tmp_path, monkeypatch, capsys):
     class Cheat:
         def solve(self, problem, *, seed=None, callback=None):
@@ -133,8 +127,6 @@ def test_compare_never_hands_out_an_invalid_path(tmp_path, monkeypatch, capsys):
     assert not (folder / "compare.json").exists()
 
 
-@pytest.mark.xfail(strict=True, reason="bug: experiment with a single variant (or a repeated "
-                   "one) compares nothing and writes verdicts with empty evidence '** .'")
 def test_experiment_with_nothing_to_compare_is_refused_or_explained(tmp_path, capsys):
     folder = tmp_path / "exp"
     code, out, err = run(capsys, "experiment", "paper", "--seeds", "1", "--variants",

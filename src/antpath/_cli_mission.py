@@ -16,7 +16,7 @@ from .export import EXPORT_SUFFIXES, FIRMWARE_TYPES, GeoReference, export_waypoi
 from .inflate import MEASURES, distance_to_obstacles, inflate
 from .io.maps import load_scene, save_map
 from .io.octomap import UNKNOWN_MODES, read_octomap
-from .io.pointcloud import POINTCLOUD_SUFFIXES, read_pointcloud
+from .io.pointcloud import DeferredScene, read_pointcloud
 from .io.scene import Scene
 from .smooth import SMOOTHERS, smooth
 
@@ -43,7 +43,10 @@ def _plan_options(plan) -> None:
     g = plan.add_argument_group("real maps, UAV size, smoothing and export")
     _add_map_options(g)
     g.add_argument("--uav-radius", type=cli.nonneg_float, default=0.0, metavar="R",
-                   help="UAV radius in metres: obstacles are inflated by R + margin")
+                   help="UAV radius in metres: obstacles are inflated by R + margin; with "
+                        "the default --clearance-measure centre the clearance is guaranteed "
+                        "at cell centres only (a clearance of half a cell or less blocks no "
+                        "cell), use --clearance-measure cell for every point of a cell")
     g.add_argument("--margin", type=cli.nonneg_float, default=0.0, metavar="M",
                    help="extra safety margin in metres (default 0)")
     g.add_argument("--clearance-measure", choices=MEASURES, default="centre",
@@ -64,14 +67,59 @@ def _plan_options(plan) -> None:
                    help="firmwareType written into a .plan (default px4)")
 
 
-def load_with_options(source, *, resolution=None, unknown="free") -> Scene:
-    """Load a map, voxelising OctoMaps and point clouds at ``resolution``."""
+_WHERE = {"resolution": "the voxelisation options apply to OctoMap (.bt, .ot) and "
+                        "point-cloud (.ply, .pcd, .xyz) maps only",
+          "unknown": "it applies to OctoMap (.bt, .ot) maps only"}
+
+
+def _given_map_options(resolution=None, unknown="free") -> dict:
+    """The voxelisation options the user actually set (``--unknown free`` is the default)."""
+    opts = {}
+    if resolution is not None:
+        opts["resolution"] = resolution
+    if unknown != "free":
+        opts["unknown"] = unknown
+    return opts
+
+
+def apply_map_options(source, scene: Scene, *, resolution=None, unknown="free") -> Scene:
+    """``scene`` (loaded from ``source``) voxelised with ``--resolution`` / ``--unknown``.
+
+    Point clouds and OctoMaps load as a :class:`DeferredScene` that is voxelised on first
+    use, so the options take effect at the first (and only) voxelisation: a cloud far too
+    large for the default 0.1 m still loads at 10 m.  An option the map cannot take (any
+    on a voxel map, ``--unknown`` on a point cloud) is refused, never silently ignored.
+    """
+    opts = _given_map_options(resolution, unknown)
+    takes = scene.options if isinstance(scene, DeferredScene) else ()
+    for key in opts:
+        if key not in takes:
+            raise InvalidParameterError(f"--{key} does not apply to {source}: "
+                                        f"{_WHERE[key]}")
+    if not isinstance(scene, DeferredScene):
+        return scene
+    if opts:
+        if scene.voxelised:  # pragma: no cover - no hook before ours touches the grid
+            grid = _reload(source, opts)
+        else:
+            grid = scene.voxelise(**opts)
+    else:
+        grid = scene.grid
+    return Scene(grid, scene.description, scene.pairs)
+
+
+def _reload(source, opts):
     suffix = Path(str(source)).suffix.lower()
-    if suffix in _OCTOMAP and (resolution is not None or unknown != "free"):
-        return Scene(read_octomap(source, resolution=resolution, unknown=unknown))
-    if suffix in POINTCLOUD_SUFFIXES and resolution is not None:
-        return Scene(read_pointcloud(source, resolution=resolution))
-    return load_scene(source)
+    if suffix in _OCTOMAP:
+        return read_octomap(source, **opts)
+    return read_pointcloud(source, **opts)
+
+
+def load_with_options(source, *, resolution=None, unknown="free") -> Scene:
+    """Load a map, voxelising OctoMaps and point clouds at ``resolution`` (refusing options
+    that do not apply to the map, see :func:`apply_map_options`)."""
+    return apply_map_options(source, load_scene(source), resolution=resolution,
+                             unknown=unknown)
 
 
 def _check_export_args(args) -> None:
@@ -88,19 +136,17 @@ def _check_export_args(args) -> None:
 
 def _plan_scene(args, scene: Scene) -> Scene:
     _check_export_args(args)  # before any planning time is spent
-    if getattr(args, "resolution", None) is not None or getattr(args, "unknown", "free") != "free":
-        suffix = Path(str(args.map)).suffix.lower()
-        if suffix not in _OCTOMAP + POINTCLOUD_SUFFIXES:
-            raise InvalidParameterError("--resolution and --unknown apply to OctoMap (.bt, .ot) "
-                                        "and point-cloud (.ply, .pcd, .xyz) maps only")
-        scene = replace(load_with_options(args.map, resolution=args.resolution,
-                                          unknown=args.unknown),
-                        description=scene.description, pairs=scene.pairs)
+    scene = apply_map_options(args.map, scene, resolution=getattr(args, "resolution", None),
+                              unknown=getattr(args, "unknown", "free"))
     clearance = args.uav_radius + args.margin
     args.mission_inflation = None
     if clearance <= 0:
         return scene
     grid = scene.grid
+    if args.clearance_measure == "centre" and clearance <= grid.cell_size / 2:
+        print(f"warning: clearance {clearance:g} m blocks no extra cell at {grid.cell_size:g} "
+              f"m cells with --clearance-measure centre; use --clearance-measure cell for a "
+              f"guarantee at every point", file=sys.stderr)
     inflated = inflate(grid, args.uav_radius, margin=args.margin,
                        measure=args.clearance_measure)
     start, goal = cli.resolve_endpoints(args, scene)
@@ -152,6 +198,7 @@ def _setup_voxelize(sub) -> None:
 
 
 def _run_voxelize(args) -> int:
+    cli.check_output_path(args.target)
     scene = load_with_options(args.source, resolution=args.resolution, unknown=args.unknown)
     save_map(scene.grid, args.target, scene=scene)
     g = scene.grid

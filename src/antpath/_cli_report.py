@@ -11,6 +11,7 @@ from . import cli
 from .errors import InvalidParameterError
 from .io.maps import load_scene
 from .progress import Progress
+from .validate import validate_path
 
 FORMATS = ("png", "svg", "pdf")
 
@@ -110,9 +111,16 @@ def _setup_experiment(sub) -> None:
 
 
 def _run_experiment(args) -> int:
-    from .experiment import N_FIGURES, n_runs, run_paper_experiment, write_report
+    from .experiment import (
+        N_FIGURES,
+        check_variants,
+        n_runs,
+        run_paper_experiment,
+        write_report,
+    )
     if args.experiment != "paper":  # pragma: no cover - argparse restricts the choice
         raise InvalidParameterError(f"unknown experiment {args.experiment!r}")
+    check_variants(args.variants)  # before the progress bar and any run
     cli.check_output_folder(args.out)
     total = n_runs(args.seeds, args.variants)
     with Progress(total, "experiment paper", quiet=args.quiet) as bar:
@@ -124,8 +132,10 @@ def _run_experiment(args) -> int:
         write_report(exp, args.out, formats=args.formats, progress=bar)
     if not args.quiet:
         out = Path(args.out)
-        print(f"wrote {out / 'report.md'}, {out / 'results.json'} and "
-              f"{len(exp.data['figures'])} figures ({total} colony runs)")
+        n_figs, n_fmts = len(exp.data["figures"]), len(args.formats)
+        print(f"wrote {out / 'report.md'}, {out / 'results.json'} and {n_figs} figures × "
+              f"{n_fmts} format{'s' if n_fmts != 1 else ''} ({', '.join(args.formats)}) = "
+              f"{n_figs * n_fmts} figure files ({total} colony runs)")
         for c in exp.data["claims"]:
             print(f"  {c['key']}: {c['verdict']}")
     return cli.EXIT_OK
@@ -168,10 +178,14 @@ def _run_compare(args) -> int:
               if v is not None}
     with Progress(len(args.planners), "compare", quiet=args.quiet) as bar:
         results = compare(problem, args.planners, seed=args.seed, params=params,
-                          progress=bar)
+                          progress=bar, warm_up=cli.warm_up)
     ref = next((r for r in results if r.planner in ("astar", "dijkstra")), None)
     if ref is None:
         ref = AStar().solve(problem)
+    # never hand out a path that breaks the rules, whoever produced it (main() exits 3)
+    for r in (*results, ref):
+        if r.solved:
+            validate_path(problem, r.path, r.cost)
     optimum = ref.cost if ref.solved else None
     rows = compare_rows(results, optimum)
     if args.out:

@@ -41,6 +41,7 @@ __all__ = [
     "Experiment",
     "is_optimal",
     "summarise_runs",
+    "check_variants",
     "run_paper_experiment",
     "write_report",
     "compare",
@@ -173,7 +174,9 @@ class Experiment:
     reference: dict[str, Result] = field(default_factory=dict)
 
 
-def _check_variants(variants: Sequence[str]) -> list[str]:
+def check_variants(variants: Sequence[str]) -> list[str]:
+    """The distinct ``variants`` in order; refused unless they are at least two colony
+    presets (the experiment compares the first with the others)."""
     variants = list(dict.fromkeys(variants))
     if not variants:
         raise InvalidParameterError("no variants to run")
@@ -184,6 +187,11 @@ def _check_variants(variants: Sequence[str]) -> list[str]:
         if v in _EXACT:
             raise InvalidParameterError(
                 f"{v!r} is an exact planner; the experiment compares colony variants")
+    if len(variants) < 2:
+        raise InvalidParameterError(
+            f"nothing to compare: the experiment compares the first variant with at least "
+            f"one other, got only {variants[0]!r} (e.g. --variants "
+            f"{variants[0]},{next(v for v in PAPER_VARIANTS if v != variants[0])})")
     return variants
 
 
@@ -213,7 +221,7 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     """
     if seeds < 1:
         raise InvalidParameterError(f"seeds must be >= 1, got {seeds}")
-    variants = _check_variants(variants)
+    variants = check_variants(variants)
     sc = load_scene(scene)
     for case in ("case1", "case2"):
         if case not in sc.pairs:
@@ -668,10 +676,14 @@ def report_markdown(data: dict, *, json_name: str = "results.json") -> str:
 
 # ------------------------------------------------------------------ compare
 def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
-            params: dict | None = None, progress=None) -> list[Result]:
+            params: dict | None = None, progress=None,
+            warm_up: Callable | None = None) -> list[Result]:
     """Run each planner in ``planners`` once on ``problem`` with ``seed``.
 
     ``params`` (e.g. ``{"ants": 31, "iterations": 50}``) go to the colony planners only.
+    ``warm_up(planner, problem)``, when given (the CLI passes :func:`antpath.cli.warm_up`),
+    is called before each timed run, so that compiling or loading a planner's kernels is
+    not counted in its time.
     """
     names = list(dict.fromkeys(planners))
     if not names:
@@ -685,6 +697,8 @@ def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
         planner = make_planner(n, **({} if n in _EXACT else dict(params or {})))
         if progress is not None:
             progress.set_label(n)
+        if warm_up is not None:
+            warm_up(planner, problem)
         cb = progress.colony_callback() if progress is not None else None
         out.append(planner.solve(problem, seed=seed, callback=cb))
         if progress is not None:

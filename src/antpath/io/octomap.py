@@ -34,7 +34,8 @@ from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import atomic_write
 
-__all__ = ["UNKNOWN_MODES", "read_octomap", "write_octomap", "octomap_available"]
+__all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
+           "octomap_available"]
 
 UNKNOWN_MODES = ("free", "occupied")
 _MAX_CELLS = 2**27
@@ -224,12 +225,36 @@ def read_octomap(path, *, resolution: float | None = None,
         would be too large.
     """
     path = Path(path)
-    if not path.is_file():
-        raise MapFormatError("no such file", path=str(path))
+    _check_unknown(unknown, path)
+    return _voxelise_tree(_read_tree(path), path, resolution, unknown)
+
+
+def load_octomap_scene(path):
+    """Read an OctoMap now and voxelise it on first use, by default at the tree's
+    resolution with unknown space free (see :class:`antpath.io.pointcloud.DeferredScene`)."""
+    from .pointcloud import DeferredScene
+    path = Path(path)
+    tree = _read_tree(path)
+
+    def voxeliser(resolution: float | None = None, unknown: str = "free") -> VoxelGrid:
+        _check_unknown(unknown, path)
+        return _voxelise_tree(tree, path, resolution, unknown)
+    return DeferredScene(voxeliser=voxeliser, options=("resolution", "unknown"))
+
+
+def _check_unknown(unknown, path: Path) -> None:
     if unknown not in UNKNOWN_MODES:
         raise MapFormatError(f"unknown space must be one of {', '.join(UNKNOWN_MODES)}, got "
                              f"{unknown!r}", path=str(path))
-    tree = _load_tree(path)
+
+
+def _read_tree(path: Path):
+    if not path.is_file():
+        raise MapFormatError("no such file", path=str(path))
+    return _load_tree(path)
+
+
+def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     tree_res = float(tree.getResolution())
     res = tree_res if resolution is None else float(resolution)
     if not (math.isfinite(res) and res > 0):
@@ -304,10 +329,9 @@ def write_octomap(grid: VoxelGrid, path) -> Path:
 
 def _register() -> None:
     from .maps import register_format
-    from .scene import Scene
 
     for suffix in _HEADERS:
-        register_format(suffix, lambda p: Scene(read_octomap(p)),
+        register_format(suffix, load_octomap_scene,
                         lambda g, p, s: write_octomap(g, p))
 
 
