@@ -1,4 +1,4 @@
-"""Defects found by a first-time user review of the CLI (each pinned as a strict xfail)."""
+"""Defects found by a first-time user review of the CLI, each pinned by a test (now fixed)."""
 
 import json
 import os
