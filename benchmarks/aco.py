@@ -55,20 +55,18 @@ import argparse
 import gc
 import json
 import math
-import os
-import platform
 import random
 import statistics
 import subprocess
 import sys
 import textwrap
 import time
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 
 import antpath as ap
+from _machine import load, machine
 from antpath.presets import preset
 
 DEFAULT_SHARED = Path(__file__).resolve().parents[2] / "shared"
@@ -83,10 +81,6 @@ WARMUP_SEED = 10**6                # a seed never used in a timed run
 
 
 # ============================================================ small helpers
-def load() -> str:
-    return " ".join(f"{v:.2f}" for v in os.getloadavg())
-
-
 def pct(values, q: float) -> float:
     return float(np.percentile(np.asarray(values, float), q)) if len(values) else math.nan
 
@@ -143,42 +137,6 @@ def check(problem, path, cost) -> tuple[bool, float, str]:
         except ap.PathInvalid:
             w = math.nan
         return False, w, str(e)
-
-
-def machine() -> dict:
-    cpu, mem = "unknown", "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-        for line in Path("/proc/meminfo").read_text().splitlines():
-            if line.startswith("MemTotal"):
-                mem = f"{int(line.split()[1]) / 2**20:.1f} GiB"
-    except OSError:
-        pass
-    versions = {}
-    for pkg in ("numpy", "numba", "python-motion-planning", "aco-routing", "networkx"):
-        try:
-            versions[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            versions[pkg] = "not installed"
-    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem,
-            "python": platform.python_version(), "os": platform.platform(),
-            "versions": versions, "antpath": source_state()}
-
-
-def source_state() -> str:
-    """The commit the measured antpath comes from, and whether src/ differs from it."""
-    root = Path(ap.__file__).resolve().parents[2]
-    try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown (not a git checkout)"
-    return f"{head}" + (" + uncommitted changes in src/" if dirty else "")
 
 
 def first_call() -> dict:
@@ -601,11 +559,11 @@ def main(argv: list[str] | None = None) -> int:
     n_scen = args.scenarios or (5 if args.quick else 50)
     pmp_reps, routing_reps = (2, 1) if args.quick else (10, 5)
 
-    m = machine()
+    m = machine(("numpy", "numba", "python-motion-planning", "aco-routing", "networkx"))
     print(f"# antpath colony benchmark{' (quick)' if args.quick else ''}\n\n"
           f"{m['cpu']}, {m['cores']} cores, {m['memory']}; Python {m['python']}, "
           + ", ".join(f"{k} {v}" for k, v in m["versions"].items())
-          + f"\n{m['os']}; antpath at {m['antpath']}; uptime load: {load()}")
+          + f"\n{m['os']}; antpath at {m['antpath_commit']}; uptime load: {load()}")
     raw = {"machine": m}
     t0 = time.perf_counter()
     for sec in ([args.section] if args.section else SECTIONS):

@@ -29,7 +29,6 @@ import json
 import math
 import multiprocessing
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -42,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from _machine import load, machine  # benchmarks/ is on sys.path when run as a script
 from antpath import AStar, CostModel, PathInvalid, Problem, VoxelGrid, validate_path
 from antpath.io import load_map, load_scenarios
 from antpath.problem import MOVES
@@ -511,47 +511,6 @@ def measure(planner: Planner, case: Case, reps: int, budget: float) -> Run:
 
 
 # ============================================================ reporting
-def machine() -> dict:
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    mem = "unknown"
-    try:
-        for line in Path("/proc/meminfo").read_text().splitlines():
-            if line.startswith("MemTotal"):
-                mem = f"{int(line.split()[1]) / 2**20:.1f} GiB"
-    except OSError:
-        pass
-    versions = {}
-    for pkg in ("numpy", "numba", "scipy", "pathplanning", "pathfinding3d",
-                "python-motion-planning"):
-        try:
-            versions[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            versions[pkg] = "not installed"
-    try:
-        root = Path(__file__).resolve().parents[1]
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "src"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        commit = head + (" (src/ modified)" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
-    return {"cpu": cpu, "cores": os.cpu_count(), "memory": mem, "antpath_commit": commit,
-            "python": platform.python_version(), "os": platform.platform(),
-            "versions": versions}
-
-
-def load() -> str:
-    return " ".join(f"{v:.2f}" for v in os.getloadavg())
-
-
 def first_call_times() -> dict:
     """antpath's first solve in a fresh process, with the on-disk numba cache and without."""
     code = textwrap.dedent("""
@@ -680,7 +639,8 @@ def main(argv: list[str] | None = None) -> int:
               "pass --shared DIR", file=sys.stderr)
         return 2
 
-    info = machine()
+    info = machine(("numpy", "numba", "scipy", "pathplanning", "pathfinding3d",
+                    "python-motion-planning"))
     print(f"# machine: {info['cpu']}, {info['cores']} cores, {info['memory']}, "
           f"Python {info['python']}; antpath at {info['antpath_commit']}")
     print("# versions: " + ", ".join(f"{k} {v}" for k, v in info["versions"].items()))
