@@ -126,8 +126,11 @@ def test_evaporation_deposit_and_clamp_kernels():
     _kernels.evaporate(rows, nrows, 0.3)
     assert rows[0, 3] == pytest.approx(1.8) and rows[0, 0] == pytest.approx(0.6)
     # deposit on a 3-cell path 4 -> 7 -> 9 through moves 3 and 5; cell 7 gets a new row
+    # ant-quantity (model 1) adds Q / w_ij: w = 2 on move 3 and 1 on move 5 give 10 and 20
+    move_costs = np.ones(26)
+    move_costs[3] = 2.0
     rows, nrows = _kernels.deposit(slot, rows, nrows, 0.5, np.array([4, 7, 9]),
-                                   np.array([3, 5]), 3, np.array([10.0, 20.0]))
+                                   np.array([3, 5]), 0, 3, 1, 20.0, 0.0, move_costs)
     assert nrows == 2 and slot[7] == 1 and slot[9] == -1
     assert rows[0, 3] == pytest.approx(11.8)
     assert rows[1, 5] == pytest.approx(20.5) and rows[1, 0] == 0.5

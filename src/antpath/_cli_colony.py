@@ -59,16 +59,7 @@ def _add_options(plan):
 def _params(args, name):
     given = {k[4:]: v for k, v in vars(args).items()
              if k.startswith("aco_") and v is not None}
-    if "q0" in given and given["q0"] > 1:
-        raise InvalidParameterError(f"--q0 must be in [0, 1], got {given['q0']}")
-    if "rho" in given and given["rho"] >= 1:
-        raise InvalidParameterError(f"--rho (persistence) must be in (0, 1), got {given['rho']}")
-    if "xi" in given and given["xi"] >= 1:
-        raise InvalidParameterError(f"--xi must be in (0, 1), got {given['xi']}")
-    if "p_best" in given and given["p_best"] >= 1:
-        raise InvalidParameterError(f"--p-best must be in (0, 1), got {given['p_best']}")
-    if "local_search_radius" in given:
-        given["local_search"] = True
+    # ranges are checked by the rule objects themselves when the colony is built
     colony = name == "aco" or name in preset_names()
     if not colony:
         if given or args.preset:

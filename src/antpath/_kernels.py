@@ -502,12 +502,22 @@ def evaporate(rows, nrows, persistence):
 
 
 @njit(cache=True)
-def deposit(slot, rows, nrows, background, path_cells, path_dirs, n_cells, amount_per_edge):
-    """Add ``amount_per_edge[i]`` to the i-th edge of one path (paper eqs. 8-9)."""
-    for i in range(n_cells - 1):
-        u = path_cells[i]
-        rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
-        rows[r, path_dirs[i]] += amount_per_edge[i]
+def deposit(slot, rows, nrows, background, cells, dirs, a, b, model, q, cost, move_costs):
+    """One ant's deposit on its path ``cells[a:b]`` with moves ``dirs[a:b - 1]`` (eqs. 8-9).
+
+    ``model`` 0 ant-cycle ``Q / W`` (``cost`` = the path's W), 1 ant-quantity ``Q / w_ij``
+    (the move's cost), 2 ant-density ``Q``.  A cell without a pheromone row gets one holding
+    ``background`` first.  Returns ``(rows, nrows)``.
+    """
+    for i in range(a, b - 1):
+        d = dirs[i]
+        rows, nrows, r = ensure_row(slot, rows, nrows, cells[i], background)
+        if model == 0:
+            rows[r, d] += q / cost
+        elif model == 1:
+            rows[r, d] += q / move_costs[d]
+        else:
+            rows[r, d] += q
     return rows, nrows
 
 
@@ -539,18 +549,8 @@ def global_update(slot, rows, nrows, background, persistence, cells, dirs, offse
     evaporate(rows, nrows, persistence)
     background *= persistence
     for k in range(offsets.shape[0] - 1):
-        a = offsets[k]
-        b = offsets[k + 1]
-        for i in range(a, b - 1):
-            u = cells[i]
-            d = dirs[i]
-            rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
-            if model == 0:
-                rows[r, d] += q / costs[k]
-            elif model == 1:
-                rows[r, d] += q / move_costs[d]
-            else:
-                rows[r, d] += q
+        rows, nrows = deposit(slot, rows, nrows, background, cells, dirs, offsets[k],
+                              offsets[k + 1], model, q, costs[k], move_costs)
     if bounded:
         clamp(rows, nrows, tau_min, tau_max)
         if background < tau_min:

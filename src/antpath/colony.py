@@ -286,8 +286,7 @@ class AntColony:
         offsets = np.empty(m + 1, np.int64)
         reached = np.empty(m, np.bool_)
         costs = np.empty(m, np.float64)
-        log_weights = needs_log_weights(problem.grid.shape, cs, tr.alpha, tr.beta)
-        eta_pow = eta_pow_table(problem.grid.shape, cs, tr.beta, log=log_weights)
+        eta_pow, log_weights = visibility_table(problem.grid.shape, cs, tr.alpha, tr.beta)
         dir_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
 
         best_cost = math.inf
@@ -405,8 +404,6 @@ class AntColony:
         return Result("solved", self.name, problem, path, best_cost, parts.length,
                       parts.climb, seed, params, elapsed, history=history, stats=stats)
 
-    # ------------------------------------------------------------ helpers
-
 
 _SEED_BLOCK = 64  # iterations whose ant seeds are drawn at once
 _MODEL_CODES = {"ant_cycle": 0, "ant_quantity": 1, "ant_density": 2}
@@ -440,11 +437,11 @@ def _log_eta(shape, cell_size: float):
         return np.log(cell_size * np.sqrt(np.arange(d2max + 1, dtype=np.float64)))
 
 
-def needs_log_weights(shape, cell_size: float, alpha: float, beta: float) -> bool:
-    """Whether ``tau**alpha * eta**beta`` could leave float range (then weigh in log space)."""
-    logs = _log_eta(shape, cell_size)[1:]
-    span = beta * float(np.abs(logs).max()) if logs.size else 0.0
-    return span > 300 or alpha > 20
+def _eta_table(logd: np.ndarray, beta: float, log: bool) -> np.ndarray:
+    with np.errstate(invalid="ignore"):  # d = 0 (index 0) with beta = 0; overwritten below
+        table = -beta * logd if log else np.exp(-beta * logd)
+    table[0] = np.inf  # never read: the goal itself is taken, not weighed
+    return table
 
 
 def eta_pow_table(shape, cell_size: float, beta: float, *, log: bool = False) -> np.ndarray:
@@ -452,11 +449,18 @@ def eta_pow_table(shape, cell_size: float, beta: float, *, log: bool = False) ->
 
     With ``log`` the table holds ``-beta * log(d)`` for the kernel's log-space weighing.
     """
+    return _eta_table(_log_eta(shape, cell_size), beta, log)
+
+
+def visibility_table(shape, cell_size: float, alpha: float, beta: float):
+    """The eta table the colony's kernel needs, and whether it is in log space.
+
+    Log space is chosen when ``tau**alpha * eta**beta`` could leave float range.
+    """
     logd = _log_eta(shape, cell_size)
-    with np.errstate(invalid="ignore"):  # d = 0 (index 0) with beta = 0; overwritten below
-        table = -beta * logd if log else np.exp(-beta * logd)
-    table[0] = np.inf  # never read: the goal itself is taken, not weighed
-    return table
+    span = beta * float(np.abs(logd[1:]).max()) if logd.size > 1 else 0.0
+    log = span > 300 or alpha > 20
+    return _eta_table(logd, beta, log), log
 
 
 def _corridor_search(problem: Problem, flat_cells: np.ndarray, radius: int):

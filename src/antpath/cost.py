@@ -74,7 +74,8 @@ class CostModel:
         """W of single moves ``deltas`` (shape (n, 3), integer steps) in metres."""
         d = np.asarray(deltas, dtype=float)
         length = np.sqrt((d * d).sum(axis=1)) * cell_size
-        return length + self.climb_weight * self.step_climb(d[:, 2]) * cell_size
+        climb = self.step_climb(d[:, 2]) * cell_size
+        return length + self.climb_weight * climb  # the order path_cost sums in
 
     # ------------------------------------------------------------------ paths
     def path_cost(self, cells, cell_size: float = 1.0) -> PathCost:

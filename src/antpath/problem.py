@@ -106,7 +106,7 @@ class Problem:
         cs = self.grid.cell_size
         self.move_lengths = np.sqrt((MOVES * MOVES).sum(axis=1).astype(float)) * cs
         self.move_climbs = self.cost.step_climb(MOVES[:, 2]) * cs
-        self.move_costs = self.move_lengths + self.cost.climb_weight * self.move_climbs
+        self.move_costs = self.cost.edge_costs(MOVES, cs)
         self.start_flat = self.to_flat(self.start)
         self.goal_flat = self.to_flat(self.goal)
         # planners share a Problem: none may change its tables
