@@ -188,8 +188,8 @@ class MaxMinBounds(_Rule):
     ``p_best = 0.05`` is Stützle & Hoos' default.  ``branching = 5`` is calibrated, not
     derived: on the ``lab`` scene over 100 seeds the ``paper`` preset reached the exact optimum
     in 95 % / 93 % of runs (cases 1 / 2) with ``branching = 13`` (half of 26 moves) and in
-    99 % / 98 % with ``branching = 5``; a smaller ``branching`` raises tau_min and so keeps more
-    exploration alive.  With ``reinit_after`` set, all
+    99 % / 98 % with ``branching = 5`` (``benchmarks/branching.py``); a smaller ``branching``
+    raises tau_min and so keeps more exploration alive.  With ``reinit_after`` set, all
     pheromone is reset to tau_max after that many iterations without improvement.
     """
 
