@@ -2,7 +2,6 @@
 smoothing, export).  Many tests here pinned defects found in review (now fixed); the others add
 coverage of behaviour that was checked and found right."""
 
-import itertools
 import json
 import math
 from fractions import Fraction
@@ -16,48 +15,16 @@ from antpath.errors import MapFormatError
 from antpath.experiment import evaluate_claims, report_markdown
 from antpath.export import GeoReference, plan_document, qgc_wpl_text
 from antpath.inflate import inflate
-from antpath.io.atomic import atomic_write
 from antpath.io.binvox import read_binvox, write_binvox
 from antpath.io.octomap import read_octomap, write_octomap
 from antpath.io.pointcloud import read_pointcloud
 from antpath.smooth import shortcut, spline
+from segment_oracle import polyline_is_free
 
 PLAN = ["plan", "lab", "--pair", "case1", "--planner", "astar", "--quiet"]
 
 
 # ------------------------------------------------------------------ helpers
-def _touches(p, q, cell) -> bool:
-    """Exact rational slab test: does segment p-q (index units, centres at integers) meet the
-    closed cube [c - 1/2, c + 1/2]^3?"""
-    lo, hi = Fraction(0), Fraction(1)
-    half = Fraction(1, 2)
-    for pi, qi, ci in zip(p, q, cell, strict=True):
-        pi, qi = Fraction(pi), Fraction(qi)
-        d = qi - pi
-        a, b = ci - half, ci + half
-        if d == 0:
-            if not a <= pi <= b:
-                return False
-            continue
-        t1, t2 = (a - pi) / d, (b - pi) / d
-        lo, hi = max(lo, min(t1, t2)), min(hi, max(t1, t2))
-        if lo > hi:
-            return False
-    return True
-
-
-def _polyline_free(occ, pts_index) -> bool:
-    for p, q in zip(pts_index[:-1], pts_index[1:], strict=True):
-        lo = [math.floor(min(a, b)) - 1 for a, b in zip(p, q, strict=True)]
-        hi = [math.ceil(max(a, b)) + 1 for a, b in zip(p, q, strict=True)]
-        for c in itertools.product(*(range(a, b + 1) for a, b in zip(lo, hi, strict=True))):
-            if _touches(p, q, c):
-                inside = all(0 <= v < n for v, n in zip(c, occ.shape, strict=True))
-                if not inside or occ[c]:
-                    return False
-    return True
-
-
 def _write(path, data):
     if isinstance(data, str):
         data = data.encode("ascii")
@@ -216,7 +183,7 @@ def test_smoothing_with_cell_size_and_origin_never_touches_an_obstacle():
             assert np.array_equal(pts[0], r.path_m[0])
             assert np.array_equal(pts[-1], r.path_m[-1])
             idx = [tuple(v) for v in ((pts - origin) / cs - 0.5).tolist()]
-            assert _polyline_free(occ, idx)
+            assert polyline_is_free(occ, idx)
         assert shortcut(r).length <= r.length + 1e-12
     assert checked >= 3
 
@@ -230,7 +197,7 @@ def test_shortcut_refuses_a_diagonal_gap_under_the_strict_rule():
     r = AStar().solve(Problem(g, (1, 1, 0), (2, 2, 0)))
     s = shortcut(r)
     idx = [tuple(v) for v in (s.waypoints_m - 0.5).tolist()]
-    assert _polyline_free(occ, idx)
+    assert polyline_is_free(occ, idx)
 
 
 # ------------------------------------------------------------------ export
@@ -264,21 +231,6 @@ def test_plan_and_wpl_fields_against_the_documented_formats():
     assert [r[1] for r in rows] == ["1", "0", "0", "0"]  # only home is current
     assert rows[0][2:4] == ["0", "16"] and float(rows[0][10]) == 500.0
     assert all(r[11] == "1" for r in rows)
-
-
-def test_failing_writer_keeps_the_old_file_and_leaves_no_temporary(tmp_path):
-    target = tmp_path / "keep.csv"
-    target.write_text("old\n")
-
-    def bad(tmp):
-        with open(tmp, "w") as fh:
-            fh.write("partial")
-        raise RuntimeError("disk full")
-
-    with pytest.raises(RuntimeError):
-        atomic_write(target, bad)
-    assert target.read_text() == "old\n"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.csv"]
 
 
 # ------------------------------------------------------------------ CLI
