@@ -44,6 +44,14 @@ def err_line(exc) -> str:
     return msg
 
 
+def assert_refused(path, content: bytes, match: str, read=io.load_map) -> None:
+    """Reading ``content`` from ``path`` fails with a one-line error naming the file."""
+    path.write_bytes(content)
+    with pytest.raises(MapFormatError, match=match) as exc:
+        read(path)
+    assert str(path) in err_line(exc)
+
+
 # ------------------------------------------------------------------ OctoMap
 def test_octree_built_through_the_binding(tmp_path):
     res = 0.1
@@ -86,11 +94,7 @@ def test_octree_built_through_the_binding(tmp_path):
     (b"# Octomap OcTree binary file\nres 0.1\ndata\n", "no 'id'"),
 ])
 def test_octomap_malformed_headers(tmp_path, content, match):
-    path = tmp_path / "bad.bt"
-    path.write_bytes(content)
-    with pytest.raises(MapFormatError, match=match) as exc:
-        read_octomap(path)
-    assert str(path) in err_line(exc)
+    assert_refused(tmp_path / "bad.bt", content, match, read=read_octomap)
 
 
 def test_octomap_truncated_data_is_an_error(tmp_path, capfd):
@@ -182,11 +186,7 @@ def test_binvox_runs_longer_than_255(tmp_path):
     (b"#binvox 1\ndim 2 2 2\ncolour 1\ndata\n\x01\x08", "unknown binvox header"),
 ])
 def test_binvox_malformed(tmp_path, content, match):
-    path = tmp_path / "bad.binvox"
-    path.write_bytes(content)
-    with pytest.raises(MapFormatError, match=match) as exc:
-        io.load_map(path)
-    assert str(path) in err_line(exc)
+    assert_refused(tmp_path / "bad.binvox", content, match)
 
 
 # ------------------------------------------------------------------ point clouds
@@ -283,11 +283,7 @@ def test_pcd_ascii_and_xyz(tmp_path):
     ("a.xyz", b"# nothing here\n", "no finite points"),
 ])
 def test_point_clouds_malformed(tmp_path, name, content, match):
-    path = tmp_path / name
-    path.write_bytes(content)
-    with pytest.raises(MapFormatError, match=match) as exc:
-        io.load_map(path)
-    assert str(path) in err_line(exc)
+    assert_refused(tmp_path / name, content, match)
 
 
 def test_too_fine_a_resolution_is_refused(tmp_path):
