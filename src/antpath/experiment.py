@@ -33,6 +33,7 @@ from .io.atomic import write_text_atomic
 from .io.maps import load_scene
 from .planners import make_planner, planner_names
 from .problem import Problem
+from .progress import Progress
 from .result import Result, to_json
 
 __all__ = [
@@ -76,6 +77,11 @@ def _is_flat(result: Result) -> bool:
     return bool(result.solved and np.all(result.path[:, 2] == result.path[0, 2]))
 
 
+def _max_z(result: Result) -> int | None:
+    """The highest level the path reaches (``None`` without a path)."""
+    return int(result.path[:, 2].max()) if result.solved else None
+
+
 def _run_record(r: Result, optimum: float) -> dict:
     return {
         "seed": r.seed, "status": r.status, "cost": r.cost, "length": r.length,
@@ -84,8 +90,7 @@ def _run_record(r: Result, optimum: float) -> dict:
         "best_iteration": r.stats.get("best_iteration"),
         "iterations": r.stats.get("iterations"), "stop_reason": r.stats.get("stop_reason"),
         "elapsed_s": r.elapsed_s, "flat": _is_flat(r),
-        "max_z": int(r.path[:, 2].max()) if r.solved else None,
-        "path_cells": r.path_cells,
+        "max_z": _max_z(r), "path_cells": r.path_cells,
     }
 
 
@@ -139,19 +144,14 @@ def _curves(runs: Sequence[Result]) -> dict:
 
 def _success_curve(runs: Sequence[Result], optimum: float) -> np.ndarray:
     """Fraction of runs whose best-so-far equals the optimum after each iteration."""
-    rows = []
-    for r in runs:
-        best = np.asarray(r.history.get("best_cost", []), dtype=float)
-        rows.append(best)
-    n = max((len(b) for b in rows), default=0)
+    rows = [[is_optimal(v, optimum) for v in r.history.get("best_cost", [])] for r in runs]
+    n = max(map(len, rows), default=0)
     hit = np.zeros((len(rows), n), dtype=bool)
-    for i, b in enumerate(rows):
-        if len(b) == 0:
-            continue
-        row = np.array([is_optimal(v, optimum) for v in b])
-        hit[i, :len(b)] = row
-        hit[i, len(b):] = row[-1]
-    return hit.mean(axis=0) if len(rows) else np.empty(0)
+    for i, row in enumerate(rows):
+        if row:  # a run that stopped early holds its last state to the end
+            hit[i, :len(row)] = row
+            hit[i, len(row):] = row[-1]
+    return hit.mean(axis=0) if rows else np.empty(0)
 
 
 @dataclass
@@ -174,16 +174,24 @@ class Experiment:
     reference: dict[str, Result] = field(default_factory=dict)
 
 
+def _distinct_planners(names: Sequence[str], *, none: str) -> list[str]:
+    """``names`` without repeats, in order; refused (with ``none``) when empty, and when
+    one is not a planner, before any planner runs."""
+    names = list(dict.fromkeys(names))
+    if not names:
+        raise InvalidParameterError(none)
+    known = planner_names()
+    for n in names:
+        if n not in known:
+            raise InvalidParameterError(f"unknown planner {n!r}; known: {', '.join(known)}")
+    return names
+
+
 def check_variants(variants: Sequence[str]) -> list[str]:
     """The distinct ``variants`` in order; refused unless they are at least two colony
     presets (the experiment compares the first with the others)."""
-    variants = list(dict.fromkeys(variants))
-    if not variants:
-        raise InvalidParameterError("no variants to run")
-    known = planner_names()
+    variants = _distinct_planners(variants, none="no variants to run")
     for v in variants:
-        if v not in known:
-            raise InvalidParameterError(f"unknown planner {v!r}; known: {', '.join(known)}")
         if v in _EXACT:
             raise InvalidParameterError(
                 f"{v!r} is an exact planner; the experiment compares colony variants")
@@ -226,8 +234,10 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     for case in ("case1", "case2"):
         if case not in sc.pairs:
             raise InvalidParameterError(f"scene {scene!r} has no pair {case!r}")
-    studies = [("case1", 1.0, variants), ("case2", 1.0, variants),
-               ("case2_k0", 0.0, [variants[0]])]
+    progress = progress or Progress(0, enabled=False)
+    # (study, pair, climb weight k, variants): case 2 again with k = 0, modified only
+    studies = [("case1", "case1", 1.0, variants), ("case2", "case2", 1.0, variants),
+               ("case2_k0", "case2", 0.0, [variants[0]])]
     exp = Experiment(data={})
     data = exp.data
     data["config"] = {
@@ -237,23 +247,23 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     }
     data["studies"] = {}
     seed_list = list(range(first_seed, first_seed + seeds))
-    for study, k, study_variants in studies:
-        start, goal = sc.pairs[study.split("_")[0]]
+    for study, pair, k, study_variants in studies:
+        start, goal = sc.pairs[pair]
         problem = Problem(sc.grid, start, goal, cost=CostModel(climb_weight=k), corner=corner)
         ref = AStar().solve(problem)
+        if not ref.solved:
+            raise InvalidParameterError(f"{study}: no path exists ({ref.status})")
         exp.reference[study] = ref
         entry = {
-            "pair": study.split("_")[0], "climb_weight": k,
+            "pair": pair, "climb_weight": k,
             "start": list(problem.start), "goal": list(problem.goal),
             "start_cell": sc.grid.cell_to_number(problem.start),
             "goal_cell": sc.grid.cell_to_number(problem.goal),
             "optimum": {"cost": ref.cost, "length": ref.length, "climb": ref.climb,
                         "path_cells": ref.path_cells, "flat": _is_flat(ref),
-                        "max_z": int(ref.path[:, 2].max()) if ref.solved else None},
+                        "max_z": _max_z(ref)},
             "variants": {},
         }
-        if not ref.solved:
-            raise InvalidParameterError(f"{study}: no path exists ({ref.status})")
         exp.results[study] = {}
         for v in study_variants:
             planner = make_planner(v, ants=ants, iterations=iterations)
@@ -261,13 +271,10 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
             planner.solve(problem, seed=seed_list[0])
             runs = []
             for seed in seed_list:
-                if progress is not None:
-                    progress.set_label(f"{study} {v} seed {seed}")
-                runs.append(planner.solve(
-                    problem, seed=seed,
-                    callback=progress.colony_callback() if progress is not None else None))
-                if progress is not None:
-                    progress.advance()
+                progress.set_label(f"{study} {v} seed {seed}")
+                runs.append(planner.solve(problem, seed=seed,
+                                          callback=progress.colony_callback()))
+                progress.advance()
             exp.results[study][v] = runs
             entry["variants"][v] = {
                 "description": _VARIANT_TEXT.get(v, v),
@@ -284,16 +291,13 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
 
 def n_runs(seeds: int, variants: Sequence[str] = PAPER_VARIANTS) -> int:
     """How many colony runs :func:`run_paper_experiment` makes."""
-    return seeds * (2 * len(list(dict.fromkeys(variants))) + 1)
+    return seeds * (2 * len(set(variants)) + 1)
 
 
 # ------------------------------------------------------------------ the claims
-def _fisher_p(a_succ: int, a_n: int, b_succ: int, b_n: int) -> float | None:
+def _fisher_p(a_succ: int, a_n: int, b_succ: int, b_n: int) -> float:
     """Two-sided Fisher exact test p-value for two success rates."""
-    try:
-        from scipy.stats import fisher_exact
-    except ImportError:  # pragma: no cover - scipy is a dependency
-        return None
+    from scipy.stats import fisher_exact
     table = [[a_succ, a_n - a_succ], [b_succ, b_n - b_succ]]
     return float(fisher_exact(table)[1])
 
@@ -316,6 +320,12 @@ def _pct(x) -> str:
     return "n/a" if x is None else f"{100 * x:.0f}%"
 
 
+def _tested(better: bool, worse: bool, p: float | None) -> str:
+    """The verdict of one comparison: it counts only with a two-sided p < 0.05."""
+    sig = p is not None and p < 0.05
+    return "agrees" if better and sig else "disagrees" if worse and sig else "not shown"
+
+
 def evaluate_claims(data: dict) -> list[dict]:
     """Compare the measurements with the paper's claims; each verdict is computed.
 
@@ -327,23 +337,22 @@ def evaluate_claims(data: dict) -> list[dict]:
     mod = variants[0]
     others = variants[1:]
     claims = []
-    cases = [c for c in ("case1", "case2") if c in data["studies"]]
+    # the modified algorithm's records against each other's, case by case
+    pairs = []
+    for case in ("case1", "case2"):
+        if case in data["studies"]:
+            vs = data["studies"][case]["variants"]
+            pairs += [(case, o, vs[mod], vs[o]) for o in others]
 
     # 1. premature convergence: the modified algorithm is trapped in suboptimal paths less
     rows = []
-    for case in cases:
-        vs = data["studies"][case]["variants"]
-        a = vs[mod]["summary"]
-        for o in others:
-            b = vs[o]["summary"]
-            p = _fisher_p(a["successes"], a["runs"], b["successes"], b["runs"])
-            better = a["success_rate"] > b["success_rate"]
-            worse = a["success_rate"] < b["success_rate"]
-            sig = p is not None and p < 0.05
-            verdict = ("agrees" if better and sig else "disagrees" if worse and sig
-                       else "not shown")
-            rows.append({"case": case, "against": o, "modified": a["success_rate"],
-                         "other": b["success_rate"], "p": p, "verdict": verdict})
+    for case, o, mine, theirs in pairs:
+        a, b = mine["summary"], theirs["summary"]
+        p = _fisher_p(a["successes"], a["runs"], b["successes"], b["runs"])
+        rows.append({"case": case, "against": o, "modified": a["success_rate"],
+                     "other": b["success_rate"], "p": p,
+                     "verdict": _tested(a["success_rate"] > b["success_rate"],
+                                        a["success_rate"] < b["success_rate"], p)})
     claims.append(_verdict(
         "premature_convergence",
         "The modified algorithm avoids premature convergence (being trapped in a local "
@@ -355,20 +364,15 @@ def evaluate_claims(data: dict) -> list[dict]:
     # 2. speed: the modified algorithm reaches the optimum in fewer iterations; a run
     # that never reaches it counts as M + 1 (censored), so failures are not dropped
     rows = []
-    for case in cases:
-        vs = data["studies"][case]["variants"]
-        a_it = _iterations_to_optimum(vs[mod]["runs"])
-        for o in others:
-            b_it = _iterations_to_optimum(vs[o]["runs"])
-            p = _mwu_p(a_it, b_it)
-            ma, mb = float(np.median(a_it)), float(np.median(b_it))
-            sig = p is not None and p < 0.05
-            mean_a, mean_b = float(np.mean(a_it)), float(np.mean(b_it))
-            verdict = ("agrees" if mean_a < mean_b and sig else
-                       "disagrees" if mean_a > mean_b and sig else "not shown")
-            rows.append({"case": case, "against": o, "modified": ma, "other": mb,
-                         "mean_modified": mean_a, "mean_other": mean_b, "p": p,
-                         "verdict": verdict})
+    for case, o, mine, theirs in pairs:
+        a_it = _iterations_to_optimum(mine["runs"])
+        b_it = _iterations_to_optimum(theirs["runs"])
+        p = _mwu_p(a_it, b_it)
+        mean_a, mean_b = float(np.mean(a_it)), float(np.mean(b_it))
+        rows.append({"case": case, "against": o, "modified": float(np.median(a_it)),
+                     "other": float(np.median(b_it)), "mean_modified": mean_a,
+                     "mean_other": mean_b, "p": p,
+                     "verdict": _tested(mean_a < mean_b, mean_a > mean_b, p)})
     claims.append(_verdict(
         "convergence_speed",
         "The modified algorithm converges faster: it finds the optimal path in fewer "
@@ -382,20 +386,16 @@ def evaluate_claims(data: dict) -> list[dict]:
 
     # 3. time: "good solution in much less time" (§5): wall time until the optimum
     rows = []
-    for case in cases:
-        vs = data["studies"][case]["variants"]
-        a_t = _time_to_optimum(vs[mod]["runs"])
-        for o in others:
-            b_t = _time_to_optimum(vs[o]["runs"])
-            p = _mwu_p(a_t, b_t)
-            ta, tb = float(np.median(a_t)), float(np.median(b_t))
-            sig = p is not None and p < 0.05
-            # "much less": at most half, and a test that tells the two apart
-            verdict = ("agrees" if ta <= 0.5 * tb and sig else
-                       "disagrees" if ta > tb and sig else "not shown")
-            rows.append({"case": case, "against": o, "modified": ta, "other": tb, "p": p,
-                         "run_modified": vs[mod]["summary"]["time_mean_s"],
-                         "run_other": vs[o]["summary"]["time_mean_s"], "verdict": verdict})
+    for case, o, mine, theirs in pairs:
+        a_t = _time_to_optimum(mine["runs"])
+        b_t = _time_to_optimum(theirs["runs"])
+        p = _mwu_p(a_t, b_t)
+        ta, tb = float(np.median(a_t)), float(np.median(b_t))
+        rows.append({"case": case, "against": o, "modified": ta, "other": tb, "p": p,
+                     "run_modified": mine["summary"]["time_mean_s"],
+                     "run_other": theirs["summary"]["time_mean_s"],
+                     # "much less": at most half, and a test that tells the two apart
+                     "verdict": _tested(ta <= 0.5 * tb, ta > tb, p)})
     claims.append(_verdict(
         "time",
         "The modified algorithm produces a good solution in much less time (§5).",
@@ -518,7 +518,8 @@ N_FIGURES = 12
 
 
 def _figures(exp: Experiment, out: Path, formats: Sequence[str],
-             progress=None) -> dict[str, str]:
+             progress=None) -> tuple[dict[str, str], list[Path]]:
+    """Draw and save every figure: ``({name: file the report links}, files written)``."""
     from .plot import (
         plot_convergence,
         plot_convergence_band,
@@ -529,11 +530,12 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str],
         save_figure,
     )
     figs: dict[str, str] = {}
+    files: list[Path] = []
     variants = exp.data["config"]["variants"]
     mod = variants[0]
 
     def save(name, fig):
-        save_figure(fig, out / name, formats)
+        files.extend(save_figure(fig, out / name, formats))
         figs[name] = f"{name}.png" if "png" in formats else f"{name}.{formats[0]}"
         if progress is not None:
             progress.advance()
@@ -570,7 +572,7 @@ def _figures(exp: Experiment, out: Path, formats: Sequence[str],
         title="Case 2: climb weight k = 1 against k = 0 (top view, cf. paper Fig. 7)"))
     save("case2_climb_weight_3d", plot_paths(
         [k1, c1, k0, c0], labels=labels, title="Case 2: climb weight k = 1 against k = 0"))
-    return figs
+    return figs, files
 
 
 def write_report(exp: Experiment, out, *, formats: Sequence[str] = ("png", "svg"),
@@ -583,15 +585,12 @@ def write_report(exp: Experiment, out, *, formats: Sequence[str] = ("png", "svg"
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    figs = _figures(exp, out, formats, progress)
+    figs, files = _figures(exp, out, formats, progress)
     data = exp.data
     data["figures"] = figs
-    write_text_atomic(out / json_name, to_json(data))
-    write_text_atomic(out / report_name, report_markdown(data, json_name=json_name))
-    written = [out / report_name, out / json_name]
-    for name in figs:
-        written += [out / f"{name}.{fmt}" for fmt in formats]
-    return written
+    json_file = write_text_atomic(out / json_name, to_json(data))
+    report = write_text_atomic(out / report_name, report_markdown(data, json_name=json_name))
+    return [report, json_file, *files]
 
 
 def report_markdown(data: dict, *, json_name: str = "results.json") -> str:
@@ -685,24 +684,16 @@ def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
     is called before each timed run, so that compiling or loading a planner's kernels is
     not counted in its time.
     """
-    names = list(dict.fromkeys(planners))
-    if not names:
-        raise InvalidParameterError("no planners to compare")
-    known = planner_names()
-    for n in names:
-        if n not in known:
-            raise InvalidParameterError(f"unknown planner {n!r}; known: {', '.join(known)}")
+    names = _distinct_planners(planners, none="no planners to compare")
+    progress = progress or Progress(0, enabled=False)
     out = []
     for n in names:
         planner = make_planner(n, **({} if n in _EXACT else dict(params or {})))
-        if progress is not None:
-            progress.set_label(n)
+        progress.set_label(n)
         if warm_up is not None:
             warm_up(planner, problem)
-        cb = progress.colony_callback() if progress is not None else None
-        out.append(planner.solve(problem, seed=seed, callback=cb))
-        if progress is not None:
-            progress.advance()
+        out.append(planner.solve(problem, seed=seed, callback=progress.colony_callback()))
+        progress.advance()
     return out
 
 
