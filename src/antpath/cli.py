@@ -112,9 +112,10 @@ def _cell_number(text: str) -> int:
 #: Hooks that add options to ``plan`` and act on its result; later modules register here
 #: (colony parameters, plotting, smoothing, export) so this file stays a thin layer.
 PLAN_OPTION_HOOKS: list = []
-PLAN_PLANNER_PARAMS: list = []   # fn(args) -> dict of planner keyword params, or {}
+PLAN_PLANNER_PARAMS: list = []   # fn(args, planner_name) -> dict of planner params, or {}
 PLAN_RESULT_HOOKS: list = []     # fn(args, result, scene) -> None, after solving
 PLAN_SCENE_HOOKS: list = []      # fn(args, scene) -> scene, right after loading the map
+_EXTRA_COMMANDS: list = []       # setup(subparsers) of each registered command
 
 
 def add_problem_arguments(p: argparse.ArgumentParser, *, with_endpoints: bool = True) -> None:
@@ -144,6 +145,8 @@ def add_problem_arguments(p: argparse.ArgumentParser, *, with_endpoints: bool = 
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import _cli_ext  # noqa: F401  (modules that register options and commands)
+
     parser = _Parser(prog="antpath",
                      description="Indoor UAV path planning in 3D voxel maps (ant colony "
                                  "optimisation and exact planners).")
@@ -166,6 +169,8 @@ def build_parser() -> argparse.ArgumentParser:
     conv.add_argument("target", metavar="OUT", help="output map file")
 
     sub.add_parser("scenes", help="list the built-in scenes")
+    for setup in _EXTRA_COMMANDS:
+        setup(sub)
     return parser
 
 
@@ -328,9 +333,6 @@ def register_command(name: str, setup, run) -> None:
     COMMANDS[name] = run
 
 
-_EXTRA_COMMANDS: list = []
-
-
 def _join_negative_values(argv):
     """``--opt -1,2,3`` -> ``--opt=-1,2,3``: argparse would take ``-1,2,3`` for an option.
 
@@ -354,13 +356,7 @@ def _join_negative_values(argv):
 
 
 def main(argv=None) -> int:
-    from . import _cli_ext  # noqa: F401  (modules that register options and commands)
-
     parser = build_parser()
-    if _EXTRA_COMMANDS:
-        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-        for setup in _EXTRA_COMMANDS:
-            setup(sub)
     try:
         args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
         return COMMANDS[args.command](args)
