@@ -52,14 +52,18 @@ def _gap(k: np.ndarray | int, measure: str):
     return np.maximum(k - 1.0, 0.0)
 
 
+def _check_measure(measure: str) -> None:
+    if measure not in MEASURES:
+        raise InvalidParameterError(
+            f"clearance measure must be one of {', '.join(MEASURES)}, got {measure!r}")
+
+
 def _check(radius: float, margin: float, measure: str) -> float:
     for name, v in (("radius", radius), ("margin", margin)):
         v = float(v)
         if not math.isfinite(v) or v < 0:
             raise InvalidParameterError(f"{name} must be a finite number >= 0 m, got {v!r}")
-    if measure not in MEASURES:
-        raise InvalidParameterError(
-            f"clearance measure must be one of {', '.join(MEASURES)}, got {measure!r}")
+    _check_measure(measure)
     clearance = float(radius) + float(margin)
     if not math.isfinite(clearance):
         raise InvalidParameterError(f"the clearance radius {float(radius):g} m + margin "
@@ -168,9 +172,7 @@ def distance_to_obstacles(grid: VoxelGrid, cell, *, measure: str = "centre") -> 
     Computed directly over all occupied cells (independent of :func:`clearance_sq_cells`);
     used for error messages and tests.
     """
-    if measure not in MEASURES:
-        raise InvalidParameterError(
-            f"clearance measure must be one of {', '.join(MEASURES)}, got {measure!r}")
+    _check_measure(measure)
     occ = np.argwhere(grid.occupancy)
     if occ.size == 0:
         return math.inf
