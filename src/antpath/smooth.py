@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from .cost import CostModel
 from .errors import InvalidParameterError
 from .grid import VoxelGrid
 
@@ -109,8 +110,7 @@ def polyline_length(points) -> float:
 def polyline_climb(points, climb: str = "ascent") -> float:
     """Climb height of a polyline: total ascent (``"ascent"``) or total ``|dz|`` (``"abs"``)."""
     p = np.asarray(points, dtype=float).reshape(-1, 3)
-    dz = np.diff(p[:, 2])
-    return float(np.maximum(dz, 0.0).sum() if climb == "ascent" else np.abs(dz).sum())
+    return float(CostModel(climb=climb).step_climb(np.diff(p[:, 2])).sum())
 
 
 @dataclass(frozen=True)
