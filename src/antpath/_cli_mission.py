@@ -8,19 +8,22 @@ from __future__ import annotations
 import argparse
 import sys
 from dataclasses import replace
-from pathlib import Path
 
 from . import cli
 from .errors import InvalidParameterError, InvalidProblemError
-from .export import EXPORT_SUFFIXES, FIRMWARE_TYPES, GeoReference, export_waypoints
+from .export import (
+    EXPORT_SUFFIXES,
+    FIRMWARE_TYPES,
+    GeoReference,
+    check_export_target,
+    export_waypoints,
+)
 from .inflate import MEASURES, distance_to_obstacles, inflate
 from .io.maps import load_scene, save_map
-from .io.octomap import UNKNOWN_MODES, read_octomap
-from .io.pointcloud import DeferredScene, read_pointcloud
+from .io.octomap import UNKNOWN_MODES
+from .io.pointcloud import DeferredScene
 from .io.scene import Scene
 from .smooth import SMOOTHERS, smooth
-
-_OCTOMAP = (".bt", ".ot")
 
 
 def _home(text: str) -> GeoReference:
@@ -98,21 +101,8 @@ def apply_map_options(source, scene: Scene, *, resolution=None, unknown="free") 
                                         f"{_WHERE[key]}")
     if not isinstance(scene, DeferredScene):
         return scene
-    if opts:
-        if scene.voxelised:  # pragma: no cover - no hook before ours touches the grid
-            grid = _reload(source, opts)
-        else:
-            grid = scene.voxelise(**opts)
-    else:
-        grid = scene.grid
+    grid = scene.voxelise(**opts) if opts else scene.grid
     return Scene(grid, scene.description, scene.pairs)
-
-
-def _reload(source, opts):
-    suffix = Path(str(source)).suffix.lower()
-    if suffix in _OCTOMAP:
-        return read_octomap(source, **opts)
-    return read_pointcloud(source, **opts)
 
 
 def load_with_options(source, *, resolution=None, unknown="free") -> Scene:
@@ -122,20 +112,10 @@ def load_with_options(source, *, resolution=None, unknown="free") -> Scene:
                              unknown=unknown)
 
 
-def _check_export_args(args) -> None:
-    if not args.export:
-        return
-    suffix = Path(args.export).suffix.lower()
-    if suffix not in EXPORT_SUFFIXES:
-        raise InvalidParameterError(f"cannot export to {args.export!r}: the suffix must be one "
-                                    f"of {', '.join(EXPORT_SUFFIXES)}")
-    if suffix in (".plan", ".waypoints") and args.home is None:
-        raise InvalidParameterError(f"exporting {args.export!r} needs --home LAT,LON,ALT")
-    cli.check_output_path(args.export)
-
-
 def _plan_scene(args, scene: Scene) -> Scene:
-    _check_export_args(args)  # before any planning time is spent
+    if args.export:  # before any planning time is spent
+        check_export_target(args.export, args.home)
+        cli.check_output_path(args.export)
     scene = apply_map_options(args.map, scene, resolution=getattr(args, "resolution", None),
                               unknown=getattr(args, "unknown", "free"))
     clearance = args.uav_radius + args.margin
@@ -154,9 +134,9 @@ def _plan_scene(args, scene: Scene) -> Scene:
         c = tuple(int(v) for v in cell)
         if grid.contains(c) and not grid.occupancy[c] and inflated.occupancy[c]:
             d = distance_to_obstacles(grid, c, measure=args.clearance_measure)
-            where = "centre" if args.clearance_measure == "centre" else "cell"
             raise InvalidProblemError(
-                f"{what} {c[0]},{c[1]},{c[2]} is inside the inflated zone: its {where} is "
+                f"{what} {c[0]},{c[1]},{c[2]} is inside the inflated zone: its "
+                f"{args.clearance_measure} is "
                 f"{d:.3f} m from the nearest obstacle, less than the clearance "
                 f"{clearance:g} m (uav radius {args.uav_radius:g} m + margin "
                 f"{args.margin:g} m)")

@@ -35,7 +35,8 @@ import numpy as np
 from .errors import InvalidParameterError, MapFormatError
 from .io.atomic import atomic_write, write_text_atomic
 
-__all__ = ["EXPORT_SUFFIXES", "GeoReference", "export_waypoints", "waypoints_of",
+__all__ = ["EXPORT_SUFFIXES", "GeoReference", "check_export_target", "export_waypoints",
+           "waypoints_of",
            "read_plan", "read_qgc_wpl", "read_waypoints_file", "FIRMWARE_TYPES"]
 
 EXPORT_SUFFIXES = (".csv", ".npy", ".plan", ".waypoints")
@@ -216,6 +217,19 @@ def qgc_wpl_text(pts, geo: GeoReference) -> str:
 
 
 # ------------------------------------------------------------------ writer
+def check_export_target(path, geo: GeoReference | None) -> str:
+    """The export format (lower-case suffix) of ``path``; refuses an unknown suffix and a
+    mission format without ``geo``."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in EXPORT_SUFFIXES:
+        raise InvalidParameterError(f"cannot export to {str(path)!r}: the suffix must be one "
+                                    f"of the known formats {', '.join(EXPORT_SUFFIXES)}")
+    if suffix in (".plan", ".waypoints") and geo is None:
+        raise InvalidParameterError(f"exporting {str(path)!r} as a {suffix} mission needs the "
+                                    f"home position (--home LAT,LON,ALT)")
+    return suffix
+
+
 def export_waypoints(obj, path, *, geo: GeoReference | None = None,
                      firmware: str = "px4", hover_speed: float = 1.0) -> Path:
     """Write the waypoints of ``obj`` (SmoothPath, Result or array) to ``path`` by suffix.
@@ -223,15 +237,8 @@ def export_waypoints(obj, path, *, geo: GeoReference | None = None,
     ``.plan`` and ``.waypoints`` need ``geo``; ``.csv`` and ``.npy`` stay in world metres.
     """
     path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in EXPORT_SUFFIXES:
-        raise InvalidParameterError(f"cannot export to {path.suffix or 'a file without a '}"
-                                    f"{'' if path.suffix else 'suffix'}; known: "
-                                    f"{', '.join(EXPORT_SUFFIXES)}")
+    suffix = check_export_target(path, geo)
     pts = waypoints_of(obj)
-    if suffix in (".plan", ".waypoints") and geo is None:
-        raise InvalidParameterError(f"exporting a {suffix} mission needs the home position "
-                                    f"(--home LAT,LON,ALT)")
     if suffix == ".csv":
         body = "".join(f"{x!r},{y!r},{z!r}\n" for x, y, z in pts.tolist())
         return write_text_atomic(path, "x_m,y_m,z_m\n" + body)
