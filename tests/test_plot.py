@@ -40,12 +40,17 @@ def _by_gid(artists, gid):
     return [a for a in artists if a.get_gid() == gid]
 
 
-def test_path_3d_has_path_voxels_endpoints_and_equal_scale():
+def _drawn(plot):
+    """``plot`` of the A* path on the tiny map: (grid, result, first axes, the path line)."""
     g = _tiny()
     r = _astar(g)
-    fig = P.plot_path_3d(r)
-    ax = fig.axes[0]
+    ax = plot(r).axes[0]
     (line,) = _by_gid(ax.lines, "path:astar")
+    return g, r, ax, line
+
+
+def test_path_3d_has_path_voxels_endpoints_and_equal_scale():
+    g, r, ax, line = _drawn(P.plot_path_3d)
     assert isinstance(line, Line3D)
     xs, ys, zs = line.get_data_3d()
     np.testing.assert_allclose(np.c_[xs, ys, zs], r.path_m)
@@ -69,11 +74,7 @@ def test_paths_of_several_planners_on_one_map():
 
 
 def test_top_view_draws_path_in_plan_and_obstacle_columns():
-    g = _tiny()
-    r = _astar(g)
-    fig = P.plot_top_view(r)
-    ax = fig.axes[0]
-    (line,) = _by_gid(ax.lines, "path:astar")
+    _, r, ax, line = _drawn(P.plot_top_view)
     np.testing.assert_allclose(np.c_[line.get_xdata(), line.get_ydata()], r.path_m[:, :2])
     (mesh,) = _by_gid(ax.collections, "obstacles")
     assert np.ma.count(mesh.get_array()) == 2   # two occupied columns seen from above

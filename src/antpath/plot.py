@@ -49,6 +49,10 @@ _PATH_COLORS = ("#1f5fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf"
 MAX_VOXELS = 6000
 
 
+def _color(i: int) -> str:
+    return _PATH_COLORS[i % len(_PATH_COLORS)]
+
+
 def _as_list(results) -> list[Result]:
     if isinstance(results, Result):
         return [results]
@@ -169,7 +173,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
     if obstacles:
         _draw_obstacles_3d(ax, grid, obstacle_alpha)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = _color(i)
         if r.solved:
             p = r.path_m
             ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=color, lw=2.4, ms=3.5,
@@ -188,19 +192,23 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
 
 
 def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | None = None,
-               **kwargs) -> Figure:
-    """Several planners' paths on one map in one figure: a 3D view beside a top view."""
+               obstacles: bool = True, obstacle_alpha: float = 0.3,
+               figsize=(13.0, 6.5), elev: float = 28.0, azim: float = -62.0) -> Figure:
+    """Several planners' paths on one map in one figure: a 3D view beside a top view.
+
+    The options are those of :func:`plot_path_3d`.
+    """
     rs = _as_list(results)
     names = _labels(rs, labels)
     grid = _same_grid(rs)
-    fig = Figure(figsize=kwargs.pop("figsize", (13.0, 6.5)), layout="constrained")
+    fig = Figure(figsize=figsize, layout="constrained")
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
-    if kwargs.pop("obstacles", True):
-        _draw_obstacles_3d(ax3, grid, kwargs.pop("obstacle_alpha", 0.3))
+    if obstacles:
+        _draw_obstacles_3d(ax3, grid, obstacle_alpha)
     _draw_top(ax2, grid)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = _color(i)
         # offset the lines a little so identical paths remain visible side by side
         shift = (i - (len(rs) - 1) / 2) * 0.06 * grid.cell_size
         label = f"{name}: {_describe(r)}"
@@ -216,7 +224,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     _endpoint_markers(ax3, grid, p0.start, p0.goal, three_d=True)
     _endpoint_markers(ax2, grid, p0.start, p0.goal, three_d=False)
     _set_equal_3d(ax3, grid)
-    ax3.view_init(elev=kwargs.pop("elev", 28.0), azim=kwargs.pop("azim", -62.0))
+    ax3.view_init(elev=elev, azim=azim)
     handles, names_ = ax2.get_legend_handles_labels()
     fig.legend(handles, names_, loc="outside lower center", fontsize=8, ncol=3)
     ax2.set_title("top view")
@@ -260,7 +268,7 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
     _draw_top(ax, grid)
     zmax = grid.origin[2] + grid.shape[2] * grid.cell_size
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = _color(i)
         if not r.solved:
             ax.plot([], [], color=color, gid=f"path:{name}", label=_describe(r))
             continue
@@ -321,7 +329,7 @@ def plot_convergence(results, *, labels: Sequence[str] | None = None,
     fig = Figure(figsize=figsize, layout="constrained")
     ax_best, ax_mean = fig.subplots(1, 2, sharex=True)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = _color(i)
         it_best = _history(r, "iteration_best_cost")
         mean = _history(r, "mean_cost")
         x = np.arange(1, len(it_best) + 1)
@@ -408,7 +416,7 @@ def plot_convergence_band(groups: Mapping[str, Sequence[Result]], *,
     ax_best, ax_mean = fig.subplots(1, 2, sharex=True)
     for i, (name, runs) in enumerate(groups.items()):
         runs = _as_list(runs)
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = _color(i)
         for ax, key, kind in ((ax_best, "iteration_best_cost", "iteration_best"),
                               (ax_mean, "mean_cost", "mean")):
             med, lo, hi = band(runs, key, lower=lower, upper=upper)
@@ -440,7 +448,7 @@ def plot_success_curve(curves: Mapping[str, Sequence[float]], *, title: str | No
     for i, (name, frac) in enumerate(curves.items()):
         frac = np.asarray(frac, dtype=float)
         ax.step(np.arange(1, len(frac) + 1), 100 * frac, where="post", lw=1.8,
-                color=_PATH_COLORS[i % len(_PATH_COLORS)], gid=f"success:{name}", label=name)
+                color=_color(i), gid=f"success:{name}", label=name)
     ax.set_ylim(-3, 103)
     ax.set_xlabel("iteration")
     ax.set_ylabel("runs holding the exact optimum (%)")
