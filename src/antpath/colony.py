@@ -485,4 +485,4 @@ def _corridor_search(problem: Problem, flat_cells: np.ndarray, radius: int):
     r = AStar().solve(sub_problem)
     if not r.solved:
         return None
-    return (r.path + lo + 1) @ problem.strides, r.cost
+    return problem.to_flat(r.path + lo), r.cost

@@ -23,21 +23,29 @@ __all__ = ["AStar", "Dijkstra", "solve_exact", "cost_to_go"]
 
 
 class _Workspace(threading.local):
-    """Search arrays kept between queries on maps of the same size (one set per thread).
+    """Search arrays kept between queries on large maps (one set per thread).
 
     The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
     the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
-    the search itself.
+    the search itself.  Small searches (such as the colony's corridor searches, whose size
+    changes every time) get fresh arrays and leave the kept ones alone.
     """
+
+    MIN_CELLS = 1 << 20
 
     def __init__(self):
         self.arrays = None
 
     def get(self, n: int):
+        if n < self.MIN_CELLS:
+            return _fresh(n)
         if self.arrays is None or self.arrays[0].shape[0] != n:
-            self.arrays = (np.zeros(n, np.uint8), np.empty(n, np.float64),
-                           np.empty(n, np.int64))
+            self.arrays = _fresh(n)
         return self.arrays
+
+
+def _fresh(n: int):
+    return np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64)
 
 
 _WORKSPACE = _Workspace()

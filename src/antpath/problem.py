@@ -114,9 +114,11 @@ class Problem:
                       self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
             table.setflags(write=False)
 
-    def to_flat(self, cell) -> int:
-        """Flat index of a 0-based cell in the padded kernel layout."""
-        return int((np.asarray(cell, dtype=np.int64) + 1) @ self.strides)
+    def to_flat(self, cells):
+        """Flat index in the padded kernel layout of one 0-based cell (an int) or of an
+        ``(n, 3)`` array of cells (an array)."""
+        flat = (np.asarray(cells, dtype=np.int64) + 1) @ self.strides
+        return int(flat) if flat.ndim == 0 else flat
 
     def from_flat(self, flat) -> np.ndarray:
         """0-based cell indices ``(n, 3)`` of flat padded indices."""
