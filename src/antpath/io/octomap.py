@@ -33,12 +33,12 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import atomic_write
+from .pointcloud import DeferredScene, _check_size
 
 __all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
            "octomap_available"]
 
 UNKNOWN_MODES = ("free", "occupied")
-_MAX_CELLS = 2**27
 _HEADERS = {".bt": b"# Octomap OcTree binary file", ".ot": b"# Octomap OcTree file"}
 #: OctoMap addresses cells by 16-bit keys, ``key = floor(coord / res) + 2^15``: a tree can
 #: hold cells ``-2^15 .. 2^15 - 1`` from the world origin along each axis, and no others.
@@ -92,10 +92,8 @@ def _first_error(text: str) -> str:
     return ""
 
 
-def _check_header(path: Path) -> None:
+def _check_header(path: Path, head: bytes) -> None:
     suffix = path.suffix.lower()
-    with open(path, "rb") as fh:
-        head = fh.read(4096)
     first = head.split(b"\n", 1)[0].rstrip(b"\r")
     want = _HEADERS[suffix]
     if not first.startswith(want):
@@ -116,7 +114,7 @@ def _check_header(path: Path) -> None:
     raise MapFormatError("OctoMap header has no 'id' line", path=str(path))
 
 
-def _check_body(path: Path) -> None:
+def _check_body(path: Path, data: bytes) -> None:
     """Walk the serialised tree after the header and refuse a file whose node stream ends
     early or disagrees with the header's node count.
 
@@ -126,7 +124,6 @@ def _check_body(path: Path) -> None:
     ``i`` exists; ``.bt`` stores every inner node as two bytes of 2-bit child codes (0
     none, 1 occupied leaf, 2 free leaf, 3 inner node, whose record follows depth first).
     """
-    data = path.read_bytes()
     pos = data.find(b"\n") + 1
     size = None
     while True:
@@ -177,10 +174,13 @@ def _check_body(path: Path) -> None:
                              f"data holds {nodes}", path=str(path))
 
 
-def _load_tree(path: Path):
+def _read_tree(path: Path):
+    if not path.is_file():
+        raise MapFormatError("no such file", path=str(path))
     po = _binding()
-    _check_header(path)
-    _check_body(path)
+    data = path.read_bytes()
+    _check_header(path, data[:4096])
+    _check_body(path, data)
     with _captured_stderr() as err:
         if path.suffix.lower() == ".bt":
             tree = po.OcTree(0.1)
@@ -222,22 +222,20 @@ def read_octomap(path, *, resolution: float | None = None,
     ------
     MapFormatError
         If the file is missing, not an OcTree file or malformed, holds no leaf, or the grid
-        would be too large.
+        would be larger than :data:`antpath.io.pointcloud.MAX_CELLS`.
     """
     path = Path(path)
-    _check_unknown(unknown, path)
+    _check_unknown(unknown, path)  # before the file is read
     return _voxelise_tree(_read_tree(path), path, resolution, unknown)
 
 
-def load_octomap_scene(path):
+def load_octomap_scene(path) -> DeferredScene:
     """Read an OctoMap now and voxelise it on first use, by default at the tree's
     resolution with unknown space free (see :class:`antpath.io.pointcloud.DeferredScene`)."""
-    from .pointcloud import DeferredScene
     path = Path(path)
     tree = _read_tree(path)
 
     def voxeliser(resolution: float | None = None, unknown: str = "free") -> VoxelGrid:
-        _check_unknown(unknown, path)
         return _voxelise_tree(tree, path, resolution, unknown)
     return DeferredScene(voxeliser=voxeliser, options=("resolution", "unknown"))
 
@@ -248,13 +246,8 @@ def _check_unknown(unknown, path: Path) -> None:
                              f"{unknown!r}", path=str(path))
 
 
-def _read_tree(path: Path):
-    if not path.is_file():
-        raise MapFormatError("no such file", path=str(path))
-    return _load_tree(path)
-
-
 def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
+    _check_unknown(unknown, path)
     tree_res = float(tree.getResolution())
     res = tree_res if resolution is None else float(resolution)
     if not (math.isfinite(res) and res > 0):
@@ -273,22 +266,26 @@ def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     hi = np.maximum(hi, lo + 1)
     k0 = lo.min(axis=0)
     shape = hi.max(axis=0) - k0
-    n = int(np.prod(shape))
-    if n > _MAX_CELLS:
-        raise MapFormatError(f"voxelising at {res:g} m gives {n} cells; choose a coarser "
-                             f"resolution", path=str(path))
+    _check_size(shape, res, path)
     occ = np.zeros(tuple(int(s) for s in shape), dtype=bool)
-    known = np.zeros_like(occ) if unknown == "occupied" else None
-    for a, b, is_occ in zip(lo - k0, hi - k0, occupied, strict=True):
-        sl = (slice(a[0], b[0]), slice(a[1], b[1]), slice(a[2], b[2]))
-        if is_occ:
-            occ[sl] = True
-        if known is not None:
-            known[sl] = True
-    if known is not None:
+    lo, hi = lo - k0, hi - k0
+    _mark(occ, lo[occupied], hi[occupied])
+    if unknown == "occupied":
+        known = np.zeros_like(occ)
+        _mark(known, lo, hi)
         occ |= ~known
     # rounding keeps k0·res on the decimal lattice (-3 · 0.1 -> -0.3, not -0.30000000000000004)
     return VoxelGrid(occ, cell_size=res, origin=np.round(k0 * res, 12), name=path.stem)
+
+
+def _mark(out: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
+    """Set ``out`` over every box ``lo[i]:hi[i]`` (exclusive); the many one-cell boxes (leaves
+    no larger than a cell) by one fancy index, only the larger ones one at a time."""
+    one = np.all(hi - lo == 1, axis=1)
+    c = lo[one]
+    out[c[:, 0], c[:, 1], c[:, 2]] = True
+    for a, b in zip(lo[~one].tolist(), hi[~one].tolist(), strict=True):
+        out[a[0]:b[0], a[1]:b[1], a[2]:b[2]] = True
 
 
 def write_octomap(grid: VoxelGrid, path) -> Path:
