@@ -7,7 +7,7 @@ from importlib import resources
 
 from .errors import MapFormatError
 
-__all__ = ["names", "get", "describe"]
+__all__ = ["names", "get"]
 
 
 def names() -> list[str]:
@@ -28,8 +28,3 @@ def get(name: str):
     if name not in names():
         raise MapFormatError(f"unknown scene {name!r}; built-in scenes: {', '.join(names())}")
     return parse_scene(_text(name), path=f"<scene {name}>", name=name)
-
-
-def describe(name: str) -> str:
-    """The first line of the scene's description."""
-    return get(name).description.strip().splitlines()[0] if get(name).description else ""
