@@ -26,12 +26,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MapFormatError
-from ..grid import VoxelGrid
+from ..grid import VoxelGrid, check_grid_shape
 from .atomic import write_bytes_atomic
 
 __all__ = ["read_binvox", "write_binvox"]
-
-_MAX_CELLS = 2**27
 
 
 def read_binvox(path) -> VoxelGrid:
@@ -85,9 +83,8 @@ def read_binvox(path) -> VoxelGrid:
             or not all(math.isfinite(v) for v in translate):
         raise MapFormatError(f"binvox dim must be positive and scale positive, got dim "
                              f"{dims} scale {scale}", path=str(path))
+    check_grid_shape(dims, path=str(path))
     n = dims[0] * dims[1] * dims[2]
-    if n > _MAX_CELLS:
-        raise MapFormatError(f"binvox grid of {n} voxels is too large", path=str(path))
     rle = np.frombuffer(data, dtype=np.uint8, offset=pos)
     if rle.size % 2:
         raise MapFormatError("binvox data has an odd number of bytes (value/count pairs)",
@@ -132,22 +129,19 @@ def write_binvox(grid: VoxelGrid, path) -> Path:
     """Write ``grid`` as binvox version 1: translate = origin, scale = cell size · max dim."""
     nx, ny, nz = grid.shape
     flat = np.ascontiguousarray(grid.occupancy.transpose(0, 2, 1)).reshape(-1).astype(np.uint8)
-    # run-length encode, runs of at most 255
-    change = np.flatnonzero(np.diff(flat)) + 1
-    starts = np.concatenate([[0], change])
-    ends = np.concatenate([change, [flat.size]])
-    out = bytearray()
-    for s, e in zip(starts.tolist(), ends.tolist(), strict=True):
-        v = int(flat[s])
-        length = e - s
-        while length > 0:
-            k = min(length, 255)
-            out += bytes((v, k))
-            length -= k
+    # run-length encode; a run longer than 255 is split into pieces of 255 and a remainder
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(flat)) + 1])
+    lengths = np.diff(np.concatenate([starts, [flat.size]]))
+    pieces = (lengths + 254) // 255
+    counts = np.full(int(pieces.sum()), 255, dtype=np.int64)
+    counts[np.cumsum(pieces) - 1] = lengths - 255 * (pieces - 1)
+    out = np.empty(2 * counts.size, dtype=np.uint8)
+    out[0::2] = np.repeat(flat[starts], pieces)
+    out[1::2] = counts
     ox, oy, oz = (repr(float(v)) for v in grid.origin)
     head = (f"#binvox 1\ndim {nx} {ny} {nz}\ntranslate {ox} {oy} {oz}\n"
             f"scale {grid.cell_size * max(grid.shape)!r}\ndata\n").encode("ascii")
-    return write_bytes_atomic(path, head + bytes(out))
+    return write_bytes_atomic(path, head + out.tobytes())
 
 
 def _register() -> None:
