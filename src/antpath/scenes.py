@@ -7,7 +7,7 @@ from importlib import resources
 
 from .errors import MapFormatError
 
-__all__ = ["names", "get"]
+__all__ = ["names", "get", "describe"]
 
 
 def names() -> list[str]:
@@ -28,3 +28,9 @@ def get(name: str):
     if name not in names():
         raise MapFormatError(f"unknown scene {name!r}; built-in scenes: {', '.join(names())}")
     return parse_scene(_text(name), path=f"<scene {name}>", name=name)
+
+
+def describe(name: str) -> str:
+    """The first line of the scene's description."""
+    text = get(name).description.strip()
+    return text.splitlines()[0] if text else ""
