@@ -76,11 +76,9 @@ def cost_so_far(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     cost = result.problem.cost
     cs = result.problem.grid.cell_size
     d = np.diff(cells, axis=0)
-    step_len = np.sqrt((d * d).sum(axis=1)) * cs
-    step_climb = np.asarray(cost.step_climb(d[:, 2]), dtype=float) * cs
-    length = np.concatenate([[0.0], np.cumsum(step_len)])
-    climb = np.concatenate([[0.0], np.cumsum(step_climb)])
-    w = np.concatenate([[0.0], np.cumsum(step_len + cost.climb_weight * step_climb)])
+    steps = (cost.edge_costs(d, cs), np.sqrt((d * d).sum(axis=1)) * cs,
+             cost.step_climb(d[:, 2]) * cs)
+    w, length, climb = (np.concatenate([[0.0], np.cumsum(s)]) for s in steps)
     return w, length, climb
 
 
@@ -183,17 +181,14 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
     return fig
 
 
-def write_html(fig: go.Figure, path) -> None:
+def write_html(fig: go.Figure, path) -> Path:
     """Write ``fig`` as one self-contained HTML file (plotly.js embedded, works offline).
 
     The file is written whole or not at all; the plot's ``<div>`` has the id
-    :data:`DIV_ID`.
+    :data:`DIV_ID`.  Returns the path written.
     """
     if Path(path).is_dir():  # else the rename fails naming the hidden temporary file
         raise InvalidParameterError(f"{path}: is a folder, not a file")
     html = fig.to_html(include_plotlyjs=True, full_html=True, div_id=DIV_ID,
                        config={"displaylogo": False, "responsive": True})
-    try:
-        write_text_atomic(path, html)
-    except OSError as exc:  # name the file asked for, not the temporary one
-        raise OSError(exc.errno, exc.strerror, str(path)) from None
+    return write_text_atomic(path, html)  # its errors name ``path``, not the temporary file
