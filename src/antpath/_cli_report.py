@@ -8,7 +8,6 @@ import argparse
 from pathlib import Path
 
 from . import cli
-from .errors import InvalidParameterError
 from .io.maps import load_scene
 from .progress import Progress
 from .validate import validate_path
@@ -59,8 +58,7 @@ def _plan_result(args, result, scene) -> None:
         written += plot_result(result, args.plot, formats=args.plot_formats)
     if getattr(args, "html", None):
         from .view3d import scene_figure, write_html
-        write_html(scene_figure(result.problem.grid, [result]), args.html)
-        written.append(Path(args.html))
+        written.append(write_html(scene_figure(result.problem.grid, [result]), args.html))
     if written and not args.quiet:
         for p in written:
             print(f"wrote {p}")
@@ -118,8 +116,6 @@ def _run_experiment(args) -> int:
         run_paper_experiment,
         write_report,
     )
-    if args.experiment != "paper":  # pragma: no cover - argparse restricts the choice
-        raise InvalidParameterError(f"unknown experiment {args.experiment!r}")
     check_variants(args.variants)  # before the progress bar and any run
     cli.check_output_folder(args.out)
     total = n_runs(args.seeds, args.variants)
@@ -167,7 +163,7 @@ def _setup_compare(sub) -> None:
 
 def _run_compare(args) -> int:
     from .exact import AStar
-    from .experiment import compare, compare_rows, compare_table, write_compare
+    from .experiment import _EXACT, compare, compare_rows, compare_table, write_compare
     if args.out:
         cli.check_output_folder(args.out)
     if args.html:
@@ -179,17 +175,19 @@ def _run_compare(args) -> int:
     with Progress(len(args.planners), "compare", quiet=args.quiet) as bar:
         results = compare(problem, args.planners, seed=args.seed, params=params,
                           progress=bar, warm_up=cli.warm_up)
-    ref = next((r for r in results if r.planner in ("astar", "dijkstra")), None)
+    ref = next((r for r in results if r.planner in _EXACT), None)
+    checked = list(results)
     if ref is None:
         ref = AStar().solve(problem)
+        checked.append(ref)
     # never hand out a path that breaks the rules, whoever produced it (main() exits 3)
-    for r in (*results, ref):
+    for r in checked:
         if r.solved:
             validate_path(problem, r.path, r.cost)
     optimum = ref.cost if ref.solved else None
     rows = compare_rows(results, optimum)
     if args.out:
-        write_compare(results, rows, args.out, formats=args.formats)
+        write_compare(results, rows, args.out, optimum=optimum, formats=args.formats)
     if args.html:
         from .view3d import scene_figure, write_html
         write_html(scene_figure(problem.grid, results), args.html)

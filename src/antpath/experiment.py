@@ -733,16 +733,20 @@ def compare_table(rows: Sequence[dict], *, markdown: bool = True) -> str:
 
 
 def write_compare(results: Sequence[Result], rows: Sequence[dict], out, *,
+                  optimum: float | None = None,
                   formats: Sequence[str] = ("png", "svg")) -> list[Path]:
-    """Write ``compare.md``, ``compare.json`` and the figures of a comparison into ``out``."""
+    """Write ``compare.md``, ``compare.json`` and the figures of a comparison into ``out``.
+
+    ``optimum``, the exact W* the rows were measured against, is drawn on the convergence
+    figure.
+    """
     from .plot import plot_convergence, plot_paths, save_figure
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = save_figure(plot_paths(list(results)), out / "compare_paths", formats)
     colony = [r for r in results if r.history.get("iteration_best_cost") is not None]
-    opt = next((r.cost for r in results if r.planner in _EXACT and r.solved), None)
     if colony:
-        written += save_figure(plot_convergence(colony, optimum=opt),
+        written += save_figure(plot_convergence(colony, optimum=optimum),
                                out / "compare_convergence", formats)
     p = results[0].problem
     md = [f"# Comparison on {p.grid.name or 'map'}: {p.start} → {p.goal} "
