@@ -256,7 +256,7 @@ def _header_lines(data: bytes, end: bytes, path, *, what: str):
                                  line=len(lines) + 1) from None
         lines.append(text)
         pos = nl + 1
-        if text.split()[:1] == [end.decode()] or text.strip().startswith(end.decode()):
+        if text.strip().startswith(end.decode()):
             return lines, pos
         if len(lines) > 10000:
             raise MapFormatError(f"{what} header has no '{end.decode()}' line", path=str(path))
@@ -322,15 +322,19 @@ def _read_ply(data: bytes, path):
     names = [e[0] for e in elements]
     if "vertex" not in names:
         raise MapFormatError("PLY file has no vertex element", path=str(path))
+    _, _, vertex_props, vertex_line = elements[names.index("vertex")]
+    if any(isinstance(t, tuple) for _, t in vertex_props):
+        raise MapFormatError("PLY vertex element with list properties is not supported",
+                             path=str(path), line=vertex_line)
+    missing = [a for a in "xyz" if a not in [p for p, _ in vertex_props]]
+    if missing:
+        raise MapFormatError(f"vertices have no {', '.join(missing)} property", path=str(path))
     if fmt == "ascii":
         return _ply_ascii(data[body:], elements, path, first_line=len(lines) + 1), meta
     order = "<" if fmt == "binary_little_endian" else ">"
     offset = body
     for name, count, props, no in elements:
         if any(isinstance(t, tuple) for _, t in props):
-            if name == "vertex":
-                raise MapFormatError("PLY vertex element with list properties is not "
-                                     "supported", path=str(path), line=no)
             raise MapFormatError(f"binary PLY element {name!r} with list properties before "
                                  f"the vertices is not supported", path=str(path), line=no)
         try:
@@ -344,34 +348,24 @@ def _read_ply(data: bytes, path):
                                  f"bytes, {max(len(data) - offset, 0)} left", path=str(path))
         if name == "vertex":
             arr = np.frombuffer(data, dtype=dtype, count=count, offset=offset)
-            return _xyz_fields(arr, [p for p, _ in props], path), meta
+            return _xyz_columns(arr), meta
         offset += size
     raise AssertionError("unreachable")  # pragma: no cover
 
 
-def _xyz_fields(arr, names, path):
-    missing = [a for a in "xyz" if a not in names]
-    if missing:
-        raise MapFormatError(f"vertices have no {', '.join(missing)} property",
-                             path=str(path))
+def _xyz_columns(arr) -> np.ndarray:
+    """The ``x``, ``y``, ``z`` fields of a structured array as an (n, 3) float array."""
     return np.stack([arr[a].astype(float) for a in "xyz"], axis=1)
 
 
 def _ply_ascii(body: bytes, elements, path, *, first_line: int):
     text = body.decode("ascii", errors="replace").splitlines()
     row = 0
-    for name, count, props, no in elements:
+    for name, count, props, _ in elements:
         if name != "vertex":
             row += count
             continue
-        if any(isinstance(t, tuple) for _, t in props):
-            raise MapFormatError("PLY vertex element with list properties is not supported",
-                                 path=str(path), line=no)
         pnames = [p for p, _ in props]
-        missing = [a for a in "xyz" if a not in pnames]
-        if missing:
-            raise MapFormatError(f"vertices have no {', '.join(missing)} property",
-                                 path=str(path))
         cols = [pnames.index(a) for a in "xyz"]
         if len(text) < row + count:
             raise MapFormatError(f"PLY data ends early: {count} vertices announced, "
@@ -464,16 +458,14 @@ def _read_pcd(data: bytes, path):
             raise MapFormatError(f"binary PCD data ends early: {n_points} points need {need} "
                                  f"bytes, {len(data) - body} found", path=str(path))
         arr = np.frombuffer(data, dtype=dtype, count=n_points, offset=body)
-        return np.stack([arr[a].astype(float) for a in "xyz"], axis=1), meta
+        return _xyz_columns(arr), meta
     if mode == "ascii":
-        cols = []
-        pos = 0
+        col = {}
+        width = 0
         for f, c in zip(fields, counts_i, strict=True):
-            if f in "xyz" and len(f) == 1:
-                cols.append((f, pos))
-            pos += c
-        col = dict(cols)
-        width = pos
+            if f in ("x", "y", "z"):
+                col[f] = width
+            width += c
         rows = data[body:].decode("ascii", errors="replace").splitlines()
         rows = [(i, r) for i, r in enumerate(rows) if r.strip()]
         if len(rows) < n_points:
