@@ -23,7 +23,6 @@ The C++ library reports read errors on stderr; they are captured and turned into
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import tempfile
 from pathlib import Path
@@ -33,7 +32,7 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import atomic_write
-from .pointcloud import DeferredScene, _check_size
+from .pointcloud import DeferredScene, _check_resolution, _check_size
 
 __all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
            "octomap_available"]
@@ -248,11 +247,8 @@ def _check_unknown(unknown, path: Path) -> None:
 
 def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     _check_unknown(unknown, path)
-    tree_res = float(tree.getResolution())
-    res = tree_res if resolution is None else float(resolution)
-    if not (math.isfinite(res) and res > 0):
-        raise MapFormatError(f"resolution must be a positive number of metres, got "
-                             f"{resolution!r}", path=str(path))
+    res = float(tree.getResolution()) if resolution is None else \
+        _check_resolution(resolution, path)
     centres, sizes, occupied = _leaves(tree)
     if len(sizes) == 0:
         raise MapFormatError("the octree has no leaves (an empty map)", path=str(path))
