@@ -34,6 +34,7 @@ import numpy as np
 
 from .errors import InvalidParameterError, MapFormatError
 from .io.atomic import atomic_write, write_text_atomic
+from .io.movingai import _read_text
 
 __all__ = ["EXPORT_SUFFIXES", "GeoReference", "check_export_target", "export_waypoints",
            "waypoints_of",
@@ -257,8 +258,9 @@ def export_waypoints(obj, path, *, geo: GeoReference | None = None,
 def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
     """Home ``(lat, lon, alt)`` and the (lat, lon, rel_alt) of every takeoff/waypoint item."""
     path = Path(path)
+    text = _read_text(path)
     try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
+        doc = json.loads(text)
         if doc.get("fileType") != "Plan":
             raise ValueError("fileType is not 'Plan'")
         mission = doc["mission"]
@@ -266,7 +268,7 @@ def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
         rows = [item["params"][4:7] for item in mission["items"]
                 if item.get("type") == "SimpleItem"
                 and item.get("command") in (MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_WAYPOINT)]
-    except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+    except (ValueError, KeyError, TypeError, IndexError, AttributeError) as exc:
         raise MapFormatError(f"not a readable QGroundControl plan: {exc}",
                              path=str(path)) from None
     return home, np.asarray(rows, dtype=float).reshape(-1, 3)  # type: ignore[return-value]
@@ -275,10 +277,7 @@ def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
 def read_qgc_wpl(path) -> tuple[tuple[float, float, float], np.ndarray]:
     """Home and the (lat, lon, rel_alt) of every takeoff/waypoint item of a ``QGC WPL`` file."""
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None
+    lines = _read_text(path).splitlines()
     if not lines or not lines[0].startswith("QGC WPL 110"):
         raise MapFormatError("not a QGC WPL 110 file", path=str(path), line=1)
     home = None
