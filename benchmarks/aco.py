@@ -64,10 +64,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+from antpath.presets import preset
 
 import antpath as ap
 from _machine import load, machine
-from antpath.presets import preset
 
 DEFAULT_SHARED = Path(__file__).resolve().parents[2] / "shared"
 SECTIONS = ("lab", "peers", "movingai")

@@ -13,8 +13,9 @@ import argparse
 import itertools
 import math
 
-import antpath as ap
 from antpath.presets import preset
+
+import antpath as ap
 
 
 def main() -> None:

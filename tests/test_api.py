@@ -14,7 +14,7 @@ from antpath.planners import PLANNERS, make_planner, planner_names, register_pla
 README = Path(__file__).resolve().parents[1] / "README.md"
 FOUNDATION = ["antpath", "antpath.cost", "antpath.errors", "antpath.exact", "antpath.grid",
               "antpath.problem", "antpath.result", "antpath.validate", "antpath.planners",
-              "antpath.scenes", "antpath.io", "antpath.io.atomic", "antpath.io.maps",
+              "antpath.io.scenes", "antpath.io", "antpath.io.atomic", "antpath.io.maps",
               "antpath.io.movingai", "antpath.io.npy", "antpath.io.scene"]
 
 

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from antpath import Result, cli
+from antpath import AStar, Result, cli
 from antpath.io import load_map, load_scene
 from antpath.planners import PLANNERS
 
@@ -159,15 +159,25 @@ def test_unwritable_output_is_exit_2(capsys, tmp_path):
     assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
 
 
-def test_result_hooks_see_the_result(capsys, monkeypatch):
+def test_the_record_is_composed_and_the_planners_result_is_not_edited(capsys, monkeypatch,
+                                                                     tmp_path):
     seen = []
-    monkeypatch.setattr(cli, "PLAN_RESULT_HOOKS",
-                        [lambda args, result, scene: seen.append((args, result, scene))])
-    code, _, _ = run(capsys, "plan", "lab", "--pair", "case2", "--planner", "astar")
+
+    class Spy:
+        def solve(self, problem, *, seed=None, callback=None):
+            seen.append(AStar().solve(problem))
+            return seen[-1]
+
+    monkeypatch.setitem(PLANNERS, "spy", Spy)
+    f = tmp_path / "r.json"
+    code, _, _ = run(capsys, "plan", "lab", "--pair", "case2", "--planner", "spy", "--out", f)
     assert code == 0
-    [(args, result, scene)] = seen
-    assert args.pair == "case2" and isinstance(result, Result) and result.solved
-    assert scene.grid.name == "lab"
+    [result] = seen[1:]                                   # the warm-up, then the real run
+    assert isinstance(result, Result) and result.solved
+    assert "map_source" not in result.stats               # the planner's record is its own
+    record = json.loads(f.read_text())
+    assert record["stats"]["map_source"] == "lab"         # the pipeline's step is in the file
+    assert record["cost"] == result.cost
 
 
 def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, tmp_path):
@@ -191,7 +201,7 @@ def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, t
 CHEAT = """
 import sys
 import numpy as np
-from antpath import Result, cli
+from antpath import AStar, Result, cli
 from antpath.planners import PLANNERS
 
 class Cheat:
@@ -211,20 +221,11 @@ def test_a_broken_path_exits_3_as_a_process():
     assert p.returncode == 3, p.stderr
 
 
-def test_register_command(capsys, monkeypatch):
-    monkeypatch.setattr(cli, "COMMANDS", dict(cli.COMMANDS))
-    monkeypatch.setattr(cli, "_EXTRA_COMMANDS", list(cli._EXTRA_COMMANDS))
-
-    def setup(sub):
-        p = sub.add_parser("hello", help="say hello")
-        p.add_argument("--name", default="world")
-
-    def hello(args):
-        print(f"hello {args.name}")
-        return 0
-
-    cli.register_command("hello", setup, hello)
-    assert run(capsys, "hello", "--name", "ant") == (0, "hello ant\n", "")
+def test_every_command_is_in_the_one_table(capsys):
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    assert sorted(sub.choices) == sorted(cli.COMMANDS)
+    assert run(capsys, "scenes")[0] == 0
 
 
 # ------------------------------------------------------------------ convert, scenes

@@ -10,10 +10,10 @@ import pytest
 
 import antpath as ap
 from antpath import _kernels
-from antpath.aco_rules import GlobalUpdate, MaxMinBounds, Transition
 from antpath.colony import AntColony, eta_pow_table
+from antpath.colony.presets import preset
+from antpath.colony.rules import GlobalUpdate, MaxMinBounds, Transition
 from antpath.errors import InvalidParameterError
-from antpath.presets import preset
 from antpath.problem import MOVES
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"

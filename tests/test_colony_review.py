@@ -17,10 +17,10 @@ import pytest
 
 import antpath as ap
 from antpath import _kernels, cli
-from antpath.aco_rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.colony import FLAT_PARAMS, AntColony, eta_pow_table
+from antpath.colony.presets import preset, preset_names
+from antpath.colony.rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.errors import InvalidParameterError
-from antpath.presets import preset, preset_names
 
 
 def lab(case="case1", cost=None):
@@ -233,7 +233,7 @@ def test_local_search_never_worsens_the_iteration_best(monkeypatch):
 # ================================================================== reproducibility
 _CHILD = """
 import json, sys, numpy as np, antpath as ap
-from antpath.presets import preset
+from antpath.colony.presets import preset
 scene = ap.io.load_scene("lab")
 problem = ap.Problem(scene.grid, *scene.pairs["case2"])
 r = preset(sys.argv[1], ants=7, iterations=9).solve(problem, seed=2024)

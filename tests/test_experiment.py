@@ -8,20 +8,14 @@ import pytest
 
 from antpath import AStar, InvalidParameterError, Problem
 from antpath.cli import main
-from antpath.experiment import (
-    N_FIGURES,
-    compare,
-    compare_rows,
-    compare_table,
-    evaluate_claims,
-    is_optimal,
-    n_runs,
-    run_paper_experiment,
-    summarise_runs,
-)
 from antpath.io import load_scene
 from antpath.planners import make_planner
 from antpath.progress import Progress, progress_enabled
+from antpath.study.claims import evaluate_claims
+from antpath.study.compare import compare, compare_rows, compare_table
+from antpath.study.paper import n_runs, run_paper_experiment
+from antpath.study.report import N_FIGURES
+from antpath.study.stats import is_optimal, summarise_runs
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -245,14 +239,13 @@ def test_progress_is_quiet_when_not_a_terminal(capsys):
     ([], "not shown"),
 ])
 def test_overall_verdict_from_the_rows(rows, overall):
-    from antpath.experiment import _verdict
+    from antpath.study.claims import _verdict
 
     got = _verdict("k", "claim", "measure", [{"verdict": v} for v in rows], lambda r: "row")
     assert got["verdict"] == overall
 
 
 def test_compare_warms_each_planner_up_before_timing_it():
-    from antpath.cli import warm_up
     scene = load_scene("lab")
     start, goal = scene.pairs["case1"]
     problem = Problem(scene.grid, start, goal)
@@ -266,7 +259,7 @@ def test_compare_warms_each_planner_up_before_timing_it():
     import antpath.planners as planners
     planners.PLANNERS["spy"] = Spy
     try:
-        results = compare(problem, ["spy"], warm_up=warm_up)
+        results = compare(problem, ["spy"])
     finally:
         del planners.PLANNERS["spy"]
     assert seen == [(3, 1, 1), scene.grid.shape]  # the warm-up first, then the timed run

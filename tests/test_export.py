@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from antpath import AStar, InvalidParameterError, Problem, scenes
+from antpath import AStar, InvalidParameterError, Problem
 from antpath.cli import main
 from antpath.export import (
     GeoReference,
@@ -18,6 +18,7 @@ from antpath.export import (
     read_qgc_wpl,
     read_waypoints_file,
 )
+from antpath.io import scenes
 from antpath.smooth import shortcut
 
 WPTS = np.array([[0.5, 0.5, 0.5], [3.5, 1.5, 1.5], [7.25, -2.0, 2.0], [10.0, 10.0, 0.5]])

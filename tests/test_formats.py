@@ -328,7 +328,7 @@ def test_cli_plan_and_voxelize_at_a_resolution(tmp_path, capsys):
 
 # ------------------------------------------------------------------ voxelisation options
 def test_point_cloud_scene_is_read_once_and_voxelised_at_the_chosen_resolution(tmp_path):
-    from antpath.io.pointcloud import DeferredScene
+    from antpath.io.scene import DeferredScene
     cloud = tmp_path / "hall.xyz"
     cloud.write_text("5 5 5\n605 605 65\n")  # far too many cells at the default 0.1 m
     scene = io.load_scene(cloud)

@@ -178,8 +178,8 @@ def test_cli_endpoint_inside_the_inflated_zone(capsys):
 def test_cli_path_keeps_the_clearance(tmp_path, measure):
     import json
 
-    from antpath import scenes
     from antpath.cli import main
+    from antpath.io import scenes
 
     out = tmp_path / "r.json"
     rc = main(["plan", "lab", "--start", "5,0,0", "--goal", "0,9,0", "--planner", "astar",

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from antpath import AStar, CostModel, Dijkstra, Problem, scenes, validate_path
-from antpath.io import load_scene
+from antpath import AStar, CostModel, Dijkstra, Problem, validate_path
+from antpath.io import load_scene, scenes
 
 R2 = math.sqrt(2)
 

@@ -12,8 +12,8 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Line3D, Poly3DCollection  # noqa: E402
 
 from antpath import AStar, Problem, VoxelGrid  # noqa: E402
-from antpath import plot as P  # noqa: E402
 from antpath.errors import InvalidParameterError  # noqa: E402
+from antpath.viz import plot as P  # noqa: E402
 
 
 def _tiny():

@@ -12,13 +12,14 @@ import pytest
 from antpath import AStar, Problem, VoxelGrid
 from antpath.cli import main
 from antpath.errors import MapFormatError
-from antpath.experiment import evaluate_claims, report_markdown
 from antpath.export import GeoReference, plan_document, qgc_wpl_text
 from antpath.inflate import inflate
 from antpath.io.binvox import read_binvox, write_binvox
 from antpath.io.octomap import read_octomap, write_octomap
 from antpath.io.pointcloud import read_pointcloud
 from antpath.smooth import shortcut, spline
+from antpath.study.claims import evaluate_claims
+from antpath.study.report import report_markdown
 from segment_oracle import polyline_is_free
 
 PLAN = ["plan", "lab", "--pair", "case1", "--planner", "astar", "--quiet"]

@@ -205,6 +205,6 @@ def test_cli_spline(tmp_path):
     assert sm["method"] == "spline" and sm["length_before"] == pytest.approx(data["length"])
     w = np.load(tmp_path / "w.npy")
     assert np.allclose(w, sm["waypoints_m"])
-    from antpath import scenes
+    from antpath.io import scenes
     lab = scenes.get("lab").grid
     assert polyline_is_free(lab.occupancy, to_index(lab, w))

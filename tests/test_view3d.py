@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from antpath import AStar, CostModel, Problem, VoxelGrid
-from antpath import view3d as V
 from antpath.io import load_scene
+from antpath.viz import view3d as V
 
 
 def _tiny():

@@ -1,6 +1,26 @@
-"""antpath: indoor UAV path planning in 3D voxel maps with ant colony optimisation."""
+"""antpath: indoor UAV path planning in 3D voxel maps with ant colony optimisation.
+
+The library reads one way: a map (:mod:`antpath.io`) gives a :class:`VoxelGrid`; a
+:class:`Problem` is one query on it; a planner (:func:`make_planner`: an
+:class:`AntColony` preset or the exact :class:`AStar` / :class:`Dijkstra`) solves it into
+a :class:`Result`, which :func:`validate_path` checks independently and the smoothers,
+:mod:`antpath.export` and :mod:`antpath.viz` turn into flyable and visible output.
+
+Examples
+--------
+>>> import antpath as ap
+>>> scene = ap.load_scene("lab")
+>>> problem = ap.Problem(scene.grid, *scene.pairs["case1"])
+>>> exact = ap.make_planner("astar").solve(problem)
+>>> colony = ap.preset("paper", iterations=10).solve(problem, seed=0)
+>>> ap.validate_path(problem, colony.path, colony.cost)
+>>> bool(colony.cost >= exact.cost - 1e-9)
+True
+"""
 
 from . import io
+from .colony.engine import AntColony
+from .colony.presets import preset, preset_names
 from .cost import CostModel, PathCost
 from .errors import (
     AntpathError,
@@ -10,15 +30,18 @@ from .errors import (
 )
 from .exact import AStar, Dijkstra, cost_to_go
 from .grid import VoxelGrid
+from .io.maps import load_map, load_scene, save_map
+from .planners import make_planner, planner_names
 from .problem import Problem
 from .result import Result
+from .smooth import SmoothPath, shortcut, smooth, spline
 from .validate import PathInvalid, validate_path
 
 __version__ = "0.1.0"
 
 __all__ = [
     "AStar",
-    "io",
+    "AntColony",
     "AntpathError",
     "CostModel",
     "Dijkstra",
@@ -29,7 +52,19 @@ __all__ = [
     "PathInvalid",
     "Problem",
     "Result",
+    "SmoothPath",
     "VoxelGrid",
     "cost_to_go",
+    "io",
+    "load_map",
+    "load_scene",
+    "make_planner",
+    "planner_names",
+    "preset",
+    "preset_names",
+    "save_map",
+    "shortcut",
+    "smooth",
+    "spline",
     "validate_path",
 ]

@@ -36,10 +36,11 @@ from fractions import Fraction
 
 import numpy as np
 
-from .errors import InvalidParameterError
+from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid
 
-__all__ = ["MEASURES", "inflate", "clearance_sq_cells", "distance_to_obstacles"]
+__all__ = ["MEASURES", "blocks_no_cell", "check_endpoints_clear", "clearance_sq_cells",
+           "distance_to_obstacles", "inflate"]
 
 MEASURES = ("centre", "cell")
 
@@ -179,3 +180,39 @@ def distance_to_obstacles(grid: VoxelGrid, cell, *, measure: str = "centre") -> 
     k = np.abs(occ - np.asarray(cell, dtype=np.int64).reshape(1, 3))
     gaps = _gap(k, measure)
     return float(np.sqrt((gaps * gaps).sum(axis=1).min())) * grid.cell_size
+
+
+def blocks_no_cell(grid: VoxelGrid, clearance: float, *, measure: str = "centre") -> bool:
+    """Whether a clearance is too small to block any cell: under ``"centre"`` a free cell's
+    centre is at least half a cell from every other cube, so a clearance of half a cell or
+    less blocks nothing (no guarantee between centres, see the module docstring)."""
+    return measure == "centre" and 0 < clearance <= grid.cell_size / 2
+
+
+def check_endpoints_clear(grid: VoxelGrid, inflated: VoxelGrid, endpoints, *, radius: float,
+                          margin: float = 0.0, measure: str = "centre") -> None:
+    """Refuse an endpoint that is free in ``grid`` but inside the inflated zone.
+
+    Parameters
+    ----------
+    grid, inflated : VoxelGrid
+        The map before and after :func:`inflate` ``(grid, radius, margin=, measure=)``.
+    endpoints : mapping of str to cell
+        E.g. ``{"start": (0, 0, 0), "goal": (4, 0, 0)}``, in the order they are checked.
+
+    Raises
+    ------
+    InvalidProblemError
+        Naming the first blocked endpoint, its distance to the nearest obstacle and the
+        clearance.  Endpoints outside the grid or in an original obstacle are left to
+        :class:`antpath.problem.Problem`, which names them as such.
+    """
+    clearance = radius + margin
+    for what, cell in endpoints.items():
+        c = tuple(int(v) for v in cell)
+        if grid.contains(c) and not grid.occupancy[c] and inflated.occupancy[c]:
+            d = distance_to_obstacles(grid, c, measure=measure)
+            raise InvalidProblemError(
+                f"{what} {c[0]},{c[1]},{c[2]} is inside the inflated zone: its "
+                f"{measure} is {d:.3f} m from the nearest obstacle, less than the clearance "
+                f"{clearance:g} m (uav radius {radius:g} m + margin {margin:g} m)")

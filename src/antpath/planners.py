@@ -1,28 +1,74 @@
-"""Planner registry: every planner by name, behind one ``solve(problem, *, seed=)`` interface."""
+"""The planner table: every planner by name, behind one ``solve(problem, *, seed=)`` interface.
+
+The table is written out here from its two sources -- the exact planners of
+:mod:`antpath.exact` and the colony presets of :mod:`antpath.colony.presets` -- so it reads
+one way: this module imports them, nothing registers itself here.
+
+Examples
+--------
+>>> planner_names()[:3]
+['astar', 'dijkstra', 'paper']
+>>> make_planner("paper", ants=5).get_params()["ants"]
+5
+"""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
+import numpy as np
+
+from .colony.engine import AntColony
+from .colony.presets import PRESETS, preset
 from .errors import InvalidParameterError
 from .exact import AStar, Dijkstra
+from .grid import VoxelGrid
+from .problem import Problem
 
-__all__ = ["PLANNERS", "make_planner", "planner_names", "register_planner"]
+__all__ = ["EXACT_PLANNERS", "PLANNERS", "is_colony", "make_planner", "planner_names",
+           "register_planner", "warm_up"]
+
+#: the exact planners: they prove a path optimal, or that none exists
+EXACT_PLANNERS = ("astar", "dijkstra")
+
+
+def _preset_factory(name: str) -> Callable[..., AntColony]:
+    def make(**params) -> AntColony:
+        return preset(name, **params)
+    make.__name__ = f"make_{name}"
+    return make
+
+
+def make_aco(preset_name: str = "paper", **params) -> AntColony:
+    """Planner ``aco``: the colony preset ``preset_name`` with parameters changed."""
+    return preset(preset_name, **params)
+
 
 #: name -> factory(**params) returning an object with ``solve(problem, *, seed, callback)``
 PLANNERS: dict[str, Callable] = {
     "astar": AStar,
     "dijkstra": Dijkstra,
+    **{name: _preset_factory(name) for name in PRESETS},
+    "aco": make_aco,
 }
 
 
 def register_planner(name: str, factory: Callable) -> None:
-    """Make ``factory`` available under ``name`` (used by the colony module)."""
+    """Make a planner of your own available under ``name`` (antpath's own planners are all
+    in the table above; nothing inside antpath calls this)."""
     PLANNERS[name] = factory
 
 
 def planner_names() -> list[str]:
+    """Every planner name, exact ones first."""
     return list(PLANNERS)
+
+
+def is_colony(name: str) -> bool:
+    """Whether ``name`` is a colony planner (a preset or ``aco``), which takes colony
+    parameters and a seed."""
+    return name in PLANNERS and name not in EXACT_PLANNERS
 
 
 def make_planner(name: str, **params):
@@ -33,5 +79,14 @@ def make_planner(name: str, **params):
     return PLANNERS[name](**params)
 
 
-# The colony presets register themselves; imported last to keep the dependency one-way.
-from . import presets as _presets  # noqa: E402,F401
+def warm_up(planner, problem: Problem) -> float:
+    """Solve a 3-cell problem under ``problem``'s rules with ``planner``, so that compiling
+    (or loading from numba's disk cache) the kernels is not timed as part of the real run.
+
+    Returns the seconds it took.
+    """
+    t0 = time.perf_counter()
+    tiny = Problem(VoxelGrid(np.zeros((3, 1, 1), bool)), (0, 0, 0), (2, 0, 0),
+                   cost=problem.cost, corner=problem.corner)
+    planner.solve(tiny, seed=0)
+    return time.perf_counter() - t0

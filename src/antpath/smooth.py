@@ -34,7 +34,8 @@ from .cost import CostModel
 from .errors import InvalidParameterError
 from .grid import VoxelGrid
 
-__all__ = ["SMOOTHERS", "SmoothPath", "shortcut", "spline", "segment_cells", "segment_is_free",
+__all__ = ["SMOOTHERS", "SmoothPath", "cell_centres", "shortcut", "smooth", "spline",
+           "segment_cells", "segment_is_free",
            "polyline_length", "polyline_climb"]
 
 SMOOTHERS = ("none", "shortcut", "spline")
@@ -170,7 +171,7 @@ def _checked(result, grid: VoxelGrid | None) -> VoxelGrid:
     return g
 
 
-def none(result, *, grid: VoxelGrid | None = None) -> SmoothPath:
+def cell_centres(result, *, grid: VoxelGrid | None = None) -> SmoothPath:
     """The planner's cell path as a :class:`SmoothPath` (no smoothing)."""
     _checked(result, grid)
     return _make(result, "none", result.path_m, {"waypoints": len(result.path)})
@@ -371,4 +372,8 @@ def smooth(result, method: str, *, grid: VoxelGrid | None = None) -> SmoothPath:
     if method not in SMOOTHERS:
         raise InvalidParameterError(
             f"smoothing must be one of {', '.join(SMOOTHERS)}, got {method!r}")
-    return {"none": none, "shortcut": shortcut, "spline": spline}[method](result, grid=grid)
+    return _SMOOTHER_OF[method](result, grid=grid)
+
+
+#: method name (the ``--smooth`` value) -> smoother; ``"none"`` keeps the cell centres
+_SMOOTHER_OF = {"none": cell_centres, "shortcut": shortcut, "spline": spline}

@@ -1,13 +1,14 @@
-"""Map readers and writers.  :func:`load_map` and :func:`save_map` pick a format by suffix."""
+"""Map readers and writers.  :func:`load_map` / :func:`load_scene` and :func:`save_map` pick
+a format by suffix (the table is in :mod:`.maps`); built-in scenes are in :mod:`.scenes`."""
 
-from . import binvox, octomap, pointcloud  # noqa: F401  (they register their formats)
 from . import maps as _maps
-from .maps import load_map, load_scene, register_format, save_map
+from . import scenes
+from .maps import UNKNOWN_MODES, load_map, load_scene, register_format, save_map
 from .movingai import Scenario, load_scenarios
-from .scene import Scene
+from .scene import DeferredScene, Scene
 
-__all__ = ["MAP_SUFFIXES", "Scenario", "Scene", "load_map", "load_scenarios", "load_scene",
-           "register_format", "save_map"]
+__all__ = ["MAP_SUFFIXES", "UNKNOWN_MODES", "DeferredScene", "Scenario", "Scene", "load_map",
+           "load_scenarios", "load_scene", "register_format", "save_map", "scenes"]
 
 
 def __getattr__(name):

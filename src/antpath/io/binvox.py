@@ -142,14 +142,3 @@ def write_binvox(grid: VoxelGrid, path) -> Path:
     head = (f"#binvox 1\ndim {nx} {ny} {nz}\ntranslate {ox} {oy} {oz}\n"
             f"scale {grid.cell_size * max(grid.shape)!r}\ndata\n").encode("ascii")
     return write_bytes_atomic(path, head + out.tobytes())
-
-
-def _register() -> None:
-    from .maps import register_format
-    from .scene import Scene
-
-    register_format(".binvox", lambda p: Scene(read_binvox(p)),
-                    lambda g, p, s: write_binvox(g, p))
-
-
-_register()

@@ -32,7 +32,8 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import atomic_write
-from .pointcloud import DeferredScene, _check_resolution, _check_size
+from .pointcloud import _check_resolution, _check_size
+from .scene import DeferredScene
 
 __all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
            "octomap_available"]
@@ -230,7 +231,7 @@ def read_octomap(path, *, resolution: float | None = None,
 
 def load_octomap_scene(path) -> DeferredScene:
     """Read an OctoMap now and voxelise it on first use, by default at the tree's
-    resolution with unknown space free (see :class:`antpath.io.pointcloud.DeferredScene`)."""
+    resolution with unknown space free (see :class:`antpath.io.scene.DeferredScene`)."""
     path = Path(path)
     tree = _read_tree(path)
 
@@ -318,14 +319,3 @@ def write_octomap(grid: VoxelGrid, path) -> Path:
         if not ok:
             raise OSError(f"the OctoMap library could not write {path}")
     return atomic_write(path, _w)
-
-
-def _register() -> None:
-    from .maps import register_format
-
-    for suffix in _HEADERS:
-        register_format(suffix, load_octomap_scene,
-                        lambda g, p, s: write_octomap(g, p))
-
-
-_register()

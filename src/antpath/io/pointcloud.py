@@ -27,11 +27,10 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import write_text_atomic
-from .scene import Scene
+from .scene import DeferredScene
 
 __all__ = ["DEFAULT_RESOLUTION", "MAX_CELLS", "read_pointcloud", "voxelize_points",
-           "write_pointcloud", "read_points", "POINTCLOUD_SUFFIXES", "DeferredScene",
-           "load_pointcloud_scene"]
+           "write_pointcloud", "read_points", "POINTCLOUD_SUFFIXES", "load_pointcloud_scene"]
 
 #: Cell size in metres used for clouds that carry no grid comment and get no resolution.
 DEFAULT_RESOLUTION = 0.1
@@ -127,60 +126,6 @@ def _from_meta(points, meta, name, path) -> VoxelGrid:
     k = k.astype(np.int64)  # 0 <= k < shape: the cast is exact
     occ[k[:, 0], k[:, 1], k[:, 2]] = True
     return VoxelGrid(occ, cell_size=cell, origin=origin, name=name)
-
-
-# ------------------------------------------------------------------ deferred voxelisation
-class DeferredScene(Scene):
-    """A :class:`Scene` of a map that is read but not yet voxelised.
-
-    :func:`antpath.io.load_scene` returns one for point clouds and OctoMaps: the file is
-    parsed at once (so a missing or malformed file fails there), but the grid is built only
-    when it is first needed, at the default settings, or earlier and once with chosen ones
-    through :meth:`voxelise` (``plan --resolution``: a cloud too large for the default
-    0.1 m can still be planned at 10 m cells, and it is read only once).
-
-    ``options`` names the keyword settings :meth:`voxelise` accepts (``resolution`` for a
-    point cloud, ``resolution`` and ``unknown`` for an OctoMap).
-    """
-
-    def __init__(self, grid=None, description: str = "", pairs=None, *, voxeliser=None,
-                 options: tuple[str, ...] = ()):
-        if grid is None and voxeliser is None:
-            raise TypeError("DeferredScene needs a grid or a voxeliser")
-        self._grid = grid
-        self._voxeliser = voxeliser
-        self.options = tuple(options)
-        self.description = description
-        self.pairs = {} if pairs is None else pairs
-
-    @property
-    def grid(self) -> VoxelGrid:
-        if self._grid is None:
-            self._grid = self._voxeliser()
-            self._voxeliser = None  # the parsed data is no longer needed
-        return self._grid
-
-    @grid.setter
-    def grid(self, grid: VoxelGrid) -> None:
-        self._grid = grid
-        self._voxeliser = None
-
-    @property
-    def voxelised(self) -> bool:
-        """Whether the grid has been built (after which :meth:`voxelise` cannot rebuild)."""
-        return self._grid is not None
-
-    def voxelise(self, **options) -> VoxelGrid:
-        """Build the grid now with ``options`` (see :attr:`options`); once only."""
-        bad = [k for k in options if k not in self.options]
-        if bad:
-            raise TypeError(f"unknown voxelisation option {bad[0]!r}; this map takes "
-                            f"{', '.join(self.options) or 'none'}")
-        if self._grid is not None:
-            raise RuntimeError("the map is already voxelised")
-        self._grid = self._voxeliser(**options)
-        self._voxeliser = None
-        return self._grid
 
 
 def load_pointcloud_scene(path) -> DeferredScene:
@@ -536,14 +481,3 @@ def write_pointcloud(grid: VoxelGrid, path) -> Path:
     else:
         raise MapFormatError(f"not a point cloud suffix: {path.suffix!r}", path=str(path))
     return write_text_atomic(path, text)
-
-
-def _register() -> None:
-    from .maps import register_format
-
-    for suffix in POINTCLOUD_SUFFIXES:
-        register_format(suffix, load_pointcloud_scene,
-                        lambda g, p, s: write_pointcloud(g, p))
-
-
-_register()

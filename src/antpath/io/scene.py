@@ -42,7 +42,7 @@ from ..errors import AntpathError, MapFormatError
 from ..grid import VoxelGrid, check_grid_shape
 from .atomic import write_text_atomic
 
-__all__ = ["Scene", "read_scene", "parse_scene", "write_scene"]
+__all__ = ["DeferredScene", "Scene", "read_scene", "parse_scene", "write_scene"]
 
 
 @dataclass
@@ -53,6 +53,59 @@ class Scene:
     description: str = ""
     pairs: dict[str, tuple[tuple[int, int, int], tuple[int, int, int]]] = \
         field(default_factory=dict)
+
+
+class DeferredScene(Scene):
+    """A :class:`Scene` of a map that is read but not yet voxelised.
+
+    :func:`antpath.io.load_scene` returns one for point clouds and OctoMaps: the file is
+    parsed at once (so a missing or malformed file fails there), but the grid is built only
+    when it is first needed, at the default settings, or earlier and once with chosen ones
+    through :meth:`voxelise` (``plan --resolution``: a cloud too large for the default
+    0.1 m can still be planned at 10 m cells, and it is read only once).
+
+    ``options`` names the keyword settings :meth:`voxelise` accepts (``resolution`` for a
+    point cloud, ``resolution`` and ``unknown`` for an OctoMap).
+    """
+
+    def __init__(self, grid=None, description: str = "", pairs=None, *, voxeliser=None,
+                 options: tuple[str, ...] = ()):
+        if grid is None and voxeliser is None:
+            raise TypeError("DeferredScene needs a grid or a voxeliser")
+        self._grid = grid
+        self._voxeliser = voxeliser
+        self.options = tuple(options)
+        self.description = description
+        self.pairs = {} if pairs is None else pairs
+
+    @property
+    def grid(self) -> VoxelGrid:
+        if self._grid is None:
+            self._grid = self._voxeliser()
+            self._voxeliser = None  # the parsed data is no longer needed
+        return self._grid
+
+    @grid.setter
+    def grid(self, grid: VoxelGrid) -> None:
+        self._grid = grid
+        self._voxeliser = None
+
+    @property
+    def voxelised(self) -> bool:
+        """Whether the grid has been built (after which :meth:`voxelise` cannot rebuild)."""
+        return self._grid is not None
+
+    def voxelise(self, **options) -> VoxelGrid:
+        """Build the grid now with ``options`` (see :attr:`options`); once only."""
+        bad = [k for k in options if k not in self.options]
+        if bad:
+            raise TypeError(f"unknown voxelisation option {bad[0]!r}; this map takes "
+                            f"{', '.join(self.options) or 'none'}")
+        if self._grid is not None:
+            raise RuntimeError("the map is already voxelised")
+        self._grid = self._voxeliser(**options)
+        self._voxeliser = None
+        return self._grid
 
 
 _TOP_KEYS = ("name", "description", "grid", "box", "occupied_cells", "pair")

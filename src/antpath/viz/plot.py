@@ -24,10 +24,12 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .errors import InvalidParameterError
-from .grid import VoxelGrid
-from .io.atomic import atomic_write
-from .result import Result
+from ..errors import InvalidParameterError
+from ..grid import VoxelGrid
+from ..history import band, history
+from ..io.atomic import atomic_write
+from ..result import Result
+from .style import DEFAULT_FIGURE_FORMATS, OBSTACLE_COLOR, OBSTACLE_EDGE_COLOR, path_color
 
 __all__ = [
     "plot_path_3d",
@@ -37,20 +39,13 @@ __all__ = [
     "plot_convergence_band",
     "plot_success_curve",
     "save_figure",
-    "FIGURE_FORMATS",
+    "DEFAULT_FIGURE_FORMATS",
+    "save_result_figures",
 ]
 
-FIGURE_FORMATS = ("png", "svg")
-OBSTACLE_COLOR = "#e8c547"   # the paper draws its obstacles yellow (Fig. 2)
-_PATH_COLORS = ("#1f5fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-                "#8c564b", "#e377c2")
 #: above this many occupied cells the 3D view draws obstacle centres as points, because
 #: one polygon collection per voxel becomes slow to draw and heavy to save as SVG
 MAX_VOXELS = 6000
-
-
-def _color(i: int) -> str:
-    return _PATH_COLORS[i % len(_PATH_COLORS)]
 
 
 def _as_list(results) -> list[Result]:
@@ -99,7 +94,7 @@ def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
         return
     ex, ey, ez = _grid_edges(grid)
     X, Y, Z = np.meshgrid(ex, ey, ez, indexing="ij")
-    polys = ax.voxels(X, Y, Z, occ, facecolors=OBSTACLE_COLOR, edgecolors="#9a7d1e",
+    polys = ax.voxels(X, Y, Z, occ, facecolors=OBSTACLE_COLOR, edgecolors=OBSTACLE_EDGE_COLOR,
                       linewidth=0.3, alpha=alpha)
     for poly in polys.values():
         poly.set_gid("obstacles")
@@ -173,7 +168,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
     if obstacles:
         _draw_obstacles_3d(ax, grid, obstacle_alpha)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _color(i)
+        color = path_color(i)
         if r.solved:
             p = r.path_m
             ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=color, lw=2.4, ms=3.5,
@@ -208,7 +203,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
         _draw_obstacles_3d(ax3, grid, obstacle_alpha)
     _draw_top(ax2, grid)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _color(i)
+        color = path_color(i)
         # offset the lines a little so identical paths remain visible side by side
         shift = (i - (len(rs) - 1) / 2) * 0.06 * grid.cell_size
         label = f"{name}: {_describe(r)}"
@@ -268,7 +263,7 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
     _draw_top(ax, grid)
     zmax = grid.origin[2] + grid.shape[2] * grid.cell_size
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _color(i)
+        color = path_color(i)
         if not r.solved:
             ax.plot([], [], color=color, gid=f"path:{name}", label=_describe(r))
             continue
@@ -287,15 +282,6 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
         title = f"{grid.name or 'map'}: top view (path points coloured by height z)"
     ax.set_title(title)
     return fig
-
-
-def _history(r: Result, key: str) -> np.ndarray:
-    h = r.history.get(key) if r.history else None
-    if h is None:
-        raise InvalidParameterError(
-            f"result of {r.planner!r} has no per-iteration history {key!r} "
-            f"(exact planners have none)")
-    return np.asarray(h, dtype=float)
 
 
 def plot_convergence(results, *, labels: Sequence[str] | None = None,
@@ -329,14 +315,14 @@ def plot_convergence(results, *, labels: Sequence[str] | None = None,
     fig = Figure(figsize=figsize, layout="constrained")
     ax_best, ax_mean = fig.subplots(1, 2, sharex=True)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
-        color = _color(i)
-        it_best = _history(r, "iteration_best_cost")
-        mean = _history(r, "mean_cost")
+        color = path_color(i)
+        it_best = history(r, "iteration_best_cost")
+        mean = history(r, "mean_cost")
         x = np.arange(1, len(it_best) + 1)
         ax_best.plot(x, it_best, "-", color=color, lw=1.8, gid=f"iteration_best:{name}",
                      label=f"{name} iteration best")
         if r.history.get("best_cost") is not None:
-            best = _history(r, "best_cost")
+            best = history(r, "best_cost")
             ax_best.plot(np.arange(1, len(best) + 1), best, "--", color=color, lw=1.0,
                          gid=f"best_so_far:{name}", label=f"{name} best so far")
         ax_mean.plot(np.arange(1, len(mean) + 1), mean, "-", color=color, lw=1.8,
@@ -358,36 +344,6 @@ def _finish_convergence(ax_best, ax_mean, optimum) -> None:
         ax.set_ylabel("W = L + k·h")
         ax.grid(True, lw=0.4, alpha=0.6)
         ax.legend(fontsize=8)
-
-
-def _stack(runs: Sequence[Result], key: str, pad_last: bool) -> np.ndarray:
-    """Histories of ``runs`` as rows of one array; shorter runs (early stop) are padded."""
-    rows = [_history(r, key) for r in runs]
-    n = max(len(h) for h in rows)
-    out = np.full((len(rows), n), np.nan)
-    for i, h in enumerate(rows):
-        out[i, :len(h)] = h
-        if pad_last and len(h) and len(h) < n:
-            out[i, len(h):] = h[-1]
-    return out
-
-
-def band(runs: Sequence[Result], key: str, *, lower: float = 10.0, upper: float = 90.0,
-         pad_last: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Median and percentile band of a history array over runs: ``(median, low, high)``.
-
-    Iterations where no run has a value give ``nan``.
-    """
-    a = _stack(list(runs), key, pad_last)
-    ok = np.isfinite(a).any(axis=0)
-    med = np.full(a.shape[1], np.nan)
-    lo = med.copy()
-    hi = med.copy()
-    if ok.any():
-        med[ok] = np.nanmedian(a[:, ok], axis=0)
-        lo[ok] = np.nanpercentile(a[:, ok], lower, axis=0)
-        hi[ok] = np.nanpercentile(a[:, ok], upper, axis=0)
-    return med, lo, hi
 
 
 def plot_convergence_band(groups: Mapping[str, Sequence[Result]], *,
@@ -416,7 +372,7 @@ def plot_convergence_band(groups: Mapping[str, Sequence[Result]], *,
     ax_best, ax_mean = fig.subplots(1, 2, sharex=True)
     for i, (name, runs) in enumerate(groups.items()):
         runs = _as_list(runs)
-        color = _color(i)
+        color = path_color(i)
         for ax, key, kind in ((ax_best, "iteration_best_cost", "iteration_best"),
                               (ax_mean, "mean_cost", "mean")):
             med, lo, hi = band(runs, key, lower=lower, upper=upper)
@@ -448,7 +404,7 @@ def plot_success_curve(curves: Mapping[str, Sequence[float]], *, title: str | No
     for i, (name, frac) in enumerate(curves.items()):
         frac = np.asarray(frac, dtype=float)
         ax.step(np.arange(1, len(frac) + 1), 100 * frac, where="post", lw=1.8,
-                color=_color(i), gid=f"success:{name}", label=name)
+                color=path_color(i), gid=f"success:{name}", label=name)
     ax.set_ylim(-3, 103)
     ax.set_xlabel("iteration")
     ax.set_ylabel("runs holding the exact optimum (%)")
@@ -458,7 +414,7 @@ def plot_success_curve(curves: Mapping[str, Sequence[float]], *, title: str | No
     return fig
 
 
-def save_figure(fig: Figure, path, formats: Sequence[str] = FIGURE_FORMATS, *,
+def save_figure(fig: Figure, path, formats: Sequence[str] = DEFAULT_FIGURE_FORMATS, *,
                 dpi: int = 130) -> list[Path]:
     """Save ``fig`` once per format, each file written whole or not at all.
 
@@ -486,4 +442,16 @@ def save_figure(fig: Figure, path, formats: Sequence[str] = FIGURE_FORMATS, *,
             fig.savefig(tmp, format=fmt, dpi=dpi,
                         metadata={"Date": None} if fmt == "svg" else None)
         written.append(atomic_write(target, _w))
+    return written
+
+
+def save_result_figures(result: Result, out_dir, *,
+                        formats: Sequence[str] = DEFAULT_FIGURE_FORMATS) -> list[Path]:
+    """The figures of one plan, saved into ``out_dir``: the path in 3D, the top view and,
+    for a colony, the cost per iteration.  Returns the files written."""
+    out = Path(out_dir)
+    written = save_figure(plot_path_3d(result), out / "path3d", formats)
+    written += save_figure(plot_top_view(result), out / "top_view", formats)
+    if result.history.get("iteration_best_cost") is not None:
+        written += save_figure(plot_convergence(result), out / "convergence", formats)
     return written

@@ -20,8 +20,16 @@ from dataclasses import replace
 
 import numpy as np
 
-from . import _kernels
-from .aco_rules import (
+from .. import _kernels
+from ..cost import CostModel
+from ..errors import InvalidParameterError
+from ..exact import AStar
+from ..grid import VoxelGrid
+from ..problem import Problem
+from ..result import Result
+from .rules import (
+    OPTIONAL_RULES,
+    RULES,
     Construction,
     GlobalUpdate,
     LocalSearch,
@@ -29,13 +37,8 @@ from .aco_rules import (
     MaxMinBounds,
     StopRule,
     Transition,
+    flat_params,
 )
-from .cost import CostModel
-from .errors import InvalidParameterError
-from .exact import AStar
-from .grid import VoxelGrid
-from .problem import Problem
-from .result import Result
 
 __all__ = ["AntColony", "resolve_seed"]
 
@@ -49,34 +52,11 @@ def resolve_seed(seed) -> int:
     return int(seed)
 
 
-#: flat parameter name -> (rule attribute of AntColony, field of that rule)
-FLAT_PARAMS = {
-    "alpha": ("transition", "alpha"),
-    "beta": ("transition", "beta"),
-    "q0": ("transition", "q0"),
-    "xi": ("local_update", "xi"),
-    "local_tau0": ("local_update", "tau0"),
-    "rho": ("global_update", "rho"),
-    "q": ("global_update", "q"),
-    "deposit": ("global_update", "model"),
-    "depositors": ("global_update", "depositors"),
-    "p_best": ("bounds", "p_best"),
-    "branching": ("bounds", "branching"),
-    "reinit_after": ("bounds", "reinit_after"),
-    "dead_end": ("construction", "dead_end"),
-    "max_steps": ("construction", "max_steps"),
-    "iterations": ("stop", "iterations"),
-    "patience": ("stop", "patience"),
-    "target_cost": ("stop", "target_cost"),
-    "time_limit": ("stop", "time_limit"),
-    "local_search_radius": ("local_search", "radius"),
-}
-_RULE_TYPES = {
-    "transition": Transition, "local_update": LocalUpdate, "global_update": GlobalUpdate,
-    "bounds": MaxMinBounds, "construction": Construction, "stop": StopRule,
-    "local_search": LocalSearch,
-}
-_OPTIONAL_RULES = ("local_update", "bounds", "local_search")
+#: flat parameter name -> (rule attribute of AntColony, field of that rule), derived from
+#: the rules' own declarations (:func:`antpath.colony.rules.flat_params`)
+FLAT_PARAMS = {flat: (attr, fld) for flat, (attr, fld, _) in flat_params().items()}
+_RULE_TYPES = RULES
+_OPTIONAL_RULES = OPTIONAL_RULES
 
 
 class AntColony:

@@ -19,7 +19,9 @@
 
 from __future__ import annotations
 
-from .aco_rules import (
+from ..errors import InvalidParameterError
+from .engine import AntColony
+from .rules import (
     Construction,
     GlobalUpdate,
     LocalUpdate,
@@ -27,9 +29,6 @@ from .aco_rules import (
     StopRule,
     Transition,
 )
-from .colony import AntColony
-from .errors import InvalidParameterError
-from .planners import register_planner
 
 __all__ = ["PRESETS", "preset", "preset_names"]
 
@@ -104,21 +103,3 @@ def preset(name: str, **params) -> AntColony:
         raise InvalidParameterError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}")
     colony = PRESETS[name]()
     return colony.with_params(**params) if params else colony
-
-
-def _factory(name):
-    def make(**params):
-        return preset(name, **params)
-    make.__name__ = f"make_{name}"
-    return make
-
-
-def make_aco(preset_name: str = "paper", **params) -> AntColony:
-    """Planner ``aco``: the colony preset ``preset_name`` with parameters changed."""
-    return preset(preset_name, **params)
-
-
-for _name in PRESETS:
-    register_planner(_name, _factory(_name))
-register_planner("aco", make_aco)
-

@@ -14,18 +14,16 @@ from pathlib import Path
 import numpy as np
 import plotly.graph_objects as go
 
-from .errors import InvalidParameterError
-from .grid import VoxelGrid
-from .io.atomic import write_text_atomic
-from .result import Result
+from ..errors import InvalidParameterError
+from ..grid import VoxelGrid
+from ..io.atomic import write_text_atomic
+from ..result import Result
+from .style import OBSTACLE_COLOR, path_color
 
 __all__ = ["scene_figure", "write_html", "cost_so_far", "obstacle_mesh", "DIV_ID"]
 
 #: id of the plot's ``<div>`` in the HTML written by :func:`write_html`
 DIV_ID = "antpath-view"
-OBSTACLE_COLOR = "#e8c547"
-_PATH_COLORS = ("#1f5fbf", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-                "#8c564b", "#e377c2")
 
 # the 6 faces of a unit cube: outward direction and its 4 corners (counter-clockwise)
 _FACES = (
@@ -135,7 +133,7 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
         name=f"obstacles ({grid.n_occupied} cells)", showlegend=True, hoverinfo="skip",
         lighting={"ambient": 0.6, "diffuse": 0.7}))
     for i, (r, name) in enumerate(zip(rs, labels, strict=True)):
-        color = _PATH_COLORS[i % len(_PATH_COLORS)]
+        color = path_color(i)
         if not r.solved:
             fig.add_trace(go.Scatter3d(x=[], y=[], z=[], mode="lines",
                                        name=f"{name}: {r.status}", line={"color": color}))

@@ -9,11 +9,11 @@ convention (eq. 7): ``tau <- rho * tau + delta_tau`` where ``rho`` is the *persi
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
-from .errors import InvalidParameterError
+from ..errors import InvalidParameterError
 
 __all__ = [
     "Transition",
@@ -23,6 +23,11 @@ __all__ = [
     "Construction",
     "StopRule",
     "LocalSearch",
+    "Param",
+    "RULES",
+    "OPTIONAL_RULES",
+    "COLONY_PARAMS",
+    "flat_params",
     "DEPOSIT_MODELS",
     "DEPOSITORS",
     "DEAD_END_POLICIES",
@@ -82,13 +87,63 @@ def _choice(owner, name, value, options):
     return value
 
 
+@dataclass(frozen=True)
+class Param:
+    """The declaration of one colony parameter: its flat name, CLI flag, range and help.
+
+    Each rule field carries one (``dataclasses.field(metadata={"param": ...})``); the rule
+    checks its values by it, :class:`~antpath.colony.engine.AntColony` derives its flat
+    parameter names (``get_params`` / ``with_params``) from it, and ``antpath plan`` its
+    flags -- so a parameter is declared in one place.
+    """
+
+    help: str
+    kind: str = "float"            #: "float", "int" or "choice"
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    optional: bool = False         #: ``None`` allowed (the criterion or option is off)
+    choices: tuple[str, ...] = ()
+    flat: str | None = None        #: flat name, when not the field's own name
+    flag: str | None = None        #: CLI flag, when not ``--`` + the flat name
+    label: str | None = None       #: how error messages name it, when not the field name
+
+    def check(self, owner: str, name: str, value):
+        label = self.label or name
+        if self.kind == "choice":
+            return _choice(owner, label, value, self.choices)
+        if self.kind == "int":
+            return _int(owner, label, value, lo=1 if self.lo is None else int(self.lo),
+                        allow_none=self.optional)
+        return _num(owner, label, value, lo=self.lo, hi=self.hi, lo_open=self.lo_open,
+                    hi_open=self.hi_open, allow_none=self.optional)
+
+
+def _param(default, help: str, **declaration):
+    return field(default=default, metadata={"param": Param(help=help, **declaration)})
+
+
 class _Rule:
+    #: how error messages name the rule
+    owner = "rule"
+
+    def __post_init__(self):
+        for f in fields(self):  # type: ignore[arg-type]
+            value = f.metadata["param"].check(self.owner, f.name, getattr(self, f.name))
+            object.__setattr__(self, f.name, value)
+
     def to_dict(self) -> dict:
         return asdict(self)  # type: ignore[call-overload]
 
     @classmethod
     def field_names(cls) -> list[str]:
         return [f.name for f in fields(cls)]  # type: ignore[arg-type]
+
+    @classmethod
+    def params(cls) -> dict[str, Param]:
+        """Field name -> its :class:`Param` declaration, in field order."""
+        return {f.name: f.metadata["param"] for f in fields(cls)}  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)
@@ -107,14 +162,11 @@ class Transition(_Rule):
         ``1`` purely greedy.
     """
 
-    alpha: float = 1.0
-    beta: float = 5.0
-    q0: float = 0.0
-
-    def __post_init__(self):
-        object.__setattr__(self, "alpha", _num("transition", "alpha", self.alpha, lo=0))
-        object.__setattr__(self, "beta", _num("transition", "beta", self.beta, lo=0))
-        object.__setattr__(self, "q0", _num("transition", "q0", self.q0, lo=0, hi=1))
+    owner = "transition"
+    alpha: float = _param(1.0, "pheromone weight alpha (eq. 4)", lo=0)
+    beta: float = _param(5.0, "visibility weight beta (eq. 4)", lo=0)
+    q0: float = _param(0.0, "probability of the greedy choice q0 in [0, 1] (eq. 5)",
+                       lo=0, hi=1)
 
 
 @dataclass(frozen=True)
@@ -129,14 +181,12 @@ class LocalUpdate(_Rule):
         The value pulled towards; ``None`` uses the colony's initial pheromone.
     """
 
-    xi: float = 0.1
-    tau0: float | None = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "xi", _num("local update", "xi", self.xi, lo=0, hi=1,
-                                            lo_open=True, hi_open=True))
-        object.__setattr__(self, "tau0", _num("local update", "tau0", self.tau0, lo=0,
-                                              lo_open=True, allow_none=True))
+    owner = "local update"
+    xi: float = _param(0.1, "local update coefficient xi (eq. 6); turns it on",
+                       lo=0, hi=1, lo_open=True, hi_open=True)
+    tau0: float | None = _param(
+        None, "the value eq. 6 pulls crossed edges towards; turns the local update on",
+        lo=0, lo_open=True, optional=True, flat="local_tau0")
 
 
 @dataclass(frozen=True)
@@ -160,17 +210,14 @@ class GlobalUpdate(_Rule):
         (the paper's modification, sec. 3.3), or the best-so-far path.
     """
 
-    rho: float = 0.3
-    q: float = 100.0
-    model: str = "ant_cycle"
-    depositors: str = "iteration_best"
-
-    def __post_init__(self):
-        object.__setattr__(self, "rho", _num("global update", "rho (persistence)", self.rho,
-                                             lo=0, hi=1, lo_open=True, hi_open=True))
-        object.__setattr__(self, "q", _num("global update", "q", self.q, lo=0, lo_open=True))
-        _choice("global update", "model", self.model, DEPOSIT_MODELS)
-        _choice("global update", "depositors", self.depositors, DEPOSITORS)
+    owner = "global update"
+    rho: float = _param(0.3, "pheromone persistence rho in (0, 1) (eq. 7)", lo=0, hi=1,
+                        lo_open=True, hi_open=True, label="rho (persistence)")
+    q: float = _param(100.0, "deposit constant Q (eq. 9)", lo=0, lo_open=True)
+    model: str = _param("ant_cycle", "deposit model (Dorigo)", kind="choice",
+                        choices=DEPOSIT_MODELS, flat="deposit")
+    depositors: str = _param("iteration_best", "which ants deposit", kind="choice",
+                             choices=DEPOSITORS)
 
 
 @dataclass(frozen=True)
@@ -193,17 +240,15 @@ class MaxMinBounds(_Rule):
     pheromone is reset to tau_max after that many iterations without improvement.
     """
 
-    p_best: float = 0.05
-    branching: float = 5.0
-    reinit_after: int | None = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "p_best", _num("bounds", "p_best", self.p_best, lo=0, hi=1,
-                                                lo_open=True, hi_open=True))
-        object.__setattr__(self, "branching", _num("bounds", "branching", self.branching,
-                                                   lo=1, lo_open=True))
-        object.__setattr__(self, "reinit_after", _int("bounds", "reinit_after",
-                                                      self.reinit_after, allow_none=True))
+    owner = "bounds"
+    p_best: float = _param(0.05, "MAX-MIN p_best for tau_min", lo=0, hi=1, lo_open=True,
+                           hi_open=True)
+    branching: float = _param(
+        5.0, "MAX-MIN mean number of choices per move, for tau_min (default 5)", lo=1,
+        lo_open=True)
+    reinit_after: int | None = _param(
+        None, "reset pheromone after N iterations without improvement (MAX-MIN)",
+        kind="int", optional=True)
 
     def tau_max(self, q: float, rho: float, best_cost: float) -> float:
         return q / ((1.0 - rho) * best_cost)
@@ -227,13 +272,10 @@ class Construction(_Rule):
         ``min(2 * free cells, 1000 + 100 * octile(start, goal))``.
     """
 
-    dead_end: str = "backtrack"
-    max_steps: int | None = None
-
-    def __post_init__(self):
-        _choice("construction", "dead_end", self.dead_end, DEAD_END_POLICIES)
-        object.__setattr__(self, "max_steps", _int("construction", "max_steps",
-                                                   self.max_steps, allow_none=True))
+    owner = "construction"
+    dead_end: str = _param("backtrack", "what an ant does at a dead end", kind="choice",
+                           choices=DEAD_END_POLICIES)
+    max_steps: int | None = _param(None, "step cap of one ant", kind="int", optional=True)
 
 
 @dataclass(frozen=True)
@@ -252,19 +294,14 @@ class StopRule(_Rule):
         Stop after this many seconds (checked between iterations).
     """
 
-    iterations: int = 50
-    patience: int | None = None
-    target_cost: float | None = None
-    time_limit: float | None = None
-
-    def __post_init__(self):
-        object.__setattr__(self, "iterations", _int("stop", "iterations", self.iterations))
-        object.__setattr__(self, "patience", _int("stop", "patience", self.patience,
-                                                  allow_none=True))
-        object.__setattr__(self, "target_cost", _num("stop", "target_cost", self.target_cost,
-                                                     lo=0, allow_none=True))
-        object.__setattr__(self, "time_limit", _num("stop", "time_limit", self.time_limit,
-                                                    lo=0, lo_open=True, allow_none=True))
+    owner = "stop"
+    iterations: int = _param(50, "iterations M (Table 1: 50)", kind="int")
+    patience: int | None = _param(None, "stop after N iterations without improvement",
+                                  kind="int", optional=True)
+    target_cost: float | None = _param(None, "stop once the best W is this low", lo=0,
+                                       optional=True)
+    time_limit: float | None = _param(None, "stop after this many seconds", lo=0,
+                                      lo_open=True, optional=True)
 
 
 @dataclass(frozen=True)
@@ -276,7 +313,41 @@ class LocalSearch(_Rule):
     competes as the iteration's best.
     """
 
-    radius: int = 2
+    owner = "local search"
+    radius: int = _param(2, "exact re-optimisation of the iteration-best in a corridor of "
+                            "radius N cells (beyond the paper)", kind="int", lo=0,
+                         flat="local_search_radius", flag="--local-search")
 
-    def __post_init__(self):
-        object.__setattr__(self, "radius", _int("local search", "radius", self.radius, lo=0))
+
+#: attribute of :class:`~antpath.colony.engine.AntColony` -> the rule type it holds, in the
+#: order the flat parameters are listed
+RULES: dict[str, type[_Rule]] = {
+    "transition": Transition, "local_update": LocalUpdate, "global_update": GlobalUpdate,
+    "bounds": MaxMinBounds, "construction": Construction, "stop": StopRule,
+    "local_search": LocalSearch,
+}
+#: the rules a colony may go without (``None``): switched by a flat boolean of that name
+OPTIONAL_RULES = ("local_update", "bounds", "local_search")
+
+#: the colony's own parameters, beside its rules' (checked by the colony itself)
+COLONY_PARAMS: dict[str, Param] = {
+    "ants": Param("number of ants m (Table 1: 31)", kind="int"),
+    "tau0": Param("initial pheromone without MAX-MIN bounds", lo=0, lo_open=True,
+                  optional=True),
+}
+
+
+def flat_params() -> dict[str, tuple[str, str, Param]]:
+    """Flat parameter name -> (colony attribute, rule field, declaration), derived from the
+    rules' declarations.
+
+    Examples
+    --------
+    >>> flat_params()["rho"][:2], flat_params()["local_search_radius"][:2]
+    (('global_update', 'rho'), ('local_search', 'radius'))
+    """
+    out = {}
+    for attr, rule in RULES.items():
+        for name, p in rule.params().items():
+            out[p.flat or name] = (attr, name, p)
+    return out

@@ -5,25 +5,25 @@ from __future__ import annotations
 from functools import cache
 from importlib import resources
 
-from .errors import MapFormatError
+from ..errors import MapFormatError
 
 __all__ = ["names", "get", "describe"]
 
 
 def names() -> list[str]:
     """Names of the built-in scenes."""
-    files = resources.files("antpath").joinpath("scenes")
+    files = resources.files("antpath.io").joinpath("scenes")
     return sorted(f.name[:-5] for f in files.iterdir() if f.name.endswith(".toml"))
 
 
 @cache
 def _text(name: str) -> str:
-    return resources.files("antpath").joinpath("scenes", f"{name}.toml").read_text("utf-8")
+    return resources.files("antpath.io").joinpath("scenes", f"{name}.toml").read_text("utf-8")
 
 
 def get(name: str):
     """The built-in scene ``name`` as a :class:`antpath.io.scene.Scene`."""
-    from .io.scene import parse_scene
+    from .scene import parse_scene
 
     if name not in names():
         raise MapFormatError(f"unknown scene {name!r}; built-in scenes: {', '.join(names())}")

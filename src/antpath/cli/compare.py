@@ -1,0 +1,87 @@
+"""``antpath compare``: several planners on one problem, a table and figures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..cost import CostModel
+from ..exact import AStar
+from ..io.maps import load_scene
+from ..planners import EXACT_PLANNERS
+from ..problem import Problem
+from ..progress import Progress
+from ..study.compare import compare, compare_rows, compare_table, write_compare
+from ..validate import validate_path
+from ..viz.style import DEFAULT_FIGURE_FORMATS
+from .args import (
+    add_problem_arguments,
+    check_output_folder,
+    check_output_path,
+    figure_formats,
+    nonneg_int,
+    planner_list,
+    positive_int,
+    resolve_endpoints,
+)
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub) -> None:
+    """The ``compare`` command."""
+    p = sub.add_parser("compare", help="run several planners on one problem: table + figure")
+    add_problem_arguments(p)
+    p.add_argument("--planners", type=planner_list,
+                   default=["paper", "ant_colony_system", "ant_system", "astar"],
+                   metavar="A,B,...",
+                   help="planners to run (default paper,ant_colony_system,ant_system,astar)")
+    p.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
+    p.add_argument("--ants", type=positive_int, default=None,
+                   help="ants m for the colony planners (default: each preset's)")
+    p.add_argument("--iterations", type=positive_int, default=None,
+                   help="iterations M for the colony planners (default: each preset's)")
+    p.add_argument("--out", metavar="DIR",
+                   help="write compare.md, compare.json and the figures into DIR")
+    p.add_argument("--formats", type=figure_formats, default=DEFAULT_FIGURE_FORMATS,
+                   metavar="F,...", help="figure formats (default png,svg)")
+    p.add_argument("--html", metavar="FILE", help="write every path into one interactive view")
+    p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+
+
+def run(args) -> bool:
+    """Run ``antpath compare``; returns whether every planner found a path."""
+    if args.out:
+        check_output_folder(args.out)
+    if args.html:
+        check_output_path(args.html)
+    scene = load_scene(args.map)
+    start, goal = resolve_endpoints(args, scene)
+    problem = Problem(scene.grid, start, goal, corner=args.corner,
+                      cost=CostModel(climb_weight=args.climb_weight, climb=args.climb))
+    params = {k: v for k, v in (("ants", args.ants), ("iterations", args.iterations))
+              if v is not None}
+    with Progress(len(args.planners), "compare", quiet=args.quiet) as bar:
+        results = compare(problem, args.planners, seed=args.seed, params=params, progress=bar)
+    ref = next((r for r in results if r.planner in EXACT_PLANNERS), None)
+    checked = list(results)
+    if ref is None:
+        ref = AStar().solve(problem)
+        checked.append(ref)
+    # never hand out a path that breaks the rules, whoever produced it (main() exits 3)
+    for r in checked:
+        if r.solved:
+            validate_path(problem, r.path, r.cost)
+    optimum = ref.cost if ref.solved else None
+    rows = compare_rows(results, optimum)
+    if args.out:
+        write_compare(results, rows, args.out, optimum=optimum, formats=args.formats)
+    if args.html:
+        from ..viz.view3d import scene_figure, write_html
+        write_html(scene_figure(problem.grid, results), args.html)
+    if not args.quiet:
+        print(compare_table(rows, markdown=False))
+        if optimum is not None:
+            print(f"exact optimum W* = {optimum:.4f}")
+        if args.out:
+            print(f"wrote {Path(args.out) / 'compare.md'} and figures")
+    return all(r.solved for r in results)
