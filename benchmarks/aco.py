@@ -64,10 +64,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-from antpath.presets import preset
 
 import antpath as ap
 from _machine import load, machine
+from antpath.colony import preset
 
 DEFAULT_SHARED = Path(__file__).resolve().parents[2] / "shared"
 SECTIONS = ("lab", "peers", "movingai")
@@ -147,7 +147,7 @@ def first_call() -> dict:
         import numpy as np
         import antpath as ap
         from antpath import _kernels
-        from antpath.presets import preset
+        from antpath.colony import preset
         t1 = time.perf_counter()
         _kernels.evaporate(np.zeros((1, 26)), 0, 0.5)  # the smallest cached kernel
         t2 = time.perf_counter()

@@ -13,9 +13,8 @@ import argparse
 import itertools
 import math
 
-from antpath.presets import preset
-
 import antpath as ap
+from antpath.colony import preset
 
 
 def main() -> None:

@@ -13,8 +13,8 @@ Examples
 >>> problem = ap.Problem(scene.grid, *scene.pairs["case1"])
 >>> exact = ap.make_planner("astar").solve(problem)
 >>> colony = ap.preset("paper", iterations=10).solve(problem, seed=0)
->>> ap.validate_path(problem, colony.path, colony.cost)
->>> bool(colony.cost >= exact.cost - 1e-9)
+>>> w = ap.validate_path(problem, colony.path, colony.cost)   # the independent check
+>>> bool(w >= exact.cost - 1e-9)                               # never below the optimum
 True
 """
 
