@@ -1,15 +1,17 @@
-"""The command line, tested in-process: exit codes, output files, one-line errors."""
+"""The command line, tested in-process: exit codes, output files, one-line errors (the map
+commands convert, voxelize and scenes are in test_cli_maps.py)."""
 
 import json
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
 
 from antpath import AStar, Result, cli
-from antpath.io import load_map, load_scene
 from antpath.planners import PLANNERS
+from helpers import run, write
 
 WALLED = """\
 name = "walled"
@@ -24,11 +26,17 @@ start = [0, 1, 0]
 goal = [4, 1, 1]
 """
 
+PLAN = ["plan", "lab", "--pair", "case1", "--planner", "astar", "--quiet"]
 
-def run(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
+
+class Cheat:
+    """A planner that breaks the rules: one jump from start to goal, called solved."""
+
+    def solve(self, problem, *, seed=None, callback=None):
+        path = np.array([problem.start, problem.goal])        # one giant leap: not a move
+        c = problem.cost.path_cost(path)
+        return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed,
+                      {}, 0.0)
 
 
 # ------------------------------------------------------------------ plan
@@ -82,8 +90,7 @@ def test_plan_writes_the_result_file(capsys, tmp_path):
 
 
 def test_no_path_exits_1_and_still_writes_the_result(capsys, tmp_path):
-    scene = tmp_path / "walled.toml"
-    scene.write_text(WALLED)
+    scene = write(tmp_path / "walled.toml", WALLED)
     f = tmp_path / "r.json"
     code, out, err = run(capsys, "plan", scene, "--pair", "blocked", "--planner", "astar",
                          "--out", f, "-q")
@@ -131,8 +138,7 @@ def test_bad_input_is_one_line_exit_2_and_no_file(capsys, tmp_path, monkeypatch,
 
 
 def test_malformed_map_names_file_and_line(capsys, tmp_path):
-    bad = tmp_path / "bad.toml"
-    bad.write_text("[grid]\nsize = [2, 2]\n")
+    bad = write(tmp_path / "bad.toml", "[grid]\nsize = [2, 2]\n")
     code, _, err = run(capsys, "plan", bad, "--start", "0,0,0", "--goal", "1,1,0",
                        "--planner", "astar")
     assert code == 2
@@ -145,8 +151,7 @@ def test_malformed_map_names_file_and_line(capsys, tmp_path):
     ("huge.toml", "[grid]\nsize = [100000, 100000, 100000]\n"),
 ])
 def test_an_impossibly_large_map_is_bad_input(capsys, tmp_path, name, text):
-    f = tmp_path / name
-    f.write_text(text)
+    f = write(tmp_path / name, text)
     code, _, err = run(capsys, "plan", f, "--start", "0,0,0", "--goal", "1,1,1",
                        "--planner", "astar")
     assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
@@ -181,13 +186,6 @@ def test_the_record_is_composed_and_the_planners_result_is_not_edited(capsys, mo
 
 
 def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, tmp_path):
-    class Cheat:
-        def solve(self, problem, *, seed=None, callback=None):
-            path = np.array([problem.start, problem.goal])        # one giant leap
-            c = problem.cost.path_cost(path)
-            return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed,
-                          {}, 0.0)
-
     monkeypatch.setitem(PLANNERS, "cheat", Cheat)
     f = tmp_path / "r.json"
     code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "cheat",
@@ -228,35 +226,6 @@ def test_every_command_is_in_the_one_table(capsys):
     assert run(capsys, "scenes")[0] == 0
 
 
-# ------------------------------------------------------------------ convert, scenes
-@pytest.mark.parametrize("suffix", [".npy", ".3dmap"])
-def test_convert(capsys, tmp_path, suffix):
-    f = tmp_path / f"lab{suffix}"
-    code, out, _ = run(capsys, "convert", "lab", f)
-    assert code == 0
-    assert out == f"wrote {f}: 10x10x5, 76 occupied\n"
-    assert load_map(f).occupancy.tolist() == load_map("lab").occupancy.tolist()
-
-
-def test_convert_to_an_unknown_format_is_exit_2(capsys, tmp_path):
-    code, out, err = run(capsys, "convert", "lab", tmp_path / "lab.png")
-    assert code == 2 and out == "" and "cannot write format '.png'" in err
-    assert list(tmp_path.iterdir()) == []
-
-
-def test_convert_lab_to_toml_and_plan_on_it(capsys, tmp_path):
-    f = tmp_path / "lab.toml"
-    assert run(capsys, "convert", "lab", f)[0] == 0
-    assert load_scene(f).pairs == load_scene("lab").pairs
-    assert run(capsys, "plan", f, "--pair", "case1", "--planner", "astar")[0] == 0
-
-
-def test_scenes_lists_the_lab(capsys):
-    code, out, _ = run(capsys, "scenes")
-    assert code == 0
-    assert "lab: 10x10x5 cells, 76 occupied; pairs: case1 18->163, case2 7->92" in out
-
-
 def test_module_entry_point_runs():
     p = subprocess.run([sys.executable, "-m", "antpath.cli", "scenes"], capture_output=True,
                        text=True, timeout=120)
@@ -274,3 +243,103 @@ def test_negative_values_stay_with_their_option(capsys, tmp_path):
     assert code == 0, err
     home = json.loads(plan.read_text())["mission"]["plannedHomePosition"]
     assert home[0] == pytest.approx(-33.86) and home[1] == pytest.approx(151.2)
+
+
+# ------------------------------------------------------------------ bad values
+def test_negative_count_message_names_the_real_bound(capsys):
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--ants", "-3")
+    assert code == 2
+    assert ">= 1" in err
+
+
+def test_huge_climb_weight_is_refused_without_a_numpy_warning(capsys):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--climb-weight",
+                             "1e308", "-q")
+    # refused as bad input in one line (k is capped far below overflow)
+    assert code == 2 and err.count("\n") == 1, err
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
+
+
+def test_cli_infinite_clearance_is_exit_2(capsys):
+    code, _, err = run(capsys, *PLAN, "--uav-radius", "1e308", "--margin", "1e308")
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("extra", [["--heading", "nan"], ["--home", "91,0,0"],
+                                   ["--home", "1,2"], ["--uav-radius", "-0.1"],
+                                   ["--margin", "inf"], ["--smooth", "bezier"]])
+def test_cli_bad_mission_values_exit_2_without_output(tmp_path, capsys, extra):
+    out = tmp_path / "m.plan"
+    code, _, err = run(capsys, *PLAN, "--home", "47,8,500", "--export", out, *extra)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_southern_home_after_a_flag_option(tmp_path, capsys):
+    mission = tmp_path / "m.plan"
+    code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                         "--export", mission, "--quiet", "--home", "-33.86,151.2,20")
+    assert (code, err) == (0, "")
+    assert mission.exists()
+
+
+# ------------------------------------------------------------------ output files
+def test_long_but_legal_out_name_is_written(tmp_path, capsys):
+    out_json = tmp_path / ("r" * 245 + ".json")  # 250 characters: allowed by the OS
+    try:
+        (tmp_path / ("s" * 245 + ".json")).write_text("")
+    except OSError:
+        pytest.skip("this file system does not allow 250-character names")
+    code, out, err = run(capsys, *PLAN, "--out", out_json)
+    assert (code, err) == (0, "")
+    assert json.loads(out_json.read_text())["status"] == "solved"
+
+
+def test_write_error_names_the_users_file(capsys, unwritable):
+    code, out, err = run(capsys, *PLAN, "--out", unwritable)
+    assert code == 2 and err.count("\n") == 1
+    assert ".tmp" not in err
+
+
+def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys, unwritable):
+    export = tmp_path / "m.csv"
+    code, out, err = run(capsys, *PLAN, "--export", export, "--out", unwritable)
+    assert code == 2 and err.count("\n") == 1
+    assert not export.exists()
+
+
+@pytest.mark.parametrize("flag", ["--html", "--plot"])
+def test_cli_unwritable_view_output_leaves_no_export_file(tmp_path, capsys, flag):
+    blocker = tmp_path / "blocker"
+    if flag == "--html":
+        blocker.mkdir()       # a folder where the HTML file should go
+    else:
+        blocker.write_text("x")  # a file where the figure folder should go
+    out = tmp_path / "mission.csv"
+    code, _, err = run(capsys, *PLAN, "--export", out, flag, blocker)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_cli_html_into_a_folder_names_the_given_path(tmp_path, capsys):
+    folder = tmp_path / "view"
+    folder.mkdir()
+    code, _, err = run(capsys, *PLAN, "--html", folder)
+    assert code == 2
+    assert ".tmp" not in err and str(folder) in err
+    assert [p.name for p in tmp_path.iterdir()] == ["view"]
+
+
+# ------------------------------------------------------------------ compare
+def test_compare_never_hands_out_an_invalid_path(tmp_path, monkeypatch, capsys):
+    monkeypatch.setitem(PLANNERS, "cheat", Cheat)
+    folder = tmp_path / "cmp"
+    code, out, err = run(capsys, "compare", "lab", "--pair", "case1", "--planners",
+                         "astar,cheat", "--out", folder, "-q")
+    assert code == 3
+    assert not (folder / "compare.json").exists()

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 import antpath as ap
 import antpath.result
 from antpath.planners import make_planner, planner_names
+from helpers import lab
 
 # Colony presets run small here; their full-size behaviour is tested in test_colony.py.
 SMALL = {"ants": 8, "iterations": 12}
@@ -93,8 +94,7 @@ def test_planner_conformance(name, corner, seed, k):
 
 @pytest.mark.parametrize("name", PLANNERS)
 def test_same_seed_same_result(name):
-    scene = ap.io.load_scene("lab")
-    problem = ap.Problem(scene.grid, *scene.pairs["case2"])
+    problem = lab("case2")
     a = build(name).solve(problem, seed=123)
     b = build(name).solve(problem, seed=123)
     assert a.status == b.status
@@ -125,8 +125,7 @@ def test_unreachable_goal_is_never_solved(name):
 def test_result_records_seed_params_and_serialises(name):
     import json
 
-    scene = ap.io.load_scene("lab")
-    problem = ap.Problem(scene.grid, *scene.pairs["case1"])
+    problem = lab("case1")
     result = build(name).solve(problem, seed=7)
     data = json.loads(ap.result.to_json(result.to_dict()))
     assert data["seed"] == 7

@@ -19,16 +19,10 @@ from antpath import (
     validate_path,
 )
 from graph_oracle import distances_from, distances_to
+from helpers import grid
 
 R2, R3 = math.sqrt(2), math.sqrt(3)
 PLANNERS = [AStar, Dijkstra]
-
-
-def grid(shape, blocked=(), **kw):
-    occ = np.zeros(shape, bool)
-    for c in blocked:
-        occ[c] = True
-    return VoxelGrid(occ, **kw)
 
 
 def solve_both(problem):

@@ -1,21 +1,25 @@
-"""The paper's experiment end to end, compare, and the plan --plot/--html options."""
+"""The paper's experiment end to end, its claims and verdicts, the committed report, compare,
+and the plan --plot/--html options."""
 
 import json
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from antpath import AStar, InvalidParameterError, Problem
+from antpath import AStar, InvalidParameterError
 from antpath.cli import main
-from antpath.io import load_scene
 from antpath.planners import make_planner
 from antpath.progress import Progress, progress_enabled
 from antpath.study.claims import evaluate_claims
 from antpath.study.compare import compare, compare_rows, compare_table
 from antpath.study.paper import n_runs, run_paper_experiment
-from antpath.study.report import N_FIGURES
+from antpath.study.report import N_FIGURES, report_markdown
 from antpath.study.stats import is_optimal, summarise_runs
+from helpers import lab, run
+
+COMMITTED = Path(__file__).resolve().parents[1] / "docs" / "paper-experiment"
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -95,8 +99,7 @@ def test_run_paper_experiment_in_library_with_progress_counts_runs():
 
 
 def test_summarise_runs_counts_success_against_the_optimum():
-    s = load_scene("lab")
-    problem = Problem(s.grid, *s.pairs["case2"])
+    problem = lab("case2")
     opt = AStar().solve(problem).cost
     runs = [make_planner("ant_system", ants=5, iterations=3).solve(problem, seed=k)
             for k in range(4)]
@@ -137,6 +140,35 @@ def test_claim_verdicts_follow_the_numbers():
     assert same["premature_convergence"] == "not shown"
 
 
+def _runs(successes: int, n: int) -> list[dict]:
+    return [{"success": i < successes, "best_iteration": 5, "iterations": 50,
+             "elapsed_s": 0.01} for i in range(n)]
+
+
+def _study(rates: dict[str, int], n: int = 30) -> dict:
+    return {"variants": {v: {"summary": {"successes": s, "runs": n, "success_rate": s / n,
+                                         "time_mean_s": 0.01},
+                             "runs": _runs(s, n)} for v, s in rates.items()}}
+
+
+def test_overall_verdict_is_disagrees_when_nothing_agrees():
+    data = {"config": {"variants": ["paper", "ant_system", "ant_colony_system"]},
+            "studies": {"case1": _study({"paper": 0, "ant_system": 30,
+                                         "ant_colony_system": 0})}}
+    claim = next(c for c in evaluate_claims(data) if c["key"] == "premature_convergence")
+    assert {r["verdict"] for r in claim["rows"]} == {"disagrees", "not shown"}
+    assert claim["verdict"] == "disagrees"
+
+
+def test_verdict_agrees_when_every_row_agrees():
+    data = {"config": {"variants": ["paper", "ant_system"]},
+            "studies": {"case1": _study({"paper": 30, "ant_system": 0}),
+                        "case2": _study({"paper": 29, "ant_system": 2})}}
+    claim = next(c for c in evaluate_claims(data) if c["key"] == "premature_convergence")
+    assert claim["verdict"] == "agrees"
+    assert [r["verdict"] for r in claim["rows"]] == ["agrees", "agrees"]
+
+
 def test_experiment_rejects_exact_and_unknown_variants(capsys):
     assert main(["experiment", "paper", "--seeds", "1", "--variants", "astar,paper"]) == 2
     assert "exact planner" in capsys.readouterr().err
@@ -169,8 +201,7 @@ def test_compare_command_writes_table_and_figure(tmp_path, capsys):
 
 
 def test_compare_library_and_table():
-    s = load_scene("lab")
-    problem = Problem(s.grid, *s.pairs["case1"])
+    problem = lab("case1")
     results = compare(problem, ["astar", "paper"], params={"ants": 5, "iterations": 3})
     assert [r.planner for r in results] == ["astar", "paper"]
     rows = compare_rows(results, results[0].cost)
@@ -246,9 +277,7 @@ def test_overall_verdict_from_the_rows(rows, overall):
 
 
 def test_compare_warms_each_planner_up_before_timing_it():
-    scene = load_scene("lab")
-    start, goal = scene.pairs["case1"]
-    problem = Problem(scene.grid, start, goal)
+    problem = lab("case1")
     seen = []
 
     class Spy:
@@ -262,7 +291,7 @@ def test_compare_warms_each_planner_up_before_timing_it():
         results = compare(problem, ["spy"])
     finally:
         del planners.PLANNERS["spy"]
-    assert seen == [(3, 1, 1), scene.grid.shape]  # the warm-up first, then the timed run
+    assert seen == [(3, 1, 1), problem.grid.shape]  # the warm-up first, then the timed run
     assert results[0].solved
 
 
@@ -274,6 +303,15 @@ def test_experiment_needs_two_different_variants(capsys):
     assert err.count("\n") == 1 and "nothing to compare" in err
 
 
+def test_experiment_with_the_same_variant_twice_is_refused(tmp_path, capsys):
+    folder = tmp_path / "exp"
+    code, out, err = run(capsys, "experiment", "paper", "--seeds", "1", "--variants",
+                         "paper,paper", "--ants", "3", "--iterations", "3", "--formats",
+                         "png", "--out", folder, "-q")
+    assert code == 2
+    assert err.count("\n") == 1 and not (folder / "report.md").exists()
+
+
 def test_experiment_counts_figures_times_formats(tmp_path, capsys):
     code = main(["experiment", "paper", "--seeds", "1", "--variants", "paper,ant_system",
                  "--ants", "3", "--iterations", "2", "--formats", "png,svg",
@@ -283,3 +321,12 @@ def test_experiment_counts_figures_times_formats(tmp_path, capsys):
     assert "12 figures × 2 formats (png, svg) = 24 figure files (5 colony runs)" in out
     assert len(list((tmp_path / "e").glob("*.png"))) + \
         len(list((tmp_path / "e").glob("*.svg"))) == 24
+
+
+def test_committed_report_matches_its_results_json():
+    if not (COMMITTED / "results.json").exists():
+        pytest.skip("no committed experiment report")
+    data = json.loads((COMMITTED / "results.json").read_text(encoding="utf-8"))
+    assert report_markdown(data) == (COMMITTED / "report.md").read_text(encoding="utf-8")
+    recomputed = evaluate_claims(data)
+    assert [c["verdict"] for c in recomputed] == [c["verdict"] for c in data["claims"]]

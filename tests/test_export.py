@@ -9,26 +9,26 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from antpath import AStar, InvalidParameterError, Problem
+from antpath import AStar, InvalidParameterError
 from antpath.cli import main
 from antpath.export import (
     GeoReference,
     export_waypoints,
+    plan_document,
+    qgc_wpl_text,
     read_plan,
     read_qgc_wpl,
     read_waypoints_file,
 )
-from antpath.io import scenes
 from antpath.smooth import shortcut
+from helpers import lab
 
 WPTS = np.array([[0.5, 0.5, 0.5], [3.5, 1.5, 1.5], [7.25, -2.0, 2.0], [10.0, 10.0, 0.5]])
 HOME = GeoReference(47.3977419, 8.545594, 487.989, heading_deg=30.0)
 
 
 def lab_result():
-    s = scenes.get("lab")
-    a, b = s.pairs["case1"]
-    return AStar().solve(Problem(s.grid, a, b))
+    return AStar().solve(lab("case1"))
 
 
 # ------------------------------------------------------------------ geodesy
@@ -44,6 +44,14 @@ def test_heading_conventions():
     g = east.to_geodetic([[1000.0, 0.0, 0.0], [0.0, 1000.0, 0.0]])
     assert g[0, 1] > 0 and abs(g[0, 0]) < 1e-12  # x east
     assert g[1, 0] > 0 and abs(g[1, 1]) < 1e-12  # y north
+
+
+def test_heading_90_puts_x_east_and_y_north():
+    geo = GeoReference(10.0, 20.0, 100.0, heading_deg=90.0)
+    g = geo.to_geodetic([[100.0, 0.0, 3.0], [0.0, 100.0, 0.0]])
+    assert g[0, 1] > 20.0 and g[0, 0] == pytest.approx(10.0, abs=1e-12)  # +x east
+    assert g[1, 0] > 10.0 and g[1, 1] == pytest.approx(20.0, abs=1e-12)  # +y north
+    assert g[0, 2] == 3.0
 
 
 @settings(max_examples=50, deadline=None)
@@ -114,6 +122,30 @@ def test_qgc_wpl_110(tmp_path):
     home, rows = read_qgc_wpl(path)
     assert home == (HOME.lat, HOME.lon, HOME.alt)
     assert np.allclose(read_waypoints_file(path, heading_deg=30.0), WPTS, atol=1e-6)
+
+
+def test_plan_and_wpl_fields_against_the_documented_formats():
+    pts = np.array([[0.5, 0.5, 0.5], [2.5, 1.5, 1.5], [4.5, 1.5, 1.5]])
+    geo = GeoReference(47.0, 8.0, 500.0, heading_deg=30.0)
+    doc = json.loads(json.dumps(plan_document(pts, geo)))
+    assert doc["fileType"] == "Plan" and doc["version"] == 1
+    assert doc["geoFence"]["version"] == 2 and doc["rallyPoints"]["version"] == 2
+    m = doc["mission"]
+    assert m["version"] == 2 and m["plannedHomePosition"] == [47.0, 8.0, 500.0]
+    assert [it["command"] for it in m["items"]] == [22, 16, 16]
+    assert [it["doJumpId"] for it in m["items"]] == [1, 2, 3]
+    for it, want in zip(m["items"], geo.to_geodetic(pts), strict=True):
+        assert it["type"] == "SimpleItem" and it["frame"] == 3 and it["autoContinue"] is True
+        assert len(it["params"]) == 7 and it["params"][4:7] == list(want)
+        assert it["Altitude"] == it["params"][6] and it["AltitudeMode"] == 1
+    lines = qgc_wpl_text(pts, geo).splitlines()
+    assert lines[0] == "QGC WPL 110"
+    rows = [ln.split("\t") for ln in lines[1:]]
+    assert all(len(r) == 12 for r in rows)
+    assert [r[0] for r in rows] == ["0", "1", "2", "3"]
+    assert [r[1] for r in rows] == ["1", "0", "0", "0"]  # only home is current
+    assert rows[0][2:4] == ["0", "16"] and float(rows[0][10]) == 500.0
+    assert all(r[11] == "1" for r in rows)
 
 
 def test_plan_and_waypoints_parse_back_to_the_same_waypoints(tmp_path):

@@ -142,6 +142,34 @@ def test_ties_are_decided_exactly():
                 assert bool(inflate(g, clearance).occupancy[cell]) == want, (cs, cell)
 
 
+def test_inflation_guarantee_holds_exactly_at_a_rounding_tie():
+    occ = np.zeros((3, 3, 1), bool)
+    occ[0, 0, 0] = True
+    c = math.sqrt(0.5)
+    assert Fraction(1, 2) < Fraction(c) ** 2  # the exact centre distance is below c
+    assert inflate(VoxelGrid(occ), c).occupancy[1, 1, 0]
+
+
+def test_inflation_guarantee_with_cell_size_and_origin_exact_oracle():
+    rng = np.random.default_rng(45)
+    for _ in range(10):
+        occ = rng.random((6, 5, 4)) < 0.08
+        cs = 0.25
+        g = VoxelGrid(occ, cell_size=cs, origin=(-1.3, 2.0, 0.7))
+        r = float(rng.choice([0.2, 0.3, 0.55, 0.8]))
+        for measure in ("centre", "cell"):
+            inf = inflate(g, r, measure=measure)
+            assert inf.cell_size == g.cell_size and np.array_equal(inf.origin, g.origin)
+            occ_cells = np.argwhere(occ)
+            for cell in np.argwhere(~inf.occupancy):
+                k = np.abs(occ_cells - cell)
+                gap = np.where(k > 0, k - 0.5, 0.0) if measure == "centre" else \
+                    np.maximum(k - 1.0, 0.0)
+                d2 = min(sum(Fraction(float(v)) ** 2 for v in row) for row in gap) \
+                    if len(gap) else math.inf
+                assert d2 * Fraction(cs) ** 2 >= Fraction(r) ** 2
+
+
 def test_a_huge_clearance_blocks_everything_and_an_overflowing_one_is_refused():
     occ = np.zeros((5, 4, 3), bool)
     occ[2, 1, 1] = True

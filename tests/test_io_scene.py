@@ -126,14 +126,12 @@ def test_error_line_after_a_blank_line(table, body):
     assert err.value.line == 4
 
 
-def test_occupied_cells_inside_a_box_table_is_not_dropped_silently():
+def test_occupied_cells_inside_a_box_table_is_an_unknown_key_error():
     text = "[grid]\nsize = [2, 2, 2]\n[[box]]\nfrom = [1, 1, 1]\nto = [1, 1, 1]\n" \
            "occupied_cells = [1]\n"
-    try:
-        s = parse_scene(text)
-    except MapFormatError:
-        return
-    assert s.grid.occupancy[0, 0, 0]
+    with pytest.raises(MapFormatError, match="box 1: unknown key 'occupied_cells'") as err:
+        parse_scene(text)
+    assert err.value.line == 3
 
 
 def test_missing_or_unreadable_files(tmp_path):

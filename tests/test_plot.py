@@ -14,12 +14,7 @@ from mpl_toolkits.mplot3d.art3d import Line3D, Poly3DCollection  # noqa: E402
 from antpath import AStar, Problem, VoxelGrid  # noqa: E402
 from antpath.errors import InvalidParameterError  # noqa: E402
 from antpath.viz import plot as P  # noqa: E402
-
-
-def _tiny():
-    occ = np.zeros((4, 3, 2), bool)
-    occ[1:3, 1, :] = True          # a wall of 4 cells in the middle
-    return VoxelGrid(occ, name="tiny")
+from helpers import tiny  # noqa: E402
 
 
 def _astar(grid, start=(0, 1, 0), goal=(3, 1, 0)):
@@ -42,7 +37,7 @@ def _by_gid(artists, gid):
 
 def _drawn(plot):
     """``plot`` of the A* path on the tiny map: (grid, result, first axes, the path line)."""
-    g = _tiny()
+    g = tiny()
     r = _astar(g)
     ax = plot(r).axes[0]
     (line,) = _by_gid(ax.lines, "path:astar")
@@ -63,7 +58,7 @@ def test_path_3d_has_path_voxels_endpoints_and_equal_scale():
 
 
 def test_paths_of_several_planners_on_one_map():
-    g = _tiny()
+    g = tiny()
     a = _astar(g)
     b = dataclasses.replace(_astar(g), planner="other")
     fig = P.plot_paths([a, b], labels=["one", "two"])
@@ -81,7 +76,7 @@ def test_top_view_draws_path_in_plan_and_obstacle_columns():
 
 
 def test_convergence_has_both_curves_with_the_history_values():
-    r = _fake_colony(_astar(_tiny()))
+    r = _fake_colony(_astar(tiny()))
     fig = P.plot_convergence(r, optimum=r.cost)
     ax_best, ax_mean = fig.axes[:2]
     (best,) = _by_gid(ax_best.lines, "iteration_best:fake")
@@ -94,7 +89,7 @@ def test_convergence_has_both_curves_with_the_history_values():
 
 
 def test_band_over_seeds_is_the_median_with_a_band():
-    base = _astar(_tiny())
+    base = _astar(tiny())
     runs = [_fake_colony(base, seed=s) for s in range(5)]
     fig = P.plot_convergence_band({"fake": runs}, optimum=base.cost)
     ax_best = fig.axes[0]
@@ -106,7 +101,7 @@ def test_band_over_seeds_is_the_median_with_a_band():
 
 
 def test_band_pads_runs_that_stopped_early():
-    base = _astar(_tiny())
+    base = _astar(tiny())
     a = _fake_colony(base, n=10)
     b = _fake_colony(base, n=6, seed=1)
     med, lo, hi = P.band([a, b], "best_cost", pad_last=True)
@@ -116,11 +111,11 @@ def test_band_pads_runs_that_stopped_early():
 
 def test_exact_result_has_no_history_to_plot():
     with pytest.raises(InvalidParameterError, match="history"):
-        P.plot_convergence(_astar(_tiny()))
+        P.plot_convergence(_astar(tiny()))
 
 
 def test_results_on_different_maps_are_refused():
-    a = _astar(_tiny())
+    a = _astar(tiny())
     other = VoxelGrid(np.zeros((4, 3, 2), bool))
     b = _astar(other)
     with pytest.raises(InvalidParameterError, match="share one grid"):
@@ -128,7 +123,7 @@ def test_results_on_different_maps_are_refused():
 
 
 def test_unsolved_result_is_listed_without_a_line():
-    g = _tiny()
+    g = tiny()
     r = dataclasses.replace(_astar(g), status="not_found", path=np.empty((0, 3), np.int64))
     fig = P.plot_path_3d(r)
     (line,) = _by_gid(fig.axes[0].lines, "path:astar")
@@ -136,7 +131,7 @@ def test_unsolved_result_is_listed_without_a_line():
 
 
 def test_save_figure_writes_png_and_svg_whole(tmp_path):
-    fig = P.plot_path_3d(_astar(_tiny()))
+    fig = P.plot_path_3d(_astar(tiny()))
     written = P.save_figure(fig, tmp_path / "sub" / "path.png")
     assert [p.name for p in written] == ["path.png", "path.svg"]
     assert written[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -145,7 +140,7 @@ def test_save_figure_writes_png_and_svg_whole(tmp_path):
 
 
 def test_save_figure_failure_leaves_no_file(tmp_path):
-    fig = P.plot_path_3d(_astar(_tiny()))
+    fig = P.plot_path_3d(_astar(tiny()))
     with pytest.raises(ValueError):
         P.save_figure(fig, tmp_path / "bad", formats=("nosuchformat",))
     assert list(tmp_path.iterdir()) == []

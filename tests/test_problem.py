@@ -12,18 +12,12 @@ from hypothesis.extra.numpy import arrays
 from antpath import CostModel, InvalidParameterError, InvalidProblemError, Problem, VoxelGrid
 from antpath.problem import MOVES
 from graph_oracle import legal
-
-
-def room(shape=(4, 4, 3), blocked=()):
-    occ = np.zeros(shape, bool)
-    for c in blocked:
-        occ[c] = True
-    return VoxelGrid(occ, name="room")
+from helpers import grid
 
 
 # ------------------------------------------------------------------ validation
 def test_stores_the_query():
-    g = room()
+    g = grid()
     c = CostModel(0.5, "abs")
     p = Problem(g, (0, 0, 0), np.array([3, 3, 2]), cost=c, corner="loose")
     assert p.grid is g and p.cost is c and p.corner == "loose"
@@ -58,7 +52,7 @@ def test_to_dict_and_repr():
     (("a", 0, 0), "three integers"),
 ])
 def test_rejects_bad_endpoints(which, cell, message):
-    g = room(blocked=[(1, 1, 1)])
+    g = grid(blocked=[(1, 1, 1)])
     ends = {"start": (0, 0, 0), "goal": (3, 3, 2)}
     ends[which] = cell
     with pytest.raises(InvalidProblemError, match=message) as err:
@@ -68,34 +62,34 @@ def test_rejects_bad_endpoints(which, cell, message):
 
 
 def test_integral_floats_are_accepted_as_indices():
-    p = Problem(room(), (1.0, 2.0, 0.0), np.array([3, 3, 2], dtype=np.int32))
+    p = Problem(grid(), (1.0, 2.0, 0.0), np.array([3, 3, 2], dtype=np.int32))
     assert p.start == (1, 2, 0) and p.goal == (3, 3, 2)
 
 
 def test_a_string_is_not_a_cell():
     with pytest.raises(InvalidProblemError):
-        Problem(room(), "120", (0, 0, 0))
+        Problem(grid(), "120", (0, 0, 0))
 
 
 def test_rejects_bad_corner_rule_and_grid():
     with pytest.raises(InvalidParameterError, match="strict, loose"):
-        Problem(room(), (0, 0, 0), (1, 1, 1), corner="diagonal")
+        Problem(grid(), (0, 0, 0), (1, 1, 1), corner="diagonal")
     with pytest.raises(InvalidParameterError, match="VoxelGrid"):
         Problem(np.zeros((4, 4, 3), bool), (0, 0, 0), (1, 1, 1))
 
 
 def test_rejects_a_cost_that_is_not_a_cost_model():
     with pytest.raises(InvalidParameterError):
-        Problem(room(), (0, 0, 0), (1, 1, 1), cost={"climb_weight": 1.0})
+        Problem(grid(), (0, 0, 0), (1, 1, 1), cost={"climb_weight": 1.0})
 
 
 def test_start_may_equal_goal():
-    p = Problem(room(), (2, 2, 2), (2, 2, 2))
+    p = Problem(grid(), (2, 2, 2), (2, 2, 2))
     assert p.start == p.goal and p.start_flat == p.goal_flat
 
 
 def test_does_not_modify_the_grid():
-    g = room(blocked=[(1, 1, 1)])
+    g = grid(blocked=[(1, 1, 1)])
     before = g.occupancy.copy()
     Problem(g, (0, 0, 0), (3, 3, 2))
     np.testing.assert_array_equal(g.occupancy, before)
@@ -111,7 +105,7 @@ def test_the_26_moves():
 
 def test_corner_rule_by_hand_2d():
     # a block at (1, 0, 0) sits on the corner between (0, 0, 0) and (1, 1, 0)
-    g = room((2, 2, 1), blocked=[(1, 0, 0)])
+    g = grid((2, 2, 1), blocked=[(1, 0, 0)])
     strict = Problem(g, (0, 0, 0), (1, 1, 0))
     loose = Problem(g, (0, 0, 0), (1, 1, 0), corner="loose")
     assert not strict.is_legal_move((0, 0, 0), (1, 1, 0))
@@ -128,17 +122,17 @@ def test_corner_rule_by_hand_3d_needs_all_eight_cells():
     corner_cells = [c for c in itertools.product((0, 1), repeat=3)
                     if c not in ((0, 0, 0), (1, 1, 1))]
     for blocked in corner_cells:
-        g = room((2, 2, 2), blocked=[blocked])
+        g = grid((2, 2, 2), blocked=[blocked])
         assert not Problem(g, (0, 0, 0), (1, 1, 1)).is_legal_move((0, 0, 0), (1, 1, 1))
         assert Problem(g, (0, 0, 0), (1, 1, 1), corner="loose").is_legal_move(
             (0, 0, 0), (1, 1, 1))
-    g = room((2, 2, 2))
+    g = grid((2, 2, 2))
     assert Problem(g, (0, 0, 0), (1, 1, 1)).is_legal_move((0, 0, 0), (1, 1, 1))
 
 
 @pytest.mark.parametrize("corner", ["strict", "loose"])
 def test_no_legal_move_starts_inside_an_obstacle(corner):
-    g = room((3, 3, 3), blocked=[(0, 0, 0)])
+    g = grid((3, 3, 3), blocked=[(0, 0, 0)])
     p = Problem(g, (1, 1, 1), (2, 2, 2), corner=corner)
     assert not p.is_legal_move((0, 0, 0), (1, 0, 0))
 
@@ -178,7 +172,7 @@ def test_tables_python_rule_and_oracle_agree(occ, corner):
 
 # ------------------------------------------------------------------ kernel tables
 def test_flat_layout_round_trip_and_blocked_border():
-    g = room((3, 4, 2), blocked=[(2, 3, 1)])
+    g = grid((3, 4, 2), blocked=[(2, 3, 1)])
     p = Problem(g, (0, 0, 0), (1, 1, 1))
     assert p.padded_shape == (5, 6, 4)
     assert p.blocked.dtype == np.uint8 and p.blocked.size == 5 * 6 * 4
@@ -195,7 +189,7 @@ def test_flat_layout_round_trip_and_blocked_border():
 
 
 def test_check_counts_follow_the_corner_rule():
-    g = room()
+    g = grid()
     strict = Problem(g, (0, 0, 0), (1, 1, 1))
     loose = Problem(g, (0, 0, 0), (1, 1, 1), corner="loose")
     axes = np.abs(MOVES).sum(axis=1)

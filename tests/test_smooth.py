@@ -137,6 +137,15 @@ def test_spline_around_a_single_corner_is_tightened_to_the_cell_path():
     assert polyline_is_free(occ, to_index(VoxelGrid(occ), s.waypoints_m))
 
 
+def test_spline_never_lengthens_the_cell_path():
+    occ = np.zeros((4, 4, 1), bool)
+    occ[1, 2, 0] = True
+    r = AStar().solve(Problem(VoxelGrid(occ), (1, 1, 0), (2, 2, 0)))
+    assert r.length == pytest.approx(2.0)
+    s = spline(r)
+    assert s.length <= s.length_before + 1e-9
+
+
 def test_spline_is_curvature_continuous_where_no_fallback():
     g = corridor()
     r = AStar().solve(Problem(g, (0, 0, 0), (4, 0, 0)))
@@ -170,6 +179,40 @@ def test_loose_corner_moves_are_kept_when_no_line_of_sight():
     r = AStar().solve(Problem(g, (0, 0, 0), (1, 1, 0), corner="loose"))
     s = shortcut(r)
     assert s.waypoints_m.tolist() == r.path_m.tolist()
+
+
+def test_shortcut_refuses_a_diagonal_gap_under_the_strict_rule():
+    # two cubes meeting at an edge: the straight line through their shared edge is blocked
+    occ = np.zeros((3, 3, 1), bool)
+    occ[1, 0, 0] = occ[0, 1, 0] = True
+    occ[2, 1, 0] = True
+    g = VoxelGrid(occ)
+    r = AStar().solve(Problem(g, (1, 1, 0), (2, 2, 0)))
+    s = shortcut(r)
+    idx = [tuple(v) for v in (s.waypoints_m - 0.5).tolist()]
+    assert polyline_is_free(occ, idx)
+
+
+def test_smoothing_with_cell_size_and_origin_never_touches_an_obstacle():
+    rng = np.random.default_rng(4505)
+    cs, origin = 0.1, np.array([-0.35, 1.7, 0.05])
+    checked = 0
+    for _ in range(12):
+        occ = rng.random((7, 6, 3)) < 0.22
+        occ[0, 0, 0] = occ[6, 5, 2] = False
+        g = VoxelGrid(occ, cell_size=cs, origin=origin)
+        r = AStar().solve(Problem(g, (0, 0, 0), (6, 5, 2)))
+        if not r.solved:
+            continue
+        checked += 1
+        for s in (shortcut(r), spline(r)):
+            pts = s.waypoints_m
+            assert np.array_equal(pts[0], r.path_m[0])
+            assert np.array_equal(pts[-1], r.path_m[-1])
+            idx = [tuple(v) for v in ((pts - origin) / cs - 0.5).tolist()]
+            assert polyline_is_free(occ, idx)
+        assert shortcut(r).length <= r.length + 1e-12
+    assert checked >= 3
 
 
 def test_smooth_dispatch_and_errors():

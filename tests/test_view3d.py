@@ -8,14 +8,8 @@ import numpy as np
 import pytest
 
 from antpath import AStar, CostModel, Problem, VoxelGrid
-from antpath.io import load_scene
 from antpath.viz import view3d as V
-
-
-def _tiny():
-    occ = np.zeros((4, 3, 2), bool)
-    occ[1:3, 1, :] = True
-    return VoxelGrid(occ, name="tiny")
+from helpers import lab, tiny
 
 
 def test_obstacle_mesh_keeps_only_outer_faces():
@@ -42,8 +36,7 @@ def test_obstacle_mesh_is_placed_in_metres():
 
 
 def test_cost_so_far_ends_at_the_result_cost():
-    s = load_scene("lab")
-    r = AStar().solve(Problem(s.grid, *s.pairs["case1"], cost=CostModel(2.0)))
+    r = AStar().solve(lab("case1", cost=CostModel(2.0)))
     w, length, climb = V.cost_so_far(r)
     assert w[0] == length[0] == climb[0] == 0.0
     assert np.all(np.diff(w) > 0)
@@ -53,7 +46,7 @@ def test_cost_so_far_ends_at_the_result_cost():
 
 
 def test_scene_figure_traces_and_hover_text():
-    g = _tiny()
+    g = tiny()
     r = AStar().solve(Problem(g, (0, 1, 0), (3, 1, 0)))
     fig = V.scene_figure(g, [r], labels=["exact"])
     types = [t.type for t in fig.data]
@@ -72,7 +65,7 @@ def test_scene_figure_traces_and_hover_text():
 
 
 def test_write_html_is_self_contained(tmp_path):
-    g = _tiny()
+    g = tiny()
     r = AStar().solve(Problem(g, (0, 1, 0), (3, 1, 0)))
     out = tmp_path / "v.html"
     V.write_html(V.scene_figure(g, r), out)
@@ -85,7 +78,7 @@ def test_write_html_is_self_contained(tmp_path):
 def test_write_html_into_a_folder_names_the_path_given(tmp_path):
     from antpath import InvalidParameterError
 
-    g = _tiny()
+    g = tiny()
     folder = tmp_path / "view"
     folder.mkdir()
     with pytest.raises(InvalidParameterError, match="is a folder") as exc:
@@ -140,11 +133,10 @@ def _pixels(png: bytes) -> np.ndarray:
 
 def test_html_view_renders_in_headless_chromium(tmp_path):
     sync_playwright = _browser_or_skip()
-    s = load_scene("lab")
-    start, goal = s.pairs["case2"]
-    r = AStar().solve(Problem(s.grid, start, goal))
+    problem = lab("case2")
+    r = AStar().solve(problem)
     page_file = tmp_path / "view.html"
-    V.write_html(V.scene_figure(s.grid, [r]), page_file)
+    V.write_html(V.scene_figure(problem.grid, [r]), page_file)
 
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=LAUNCH_ARGS)

@@ -1,27 +1,37 @@
-"""Map formats by suffix, .npy arrays, the format registry and whole-or-nothing writes."""
+"""The map format table (antpath.io.maps): dispatch by suffix and scene name, registered
+formats, a round trip through every writable format, load_scene's voxelisation options, and
+whole-or-nothing writes (antpath.io.atomic)."""
 
 import os
 import stat
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
+import antpath.io as io
 from antpath import MapFormatError, VoxelGrid
 from antpath.io import MAP_SUFFIXES, Scene, load_map, load_scene, register_format, save_map
 from antpath.io import maps as maps_module
 from antpath.io.atomic import atomic_write, write_bytes_atomic, write_text_atomic
-from antpath.io.npy import read_npy, write_npy
+from antpath.io.octomap import read_octomap
+from antpath.io.scene import DeferredScene
+from helpers import needs_pyoctomap, some_grid
 
+WRITABLE = [".bt", ".ot", ".binvox", ".ply", ".pcd", ".xyz"]
 
-def some_grid():
-    occ = np.zeros((3, 4, 2), bool)
-    occ[0, 1, 1] = occ[2, 3, 0] = True
-    return VoxelGrid(occ, name="some")
+occupancies = arrays(bool, st.tuples(st.integers(1, 6), st.integers(1, 6), st.integers(1, 4)))
 
 
 # ------------------------------------------------------------------ dispatch
 def test_known_suffixes():
     assert set(MAP_SUFFIXES) >= {".toml", ".3dmap", ".npy"}
+
+
+def test_known_suffixes_list_every_readable_format():
+    assert set(io.MAP_SUFFIXES) == set(maps_module._READERS)
 
 
 @pytest.mark.parametrize("suffix", [".toml", ".3dmap", ".npy", ".NPY", ".Toml"])
@@ -34,6 +44,20 @@ def test_save_and_load_by_suffix(tmp_path, suffix):
     # a TOML scene records the grid's name; the other formats take the file's
     assert back.name == ("some" if suffix.lower() == ".toml" else "room")
     assert isinstance(load_scene(str(f)), Scene)
+
+
+@needs_pyoctomap
+@settings(max_examples=15, deadline=None)
+@given(occ=occupancies, suffix=st.sampled_from(WRITABLE),
+       cell=st.sampled_from([0.05, 0.1, 0.25, 1.0, 2.0]),
+       k=st.tuples(st.integers(-20, 20), st.integers(-20, 20), st.integers(-5, 5)))
+def test_round_trip(tmp_path_factory, occ, suffix, cell, k):
+    origin = np.round(np.asarray(k) * cell, 12)  # on the octree lattice, so .bt/.ot can hold it
+    g = VoxelGrid(occ, cell_size=cell, origin=origin)
+    path = tmp_path_factory.mktemp("rt") / f"map{suffix}"
+    io.save_map(g, path)
+    h = io.load_map(path)
+    assert h == g, (h, g, h.origin, g.origin)
 
 
 def test_builtin_scene_by_name():
@@ -81,12 +105,6 @@ def test_register_format(tmp_path, monkeypatch):
     assert s.description == "from text"
 
 
-def test_known_suffixes_list_every_readable_format():
-    import antpath.io
-
-    assert set(antpath.io.MAP_SUFFIXES) == set(maps_module._READERS)
-
-
 def test_register_format_is_case_insensitive(tmp_path, monkeypatch):
     monkeypatch.setattr(maps_module, "_READERS", dict(maps_module._READERS))
     register_format(".VOX", lambda p: Scene(some_grid()))
@@ -94,45 +112,30 @@ def test_register_format_is_case_insensitive(tmp_path, monkeypatch):
     assert load_scene(tmp_path / "a.vox").grid == some_grid()
 
 
-# ------------------------------------------------------------------ .npy
-def test_npy_round_trip_and_placement_loss(tmp_path):
-    g = VoxelGrid(some_grid().occupancy, cell_size=0.2, origin=(1, 2, 3))
-    write_npy(g, tmp_path / "m.npy")
-    arr = np.load(tmp_path / "m.npy")
-    assert arr.dtype == bool and arr.shape == (3, 4, 2)
-    back = read_npy(tmp_path / "m.npy")
-    assert back.occupancy.tolist() == g.occupancy.tolist() and back.cell_size == 1.0
-
-
-@pytest.mark.parametrize("dtype", [np.uint8, np.int64, np.float32])
-def test_npy_accepts_zero_one_numbers(tmp_path, dtype):
-    np.save(tmp_path / "m.npy", some_grid().occupancy.astype(dtype))
-    assert read_npy(tmp_path / "m.npy").occupancy.tolist() == some_grid().occupancy.tolist()
-
-
-@pytest.mark.parametrize("array, message", [
-    (np.zeros((3, 3)), "non-empty 3D array"),
-    (np.zeros((3, 0, 3)), "non-empty 3D array"),
-    (np.full((2, 2, 2), 2), "boolean or 0/1"),
-    (np.full((2, 2, 2), 0.5), "boolean or 0/1"),
-    (np.full((2, 2, 2), np.nan), "boolean or 0/1"),
-    (np.array([[["a"]]]), "boolean or 0/1"),
-    (np.array([[[None]]], dtype=object), "not a valid .npy"),
-])
-def test_npy_rejects_other_arrays(tmp_path, array, message):
-    f = tmp_path / "bad.npy"
-    np.save(f, array, allow_pickle=True)
-    with pytest.raises(MapFormatError, match=message) as err:
-        read_npy(f)
-    assert err.value.path == str(f)
-
-
-def test_npy_missing_or_garbage_file(tmp_path):
+# ------------------------------------------------------------------ voxelisation options
+def test_point_cloud_scene_is_read_once_and_voxelised_at_the_chosen_resolution(tmp_path):
+    cloud = tmp_path / "hall.xyz"
+    cloud.write_text("5 5 5\n605 605 65\n")  # far too many cells at the default 0.1 m
+    scene = io.load_scene(cloud)
+    assert isinstance(scene, DeferredScene) and not scene.voxelised
+    grid = scene.voxelise(resolution=10)
+    assert grid.cell_size == 10 and grid.shape == (61, 61, 7)
+    assert scene.grid is grid
+    with pytest.raises(MapFormatError, match="coarser resolution"):
+        _ = io.load_scene(cloud).grid  # the default still refuses it
     with pytest.raises(MapFormatError, match="no such file"):
-        read_npy(tmp_path / "nope.npy")
-    (tmp_path / "junk.npy").write_bytes(b"not numpy at all")
-    with pytest.raises(MapFormatError, match="not a valid .npy"):
-        read_npy(tmp_path / "junk.npy")
+        io.load_scene(tmp_path / "missing.xyz")  # a missing file still fails at once
+
+
+@needs_pyoctomap
+def test_octomap_scene_takes_resolution_and_unknown(tmp_path):
+    occ = np.zeros((4, 4, 2), bool)
+    occ[1, 1, 0] = True
+    io.save_map(VoxelGrid(occ, cell_size=0.5), tmp_path / "m.bt")
+    scene = io.load_scene(tmp_path / "m.bt")
+    grid = scene.voxelise(resolution=1.0, unknown="occupied")
+    assert grid.cell_size == 1.0
+    assert grid == read_octomap(tmp_path / "m.bt", resolution=1.0, unknown="occupied")
 
 
 # ------------------------------------------------------------------ atomic writes
