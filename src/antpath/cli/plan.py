@@ -169,8 +169,9 @@ def run(args) -> bool:
     if not args.quiet or not result.solved:
         print(summary(result))
         if compile_s > 1.0:
-            print(f"  (first run of these kernels here: {compile_s:.1f} s to compile them, "
-                  f"not counted above; later runs load them from numba's disk cache)")
+            print(f"antpath: note: the first run of these kernels here took {compile_s:.1f} s "
+                  f"to compile them (not counted above); later runs load them from numba's "
+                  f"disk cache", file=sys.stderr)
 
     # 6. the flyable path: smoothed, then exported
     smoothing = None
