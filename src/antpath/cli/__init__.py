@@ -24,7 +24,7 @@ import sys
 
 from ..errors import AntpathError
 from ..validate import PathInvalid
-from . import compare, experiment, maps, plan
+from . import compare, experiment, maps, plan, study
 from .args import Parser, join_negative_values
 
 __all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NO_PATH",
@@ -40,6 +40,7 @@ COMMANDS = {
     "scenes": maps.run_scenes,
     "compare": compare.run,
     "experiment": experiment.run,
+    "study": study.run,
 }
 
 
@@ -54,6 +55,7 @@ def build_parser() -> Parser:
     maps.add_parsers(sub)
     experiment.add_parser(sub)
     compare.add_parser(sub)
+    study.add_parser(sub)
     return parser
 
 

@@ -10,8 +10,8 @@ import numpy as np
 from ..history import band
 from ..result import Result
 
-__all__ = ["SUCCESS_RTOL", "is_flat", "is_optimal", "max_z", "run_curves", "success_curve",
-           "summarise_runs"]
+__all__ = ["SUCCESS_RTOL", "bootstrap_ci", "is_flat", "is_optimal", "max_z", "p95",
+           "run_curves", "success_curve", "summarise_runs"]
 
 #: a run found the optimum when its cost is within this relative tolerance of W*
 SUCCESS_RTOL = 1e-9
@@ -91,3 +91,36 @@ def success_curve(runs: Sequence[Result], optimum: float) -> np.ndarray:
             hit[i, :len(row)] = row
             hit[i, len(row):] = row[-1]
     return hit.mean(axis=0) if rows else np.empty(0)
+
+
+def bootstrap_ci(values, stat, *, n_boot: int = 1000, level: float = 0.95,
+                 seed: int = 0) -> tuple[float, float] | None:
+    """Percentile bootstrap confidence interval of ``stat`` over ``values``.
+
+    ``stat(samples, axis=1)`` reduces each resample (a row); ``seed`` makes the interval
+    the same on every run.  ``None`` for no values.
+
+    Examples
+    --------
+    >>> lo, hi = bootstrap_ci([1.0, 2.0, 3.0, 4.0, 5.0], np.median)
+    >>> bool(1.0 <= lo <= 3.0 <= hi <= 5.0)
+    True
+    """
+    v = np.asarray(values, dtype=float)
+    if v.size == 0:
+        return None
+    rng = np.random.default_rng(seed)
+    out = []
+    chunk = max(1, 2_000_000 // v.size)   # resamples per step: bounded memory
+    for start in range(0, n_boot, chunk):
+        idx = rng.integers(0, v.size, size=(min(chunk, n_boot - start), v.size))
+        out.append(np.asarray(stat(v[idx], axis=1), dtype=float))
+    boots = np.concatenate(out)
+    tail = (1 - level) / 2 * 100
+    lo, hi = np.percentile(boots, [tail, 100 - tail])
+    return float(lo), float(hi)
+
+
+def p95(a, axis=None):
+    """The 95th percentile (linear interpolation)."""
+    return np.quantile(a, 0.95, axis=axis)

@@ -1,0 +1,61 @@
+"""``antpath study SPEC.toml --out DIR``: maps × scenarios × planners × settings × seeds,
+on every core or a Dask cluster; also the ``--workers``/``--scheduler`` options that
+``compare`` and ``experiment`` share."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..study.engine import make_executor
+from ..study.run import run_study
+from .args import check_output_folder, figure_formats, positive_int
+
+__all__ = ["add_engine_arguments", "add_parser", "executor_from_args", "run"]
+
+
+def add_engine_arguments(p, *, what: str = "tasks") -> None:
+    """``--workers N`` and ``--scheduler local|tcp://HOST:PORT``."""
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
+                   help=f"worker processes that run the {what} (default: every core)")
+    p.add_argument("--scheduler", metavar="local|tcp://HOST:PORT", default=None,
+                   help="run on Dask: 'local' starts a LocalCluster of --workers processes, "
+                        "tcp://HOST:PORT uses a running `dask scheduler` (needs "
+                        "antpath[dask])")
+
+
+def executor_from_args(args):
+    """The executor that ``--workers``/``--scheduler`` ask for."""
+    return make_executor(args.workers, args.scheduler)
+
+
+def add_parser(sub) -> None:
+    """The ``study`` command."""
+    p = sub.add_parser("study", help="run a study (maps x scenarios x planners x settings x "
+                                     "seeds) into a results table and summary")
+    p.add_argument("spec", metavar="SPEC.toml", help="the study's spec (see docs/study.md)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="folder of results.parquet, summary.md, figures and the part files "
+                        "of finished tasks (a rerun runs only what is missing)")
+    add_engine_arguments(p)
+    p.add_argument("--formats", type=figure_formats, default=("png",), metavar="F,...",
+                   help="figure formats (default png)")
+    p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
+
+
+def run(args) -> bool:
+    """Run ``antpath study``; returns False when some task ended in status ``error``."""
+    executor = executor_from_args(args)  # a bad --scheduler fails before any work
+    check_output_folder(args.out)
+    outcome = run_study(args.spec, args.out, executor, quiet=args.quiet,
+                        formats=args.formats)
+    out = Path(args.out)
+    if not args.quiet:
+        print(f"study: {outcome.tasks} tasks ({outcome.ran} run now, {outcome.reused} from "
+              f"earlier runs), {outcome.errors} errors; wrote {out / 'results.parquet'}, "
+              f"{out / 'summary.md'} and {len(outcome.files) - 2} figure files")
+    if outcome.errors:
+        print(f"antpath study: {outcome.errors} task{'s' * (outcome.errors != 1)} ended in "
+              f"status 'error' (rows kept in the table), e.g. {outcome.first_errors[0]}",
+              file=sys.stderr)
+    return outcome.errors == 0

@@ -1,0 +1,314 @@
+"""Run tasks on every core or on a Dask cluster: the executors and the one driver loop.
+
+=====================  =====================================================================
+:class:`ProcessPool`   a local pool of worker processes (the default; no Dask needed); the
+                       maps reach each worker once, through the pool's initializer
+:class:`DaskExecutor`  ``distributed.LocalCluster`` (``"local"``) or a running scheduler
+                       (``"tcp://host:port"``); the maps are scattered to every worker once
+                       (``broadcast=True``), a batch carries only a reference to its map
+:class:`Inline`        this process, one batch after the other (the library default of
+                       ``compare`` and the paper experiment; tests)
+=====================  =====================================================================
+
+:func:`execute` feeds any of them: tasks go out in batches sized from the measured time a
+task of its planner on its map takes (about :data:`BATCH_TARGET_S` of work each, so the
+engine's cost per task stays small even for tasks of a fraction of a millisecond), at most
+two batches per worker in flight, and the outcomes of a batch are handed to ``on_batch`` as
+soon as it is back.  A batch lost with its worker (a killed process, a lost Dask worker) is
+run again, task by task; a task that takes its worker down three times becomes an ``error`` row.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import multiprocessing
+import os
+import signal
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor
+from concurrent.futures import wait as wait_futures
+from concurrent.futures.process import BrokenProcessPool
+
+from ..errors import InvalidParameterError
+from . import tasks as worker
+from .tasks import MapPayload, Task, TaskOutcome
+
+__all__ = ["BATCH_TARGET_S", "DaskExecutor", "Inline", "ProcessPool", "execute",
+           "make_executor"]
+
+#: seconds of work a batch aims at once the cost of a task is known
+BATCH_TARGET_S = 0.25
+#: most tasks in one batch
+MAX_BATCH = 512
+#: what the engine adds to a task's own time in a batch (validation, row), as budgeted
+TASK_OVERHEAD_S = 2e-4
+#: a task whose worker died this many times is given up as an ``error`` row
+MAX_ATTEMPTS = 3
+
+
+# ------------------------------------------------------------------ executors
+class Inline:
+    """Run batches in this process, at once (no parallelism)."""
+
+    workers = 1
+
+    def start(self, maps: Sequence[MapPayload]) -> None:
+        worker.install_maps(maps)
+
+    def submit(self, map_key: str, batch: list[Task], keep: bool) -> Future:
+        f: Future = Future()
+        f.set_result(worker.run_batch(None, batch, keep))
+        return f
+
+    def wait(self, futures, timeout: float):
+        return set(futures)
+
+    def close(self) -> None:
+        worker.clear_worker()
+
+    abort = close
+
+
+def _init_process_worker(maps) -> None:
+    # Ctrl-C reaches the whole process group: the driver decides, workers carry on
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    worker.install_maps(maps)
+    parent = os.getppid()  # the driver, or the fork server that ends with it
+
+    def watch():  # a driver killed with SIGKILL leaves no worker behind
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent:
+                os._exit(1)
+    threading.Thread(target=watch, daemon=True).start()
+
+
+class ProcessPool:
+    """A pool of ``workers`` local processes (default: every core).
+
+    Workers start from a fork server that has imported antpath already, so a worker is
+    ready in a fraction of a second, and never inherits the driver's threads.
+    """
+
+    def __init__(self, workers: int | None = None):
+        if workers is not None and workers < 1:
+            raise InvalidParameterError(f"workers must be >= 1, got {workers}")
+        self.workers = workers or os.cpu_count() or 1
+        self._pool: ProcessPoolExecutor | None = None
+        self._maps: Sequence[MapPayload] = ()
+
+    def start(self, maps: Sequence[MapPayload]) -> None:
+        self._maps = list(maps)
+        self._new_pool()
+
+    def _new_pool(self) -> None:
+        method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() \
+            else "spawn"
+        ctx = multiprocessing.get_context(method)
+        if method == "forkserver":
+            ctx.set_forkserver_preload(["antpath.study.tasks"])
+        self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx,
+                                         initializer=_init_process_worker,
+                                         initargs=(self._maps,))
+
+    def submit(self, map_key: str, batch: list[Task], keep: bool) -> Future:
+        try:
+            return self._pool.submit(worker.run_batch, None, batch, keep)
+        except BrokenProcessPool:
+            self._restart()
+            return self._pool.submit(worker.run_batch, None, batch, keep)
+
+    def wait(self, futures, timeout: float):
+        return wait_futures(futures, timeout=timeout, return_when=FIRST_COMPLETED).done
+
+    def lost(self, exc: BaseException) -> bool:
+        """Whether ``exc`` means a worker died (the pool is rebuilt for what is left)."""
+        if isinstance(exc, BrokenProcessPool):
+            self._restart()
+            return True
+        return False
+
+    def _restart(self) -> None:
+        if self._pool is not None and getattr(self._pool, "_broken", False):
+            self.abort()
+            self._new_pool()
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def abort(self) -> None:
+        """Stop at once: cancel what waits and end the workers (Ctrl-C)."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        procs = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            with contextlib.suppress(Exception):
+                p.kill()
+
+
+class DaskExecutor:
+    """Dask distributed: ``scheduler="local"`` starts a ``LocalCluster`` of ``workers``
+    processes (default every core, one thread each); ``"tcp://host:port"`` connects to a
+    running scheduler (``dask scheduler``, then ``dask worker tcp://…`` on each machine)."""
+
+    def __init__(self, scheduler: str, workers: int | None = None):
+        self.scheduler = scheduler
+        self._n = workers
+        self.workers = workers or os.cpu_count() or 1
+        self._cluster = self._client = None
+        self._maps: dict = {}
+
+    def start(self, maps: Sequence[MapPayload]) -> None:
+        try:
+            import distributed
+        except ImportError:
+            raise InvalidParameterError(
+                "--scheduler needs Dask: pip install 'antpath[dask]'") from None
+        import logging
+
+        if self.scheduler == "local":
+            self._cluster = distributed.LocalCluster(
+                n_workers=self.workers, threads_per_worker=1, processes=True,
+                dashboard_address=":0", silence_logs=logging.ERROR)
+            self._client = distributed.Client(self._cluster)
+        else:
+            try:
+                self._client = distributed.Client(self.scheduler, timeout="10s")
+            except (OSError, TimeoutError) as exc:
+                raise InvalidParameterError(f"cannot reach the Dask scheduler at "
+                                            f"{self.scheduler}: {exc}") from None
+        self.workers = max(1, sum(self._client.nthreads().values()))
+        # each map goes to every worker once; a batch refers to it by its future
+        self._maps = {m.key: self._client.scatter(m, broadcast=True, hash=False)
+                      for m in maps}
+
+    def submit(self, map_key: str, batch: list[Task], keep: bool):
+        return self._client.submit(worker.run_batch, [self._maps[map_key]], batch, keep,
+                                   pure=False)
+
+    def wait(self, futures, timeout: float):
+        import distributed
+
+        try:
+            return distributed.wait(list(futures), timeout=timeout,
+                                    return_when="FIRST_COMPLETED").done
+        except TimeoutError:  # nothing finished in time (Dask raises rather than returns)
+            return set()
+
+    def lost(self, exc: BaseException) -> bool:
+        import distributed
+
+        return isinstance(exc, distributed.KilledWorker | OSError | TimeoutError)
+
+    def close(self) -> None:
+        if self._client is not None:
+            with contextlib.suppress(Exception):
+                self._client.close()
+        if self._cluster is not None:
+            with contextlib.suppress(Exception):
+                self._cluster.close()
+        self._client = self._cluster = None
+
+    def abort(self) -> None:
+        if self._client is not None:
+            with contextlib.suppress(Exception):
+                self._client.cancel(list(self._maps.values()), force=True)
+        self.close()
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None):
+    """The executor of ``--workers`` and ``--scheduler``: a :class:`ProcessPool` unless a
+    scheduler (``"local"`` or ``"tcp://…"``) is given."""
+    if scheduler is None:
+        return ProcessPool(workers)
+    if scheduler != "local" and "://" not in scheduler:
+        raise InvalidParameterError(f"--scheduler takes 'local' or a scheduler address "
+                                    f"like tcp://host:8786, got {scheduler!r}")
+    if scheduler != "local" and workers is not None:
+        raise InvalidParameterError("--workers does not apply to a running scheduler (its "
+                                    "workers are started with `dask worker`)")
+    return DaskExecutor(scheduler, workers)
+
+
+# ------------------------------------------------------------------ the driver loop
+def _lost_task(task: Task, attempts: int) -> TaskOutcome:
+    row = worker._row(task)
+    row["error"] = f"WorkerLost: the worker running this task died {attempts} times"
+    return TaskOutcome(row)
+
+
+def execute(tasks: Iterable[Task], executor, *,
+            on_batch: Callable[[list[TaskOutcome]], None], keep_results: bool = False,
+            poll_s: float = 0.2) -> int:
+    """Run ``tasks`` on a started ``executor``; call ``on_batch(outcomes)`` with the
+    outcomes of each batch as soon as it is back.
+
+    Returns how many tasks ran.  On Ctrl-C the executor is aborted and the interrupt
+    raised again; every outcome handed over before it stays handed over.
+    """
+    queue: deque[tuple[Task, int]] = deque((t, 0) for t in tasks)
+    if not queue:
+        return 0
+    n_total = len(queue)
+    in_flight: dict = {}
+    cost: dict[tuple[str, str], float] = {}  # seconds a task takes, by (planner, map)
+    done = 0
+    workers = max(1, executor.workers)
+
+    def next_batch() -> list[tuple[Task, int]]:
+        """Tasks of one map worth about BATCH_TARGET_S of work; a task of a kind not yet
+        measured, or one whose batch was lost, runs alone."""
+        cap = min(MAX_BATCH, max(1, math.ceil(len(queue) / (2 * workers))))
+        batch: list[tuple[Task, int]] = []
+        spent = 0.0
+        while queue and len(batch) < cap:
+            task, attempts = queue[0]
+            est = cost.get((task.planner, task.map_key))
+            if batch and (est is None or attempts or task.map_key != batch[0][0].map_key
+                          or spent + est > BATCH_TARGET_S):
+                break
+            batch.append(queue.popleft())
+            if est is None or attempts:
+                break
+            spent += est + TASK_OVERHEAD_S
+        return batch
+
+    try:
+        while queue or in_flight:
+            while queue and len(in_flight) < 2 * workers:
+                batch = next_batch()
+                f = executor.submit(batch[0][0].map_key, [t for t, _ in batch], keep_results)
+                in_flight[f] = batch
+            for f in executor.wait(in_flight, poll_s):
+                batch = in_flight.pop(f)
+                try:
+                    outcomes = f.result()
+                except Exception as exc:  # noqa: BLE001
+                    if not getattr(executor, "lost", lambda e: False)(exc):
+                        raise
+                    for t, attempts in batch:
+                        if attempts + 1 >= MAX_ATTEMPTS:
+                            on_batch([_lost_task(t, attempts + 1)])
+                            done += 1
+                        else:
+                            queue.appendleft((t, attempts + 1))
+                    continue
+                for o in outcomes:
+                    key = (o.row["planner"], batch[0][0].map_key)
+                    own = o.row["elapsed_s"] or 0.0
+                    cost[key] = own if key not in cost else 0.7 * cost[key] + 0.3 * own
+                on_batch(outcomes)
+                done += len(outcomes)
+    except BaseException:
+        executor.abort()
+        raise
+    assert done == n_total
+    return done

@@ -1,0 +1,264 @@
+"""The tasks of a study and what a worker does with them.
+
+A task is one (map, scenario, planner, parameter setting, seed) under the study's rules.
+Its id is a digest of that content (the map by a digest of its occupancy), so a rerun
+recognises what is already done and a changed spec runs only the tasks it adds.
+
+:func:`run_task` turns a task into one row of the results table: it solves, validates every
+returned path with :func:`antpath.validate.validate_path`, and measures the gap to the
+scenario's exact optimum.  A task that raises becomes a row with status ``error`` and the
+message; so does a path that fails validation and a cost below the exact optimum (a bug
+that must show, never a silently negative gap).
+
+The worker side keeps the maps it was given (:func:`install_maps`) and the planners it
+built, so a batch of tasks carries only their small descriptions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..grid import VoxelGrid
+from ..planners import EXACT_PLANNERS, make_planner, warm_up
+from ..problem import Problem
+from ..result import Result
+from ..validate import PathInvalid, validate_path
+from .spec import Rules, StudySpec
+from .stats import SUCCESS_RTOL, is_optimal
+
+__all__ = ["MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
+           "install_maps", "reference_task", "run_batch", "run_task", "task_id"]
+
+#: bump when the meaning of a row changes, so old part files are not taken for new tasks
+ROW_VERSION = 1
+
+
+@dataclass(frozen=True)
+class MapPayload:
+    """A grid as it travels to a worker: packed occupancy bits (8 cells a byte)."""
+
+    key: str
+    name: str
+    shape: tuple[int, int, int]
+    cell_size: float
+    origin: tuple[float, float, float]
+    bits: np.ndarray
+
+    def grid(self) -> VoxelGrid:
+        n = int(np.prod(self.shape))
+        occ = np.unpackbits(self.bits, count=n).astype(bool).reshape(self.shape, order="F")
+        return VoxelGrid(occ, cell_size=self.cell_size, origin=self.origin, name=self.name)
+
+
+def grid_payload(grid: VoxelGrid) -> MapPayload:
+    """The grid packed for shipping, keyed by a digest of its content."""
+    bits = np.packbits(grid.occupancy.ravel(order="F"))
+    h = hashlib.sha256()
+    h.update(json.dumps([list(grid.shape), grid.cell_size, grid.origin.tolist()]).encode())
+    h.update(bits.tobytes())
+    return MapPayload(h.hexdigest()[:16], grid.name, tuple(grid.shape), grid.cell_size,
+                      tuple(float(v) for v in grid.origin), bits)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run: ``planner`` with ``params`` (JSON text) on one scenario, with ``seed``.
+
+    ``map_key`` names the grid (:class:`MapPayload`), ``given`` is the setting as the spec
+    wrote it and ``optimum`` the scenario's exact optimum under ``rules`` (``nan`` when no
+    path exists, ``None`` until it is known or when it could not be computed).
+    """
+
+    task_id: str
+    map: str
+    map_key: str
+    scenario: str
+    start: tuple[int, int, int]
+    goal: tuple[int, int, int]
+    listed_optimum: float | None
+    planner: str
+    given: str
+    params: str
+    seed: int | None
+    rules: Rules
+    optimum: float | None = None
+
+
+def task_id(map_name: str, map_key: str, scenario: str, start, goal, listed_optimum,
+            planner: str, params: str, seed, rules: Rules) -> str:
+    """A stable id from the content of a task (the same task in any later run)."""
+    content = [ROW_VERSION, map_name, map_key, scenario, list(start), list(goal),
+               listed_optimum, planner, params, seed, dataclasses.astuple(rules)]
+    return hashlib.sha256(json.dumps(content).encode()).hexdigest()[:20]
+
+
+def _task(map_name, map_key, q, planner, given, params, seed, rules) -> Task:
+    tid = task_id(map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
+                  params, seed, rules)
+    return Task(tid, map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
+                given, params, seed, rules)
+
+
+def reference_task(map_name: str, map_key: str, query, rules: Rules) -> Task:
+    """The A* run that gives a scenario its exact optimum (the ``astar`` task itself)."""
+    return _task(map_name, map_key, query, "astar", "{}", "{}", None, rules)
+
+
+def build_tasks(spec: StudySpec, keys: dict[str, str]) -> tuple[list[Task], list[Task]]:
+    """``(tasks, references)`` of a study: every planner task in the table's order (map,
+    scenario, setting, seed; exact planners once per scenario) and one A* reference task
+    per scenario.  ``keys[map name]`` is its grid's :attr:`MapPayload.key`."""
+    tasks, refs = [], []
+    for m in spec.maps:
+        key = keys[m.name]
+        for q in m.queries:
+            refs.append(reference_task(m.name, key, q, spec.rules))
+            for s in spec.settings:
+                seeds = [None] if s.planner in EXACT_PLANNERS else spec.seeds
+                for seed in seeds:
+                    tasks.append(_task(m.name, key, q, s.planner, s.given, s.params, seed,
+                                       spec.rules))
+    return tasks, refs
+
+
+# ------------------------------------------------------------------ the worker side
+_GRIDS: dict[str, VoxelGrid] = {}
+_PLANNERS: dict[tuple[str, str], object] = {}
+_WARM: set[tuple] = set()
+_PROBLEM: list = [None, None]   # (key, Problem) of the last scenario: batches share one
+_LOCK = threading.Lock()
+
+
+def install_maps(payloads) -> None:
+    """Unpack maps into this process (once per worker; a grid already held is kept)."""
+    for p in payloads:
+        if p.key not in _GRIDS:
+            _GRIDS[p.key] = p.grid()
+
+
+def clear_worker() -> None:
+    """Forget the maps and planners this process holds."""
+    _GRIDS.clear()
+    _PLANNERS.clear()
+    _WARM.clear()
+    _PROBLEM[:] = [None, None]
+
+
+def _problem(task: Task) -> Problem:
+    key = (task.map_key, task.start, task.goal, task.rules)
+    if _PROBLEM[0] != key:
+        r = task.rules
+        _PROBLEM[:] = [key, Problem(_GRIDS[task.map_key], task.start, task.goal,
+                                    cost=r.cost(), corner=r.corner)]
+    return _PROBLEM[1]
+
+
+def _planner(task: Task):
+    key = (task.planner, task.given)
+    if key not in _PLANNERS:
+        _PLANNERS[key] = make_planner(task.planner, **json.loads(task.given))
+    return _PLANNERS[key]
+
+
+@dataclass
+class TaskOutcome:
+    """What a worker sends back for one task: its row, and the Result when asked for
+    (without its problem, which the driver holds: the map is not shipped back)."""
+
+    row: dict
+    result: Result | None = None
+
+
+def _finite(x) -> float | None:
+    return float(x) if x is not None and math.isfinite(x) else None
+
+
+def _row(task: Task) -> dict:
+    return {
+        "task_id": task.task_id, "map": task.map, "scenario": task.scenario,
+        "start": list(task.start), "goal": list(task.goal), "planner": task.planner,
+        "setting": task.given, "params": task.params, "seed": task.seed,
+        "corner": task.rules.corner, "climb_weight": task.rules.climb_weight,
+        "climb_mode": task.rules.climb, "status": "error", "error": None, "cost": None,
+        "length": None, "climb": None, "cells": None,
+        "optimum": _finite(task.optimum) if task.optimum is not None else None,
+        "gap": None, "success": False, "listed_optimum": task.listed_optimum,
+        "elapsed_s": None, "iterations": None, "best_iteration": None, "stop_reason": None,
+        "valid": None,
+    }
+
+
+def run_task(task: Task, *, keep_result: bool = False) -> TaskOutcome:
+    """Run one task in this worker; never raises (a failure is a row with status
+    ``error``)."""
+    row = _row(task)
+    try:
+        problem = _problem(task)
+        planner = _planner(task)
+        warm = (task.planner, task.given, task.rules)
+        if warm not in _WARM:  # compiling or loading the kernels is not timed as the run
+            warm_up(planner, problem)
+            _WARM.add(warm)
+        result = planner.solve(problem, seed=task.seed)
+    except Exception as exc:  # noqa: BLE001 -- any failure of one task is its row
+        row["error"] = f"{type(exc).__name__}: {exc}"
+        return TaskOutcome(row)
+    stats = result.stats
+    row.update(status=result.status, elapsed_s=float(result.elapsed_s),
+               iterations=stats.get("iterations"), best_iteration=stats.get("best_iteration"),
+               stop_reason=stats.get("stop_reason"))
+    _measure(task, result, problem, row)
+    out = dataclasses.replace(result, problem=None) if keep_result else None
+    return TaskOutcome(row, out)
+
+
+def _measure(task: Task, result: Result, problem: Problem, row: dict) -> None:
+    """Validate the path and measure it against the optimum; a broken rule makes the row
+    an ``error`` (the measured numbers stay in it)."""
+    optimum = task.optimum
+    if optimum is None and task.planner == "astar":  # the reference: the study's yardstick
+        optimum = float(result.cost) if result.solved else math.nan
+        row["optimum"] = _finite(optimum)
+    if not result.solved:
+        if result.status == "no_path" and optimum is not None and math.isfinite(optimum):
+            row.update(status="error", error=f"{task.planner} proved no path, but the exact "
+                                             f"reference found one of W = {optimum!r}")
+        return
+    row.update(cost=float(result.cost), length=float(result.length),
+               climb=float(result.climb), cells=len(result.path))
+    try:
+        validate_path(problem, result.path, result.cost)
+        row["valid"] = True
+    except PathInvalid as exc:
+        row.update(valid=False, status="error", error=f"invalid path: {exc}")
+        return
+    if optimum is None:
+        return
+    if not math.isfinite(optimum):
+        row.update(status="error", error="a path was found where the exact reference proved "
+                                         "that none exists")
+        return
+    cost = float(result.cost)
+    gap = cost / optimum - 1.0 if optimum > 0 else (0.0 if cost == 0 else math.inf)
+    if gap < -SUCCESS_RTOL:
+        row.update(gap=gap, status="error",
+                   error=f"cost W = {cost!r} is below the exact optimum W* = {optimum!r} "
+                         f"(a planner or kernel bug)")
+        return
+    # within the success tolerance below zero is rounding (e.g. dijkstra's sum order)
+    row.update(gap=max(gap, 0.0) if gap < 0 else gap, success=is_optimal(cost, optimum))
+
+
+def run_batch(payloads, tasks, keep_results: bool = False) -> list[TaskOutcome]:
+    """Run ``tasks`` in this worker, in order (``payloads``: maps it may not hold yet)."""
+    with _LOCK:  # a Dask worker may run several threads; the caches are per process
+        if payloads:
+            install_maps(payloads)
+        return [run_task(t, keep_result=keep_results) for t in tasks]
