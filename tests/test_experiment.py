@@ -330,3 +330,46 @@ def test_committed_report_matches_its_results_json():
     assert report_markdown(data) == (COMMITTED / "report.md").read_text(encoding="utf-8")
     recomputed = evaluate_claims(data)
     assert [c["verdict"] for c in recomputed] == [c["verdict"] for c in data["claims"]]
+
+
+def _no_timing(value):
+    if isinstance(value, dict):
+        return {k: _no_timing(v) for k, v in value.items()
+                if k not in ("elapsed_s", "time_mean_s", "time_to_best_mean_s")}
+    if isinstance(value, list):
+        return [_no_timing(v) for v in value]
+    return value
+
+
+def test_the_experiment_gives_the_same_numbers_on_a_process_pool():
+    from antpath.study.engine import ProcessPool
+
+    kw = dict(seeds=2, ants=5, iterations=5, variants=["paper", "ant_system"])
+    here = run_paper_experiment(**kw)
+    pooled = run_paper_experiment(**kw, executor=ProcessPool(2))
+    from antpath.result import to_json
+    assert to_json(_no_timing(pooled.data["studies"])) == to_json(
+        _no_timing(here.data["studies"]))
+    run0 = pooled.results["case1"]["paper"][0]
+    assert run0.problem is pooled.results["case1"]["paper"][1].problem   # the driver's
+    assert run0.path_cells == here.results["case1"]["paper"][0].path_cells
+
+
+def test_compare_on_two_workers_gives_the_same_rows(tmp_path, capsys):
+    outs = []
+    for extra in ([], ["--workers", "2"]):
+        code, out, err = run(capsys, "compare", "lab", "--pair", "case2", "--planners",
+                             "paper,ant_system,astar", "--iterations", "5",
+                             "--out", tmp_path / f"c{len(outs)}", "-q", *extra)
+        assert code == 0, err
+        rows = json.loads((tmp_path / f"c{len(outs)}" / "compare.json").read_text())["rows"]
+        outs.append(_no_timing(rows))
+    assert outs[0] == outs[1]
+
+
+def test_compare_and_experiment_refuse_a_bad_scheduler(capsys):
+    code, out, err = run(capsys, "compare", "lab", "--pair", "case1", "--scheduler", "x")
+    assert code == 2 and "--scheduler" in err
+    code, out, err = run(capsys, "experiment", "paper", "--seeds", "1", "--scheduler",
+                         "tcp://h:1", "--workers", "2")
+    assert code == 2 and "--workers does not apply" in err

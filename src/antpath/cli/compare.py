@@ -23,6 +23,7 @@ from .args import (
     positive_int,
     resolve_endpoints,
 )
+from .study import add_engine_arguments, executor_from_args
 
 __all__ = ["add_parser", "run"]
 
@@ -45,11 +46,14 @@ def add_parser(sub) -> None:
     p.add_argument("--formats", type=figure_formats, default=DEFAULT_FIGURE_FORMATS,
                    metavar="F,...", help="figure formats (default png,svg)")
     p.add_argument("--html", metavar="FILE", help="write every path into one interactive view")
+    add_engine_arguments(p, what="planners", default="this process: the planners run one "
+                                                      "after the other, timed alone")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
 
 
 def run(args) -> bool:
     """Run ``antpath compare``; returns whether every planner found a path."""
+    executor = executor_from_args(args, in_process=True)  # a bad --scheduler fails first
     if args.out:
         check_output_folder(args.out)
     if args.html:
@@ -61,7 +65,8 @@ def run(args) -> bool:
     params = {k: v for k, v in (("ants", args.ants), ("iterations", args.iterations))
               if v is not None}
     with Progress(len(args.planners), "compare", quiet=args.quiet) as bar:
-        results = compare(problem, args.planners, seed=args.seed, params=params, progress=bar)
+        results = compare(problem, args.planners, seed=args.seed, params=params, progress=bar,
+                          executor=executor)
     ref = next((r for r in results if r.planner in EXACT_PLANNERS), None)
     checked = list(results)
     if ref is None:

@@ -16,6 +16,7 @@ from .args import (
     planner_list,
     positive_int,
 )
+from .study import add_engine_arguments, executor_from_args
 
 __all__ = ["add_parser", "run"]
 
@@ -43,19 +44,21 @@ def add_parser(sub) -> None:
                    help="corner rule (default strict)")
     e.add_argument("--formats", type=figure_formats, default=DEFAULT_FIGURE_FORMATS,
                    metavar="F,...", help="figure formats (default png,svg)")
+    add_engine_arguments(e, what="runs")
     e.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
 
 
 def run(args) -> bool:
     """Run the experiment and write its report; returns True (it has no 'no path')."""
     check_variants(args.variants)  # before the progress bar and any run
+    executor = executor_from_args(args)
     check_output_folder(args.out)
     total = n_runs(args.seeds, args.variants)
     with Progress(total, "experiment paper", quiet=args.quiet) as bar:
         exp = run_paper_experiment(seeds=args.seeds, ants=args.ants,
                                    iterations=args.iterations, variants=args.variants,
                                    corner=args.corner, first_seed=args.first_seed,
-                                   progress=bar)
+                                   progress=bar, executor=executor)
     with Progress(N_FIGURES, "figures", quiet=args.quiet) as bar:
         write_report(exp, args.out, formats=args.formats, progress=bar)
     if not args.quiet:

@@ -7,25 +7,28 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..study.engine import make_executor
+from ..study.engine import Inline, make_executor
 from ..study.run import run_study
 from .args import check_output_folder, figure_formats, positive_int
 
 __all__ = ["add_engine_arguments", "add_parser", "executor_from_args", "run"]
 
 
-def add_engine_arguments(p, *, what: str = "tasks") -> None:
+def add_engine_arguments(p, *, what: str = "tasks", default: str = "every core") -> None:
     """``--workers N`` and ``--scheduler local|tcp://HOST:PORT``."""
     p.add_argument("--workers", type=positive_int, default=None, metavar="N",
-                   help=f"worker processes that run the {what} (default: every core)")
+                   help=f"worker processes that run the {what} (default: {default})")
     p.add_argument("--scheduler", metavar="local|tcp://HOST:PORT", default=None,
                    help="run on Dask: 'local' starts a LocalCluster of --workers processes, "
                         "tcp://HOST:PORT uses a running `dask scheduler` (needs "
                         "antpath[dask])")
 
 
-def executor_from_args(args):
-    """The executor that ``--workers``/``--scheduler`` ask for."""
+def executor_from_args(args, *, in_process: bool = False):
+    """The executor that ``--workers``/``--scheduler`` ask for; with neither given, this
+    process when ``in_process`` (``compare``), else a pool over every core."""
+    if in_process and args.workers is None and args.scheduler is None:
+        return Inline()
     return make_executor(args.workers, args.scheduler)
 
 

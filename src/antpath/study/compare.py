@@ -6,35 +6,35 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..io.atomic import write_text_atomic
-from ..planners import EXACT_PLANNERS, make_planner, warm_up
+from ..planners import EXACT_PLANNERS
 from ..problem import Problem
-from ..progress import Progress
 from ..result import Result, to_json
+from .engine import run_results
 from .paper import distinct_planners
+from .spec import Rules
 from .stats import is_optimal
+from .tasks import grid_payload, query_task
 from .text import fmt, fmt_ms
 
 __all__ = ["compare", "compare_rows", "compare_table", "write_compare"]
 
 
 def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
-            params: dict | None = None, progress=None) -> list[Result]:
+            params: dict | None = None, progress=None, executor=None) -> list[Result]:
     """Run each planner in ``planners`` once on ``problem`` with ``seed``.
 
     ``params`` (e.g. ``{"ants": 31, "iterations": 50}``) go to the colony planners only.
     Each planner is warmed up first (:func:`antpath.planners.warm_up`), so that compiling or
-    loading its kernels is not counted in its time.
+    loading its kernels is not counted in its time.  ``executor`` (see
+    :mod:`antpath.study.engine`) runs the planners side by side; default this process.
     """
     names = distinct_planners(planners, none="no planners to compare")
-    progress = progress or Progress(0, enabled=False)
-    out = []
-    for n in names:
-        planner = make_planner(n, **({} if n in EXACT_PLANNERS else dict(params or {})))
-        progress.set_label(n)
-        warm_up(planner, problem)
-        out.append(planner.solve(problem, seed=seed, callback=progress.colony_callback()))
-        progress.advance()
-    return out
+    payload = grid_payload(problem.grid)
+    rules = Rules(problem.corner, problem.cost.climb_weight, problem.cost.climb)
+    tasks = [query_task(problem.grid.name or "map", payload.key, "compare", problem.start,
+                        problem.goal, n, {} if n in EXACT_PLANNERS else dict(params or {}),
+                        seed, rules) for n in names]
+    return run_results(tasks, [problem] * len(tasks), [payload], executor, progress=progress)
 
 
 def compare_rows(results: Sequence[Result], optimum: float | None) -> list[dict]:

@@ -32,13 +32,16 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor
 from concurrent.futures import wait as wait_futures
 from concurrent.futures.process import BrokenProcessPool
+from dataclasses import replace
 
 from ..errors import InvalidParameterError
+from ..problem import Problem
+from ..result import Result
 from . import tasks as worker
 from .tasks import MapPayload, Task, TaskOutcome
 
 __all__ = ["BATCH_TARGET_S", "DaskExecutor", "Inline", "ProcessPool", "execute",
-           "make_executor"]
+           "make_executor", "run_results"]
 
 #: seconds of work a batch aims at once the cost of a task is known
 BATCH_TARGET_S = 0.25
@@ -312,3 +315,32 @@ def execute(tasks: Iterable[Task], executor, *,
         raise
     assert done == n_total
     return done
+
+
+def run_results(tasks: Sequence[Task], problems: Sequence[Problem], maps: Sequence[MapPayload],
+                executor=None, *, progress=None) -> list[Result]:
+    """Run ``tasks`` and return their Results in order, each composed with its problem
+    from ``problems`` (the driver's; the map is not shipped back).  ``executor`` defaults
+    to :class:`Inline`; ``progress`` (a :class:`~antpath.progress.Progress`) is advanced
+    once per task.  A task that raised in its worker raises here."""
+    executor = executor or Inline()
+    got: dict[str, TaskOutcome] = {}
+
+    def keep(outcomes):
+        for o in outcomes:
+            got[o.row["task_id"]] = o
+        if progress is not None:
+            progress.advance(len(outcomes))
+
+    executor.start(maps)
+    try:
+        execute(tasks, executor, on_batch=keep, keep_results=True)
+    finally:
+        executor.close()
+    out = []
+    for t, problem in zip(tasks, problems, strict=True):
+        o = got[t.task_id]
+        if o.result is None:
+            raise RuntimeError(f"{t.planner} (seed {t.seed}) failed: {o.row['error']}")
+        out.append(replace(o.result, problem=problem))
+    return out

@@ -20,15 +20,15 @@ import platform
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..exact import AStar
 from ..io.maps import load_scene
-from ..planners import EXACT_PLANNERS, make_planner, planner_names, warm_up
+from ..planners import EXACT_PLANNERS, planner_names
 from ..problem import Problem
-from ..progress import Progress
 from ..result import Result
 from .claims import evaluate_claims
+from .engine import run_results
+from .spec import Rules
 from .stats import (
     SUCCESS_RTOL,
     is_flat,
@@ -38,6 +38,7 @@ from .stats import (
     success_curve,
     summarise_runs,
 )
+from .tasks import grid_payload, query_task
 
 __all__ = ["PAPER_VARIANTS", "VARIANT_TEXT", "Experiment", "check_variants",
            "distinct_planners", "n_runs", "run_paper_experiment"]
@@ -117,7 +118,7 @@ def check_variants(variants: Sequence[str]) -> list[str]:
 def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 50,
                          variants: Sequence[str] = PAPER_VARIANTS, scene: str = "lab",
                          corner: str = "strict", first_seed: int = 0,
-                         progress=None) -> Experiment:
+                         progress=None, executor=None) -> Experiment:
     """Run the paper's study: each variant × case × seed, plus case 2 with k = 0.
 
     Parameters
@@ -133,6 +134,9 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     corner : {"strict", "loose"}, default "strict"
     progress : antpath.progress.Progress, optional
         Advanced once per run.
+    executor : optional
+        Where the runs go (:mod:`antpath.study.engine`: a process pool, a Dask cluster);
+        default this process.  Every run is seeded, so the numbers do not depend on it.
 
     Returns
     -------
@@ -145,7 +149,6 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     for case in ("case1", "case2"):
         if case not in sc.pairs:
             raise InvalidParameterError(f"scene {scene!r} has no pair {case!r}")
-    progress = progress or Progress(0, enabled=False)
     # (study, pair, climb weight k, variants): case 2 again with k = 0, modified only
     studies = [("case1", "case1", 1.0, variants), ("case2", "case2", 1.0, variants),
                ("case2_k0", "case2", 0.0, [variants[0]])]
@@ -158,13 +161,28 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     }
     data["studies"] = {}
     seed_list = list(range(first_seed, first_seed + seeds))
+    payload = grid_payload(sc.grid)
+    problems, tasks = {}, []
     for study, pair, k, study_variants in studies:
         start, goal = sc.pairs[pair]
-        problem = Problem(sc.grid, start, goal, cost=CostModel(climb_weight=k), corner=corner)
-        ref = AStar().solve(problem)
+        rules = Rules(corner=corner, climb_weight=k)
+        problems[study] = Problem(sc.grid, start, goal, cost=rules.cost(), corner=corner)
+        given = {"ants": ants, "iterations": iterations}
+        tasks += [(study, v, query_task(scene, payload.key, study, start, goal, v, given,
+                                        seed, rules))
+                  for v in study_variants for seed in seed_list]
+    for study in problems:
+        ref = AStar().solve(problems[study])
         if not ref.solved:
             raise InvalidParameterError(f"{study}: no path exists ({ref.status})")
         exp.reference[study] = ref
+    results = run_results([t for _, _, t in tasks], [problems[s] for s, _, _ in tasks],
+                          [payload], executor, progress=progress)
+    runs_of: dict[tuple[str, str], list[Result]] = {}
+    for (study, v, _), r in zip(tasks, results, strict=True):
+        runs_of.setdefault((study, v), []).append(r)
+    for study, pair, k, study_variants in studies:
+        problem, ref = problems[study], exp.reference[study]
         entry = {
             "pair": pair, "climb_weight": k,
             "start": list(problem.start), "goal": list(problem.goal),
@@ -177,14 +195,7 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
         }
         exp.results[study] = {}
         for v in study_variants:
-            planner = make_planner(v, ants=ants, iterations=iterations)
-            warm_up(planner, problem)  # so compiling the kernels is not timed as a run
-            runs = []
-            for seed in seed_list:
-                progress.set_label(f"{study} {v} seed {seed}")
-                runs.append(planner.solve(problem, seed=seed,
-                                          callback=progress.colony_callback()))
-                progress.advance()
+            runs = runs_of[(study, v)]
             exp.results[study][v] = runs
             entry["variants"][v] = {
                 "description": VARIANT_TEXT.get(v, v),

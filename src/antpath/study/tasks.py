@@ -30,11 +30,11 @@ from ..planners import EXACT_PLANNERS, make_planner, warm_up
 from ..problem import Problem
 from ..result import Result
 from ..validate import PathInvalid, validate_path
-from .spec import Rules, StudySpec
+from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
 
 __all__ = ["MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
-           "install_maps", "reference_task", "run_batch", "run_task", "task_id"]
+           "install_maps", "query_task", "reference_task", "run_batch", "run_task", "task_id"]
 
 #: bump when the meaning of a row changes, so old part files are not taken for new tasks
 ROW_VERSION = 1
@@ -104,6 +104,16 @@ def _task(map_name, map_key, q, planner, given, params, seed, rules) -> Task:
                   params, seed, rules)
     return Task(tid, map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
                 given, params, seed, rules)
+
+
+def query_task(map_name: str, map_key: str, label: str, start, goal, planner: str,
+               given: dict, seed: int | None, rules: Rules) -> Task:
+    """A task outside a spec (the paper experiment, ``compare``): ``planner`` built with
+    ``given`` here first, so a bad parameter fails in the driver, before any work."""
+    built = make_planner(planner, **given)
+    params = setting_json(built.get_params() if hasattr(built, "get_params") else {})
+    return _task(map_name, map_key, Query(label, tuple(start), tuple(goal)), planner,
+                 setting_json(given), params, seed, rules)
 
 
 def reference_task(map_name: str, map_key: str, query, rules: Rules) -> Task:
