@@ -36,14 +36,18 @@ def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
     else:
         rows_arr = np.asarray(rows, float).reshape(1, 26)
         slot[u] = 0
-    px, py, _ = problem.padded_shape
     dirs = np.empty(26, np.int64)
     w = np.empty(26)
-    count = _kernels.candidate_weights(
-        problem.blocked, px, px * py, u, problem.goal_flat, problem.move_offsets,
-        problem.check_offsets, problem.check_counts, tabu, 1, slot, rows_arr, 1.0, alpha,
-        eta_pow_table(problem.grid.shape, problem.grid.cell_size, beta), False, dirs, w,
-        np.zeros(n, np.uint32))
+    pheromone = _kernels.Pheromone(slot=slot, rows=rows_arr, nrows=rows_arr.shape[0],
+                                   background=1.0)
+    rule = _kernels.TourRule(
+        alpha=alpha, eta_pow_by_d2=eta_pow_table(problem.grid.shape, problem.grid.cell_size,
+                                                 beta),
+        log_weights=False, q0=0.0, max_steps=1, backtrack=True, local_xi=0.0, local_tau0=0.0)
+    workspace = _kernels.Workspace(tabu=tabu, move_mask=np.zeros(n, np.uint32),
+                                   cells=np.empty(1, np.int64), dirs=np.empty(1, np.int64))
+    count = _kernels.candidate_weights(problem.tables, pheromone, rule, workspace, u, 1, dirs,
+                                       w)
     return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
                    for i, d in enumerate(dirs[:max(count, 0)])}
 
@@ -120,7 +124,8 @@ def test_evaporation_deposit_and_clamp_kernels():
     n = 10
     slot = np.full(n, -1, np.int32)
     rows = np.empty((1, 26))
-    rows, nrows, r = _kernels.ensure_row(slot, rows, 0, 4, 2.0)
+    pheromone, r = _kernels.ensure_row(_kernels.Pheromone(slot, rows, 0, 2.0), 4)
+    rows, nrows = pheromone.rows, pheromone.nrows
     assert nrows == 1 and slot[4] == 0 and np.all(rows[0] == 2.0)
     rows[0, 3] = 6.0
     _kernels.evaporate(rows, nrows, 0.3)
@@ -129,8 +134,10 @@ def test_evaporation_deposit_and_clamp_kernels():
     # ant-quantity (model 1) adds Q / w_ij: w = 2 on move 3 and 1 on move 5 give 10 and 20
     move_costs = np.ones(26)
     move_costs[3] = 2.0
-    rows, nrows = _kernels.deposit(slot, rows, nrows, 0.5, np.array([4, 7, 9]),
-                                   np.array([3, 5]), 0, 3, 1, 20.0, 0.0, move_costs)
+    pheromone = _kernels.deposit(_kernels.Pheromone(slot, rows, nrows, 0.5),
+                                 np.array([4, 7, 9]), np.array([3, 5]), 0, 3, 1, 20.0, 0.0,
+                                 move_costs)
+    rows, nrows = pheromone.rows, pheromone.nrows
     assert nrows == 2 and slot[7] == 1 and slot[9] == -1
     assert rows[0, 3] == pytest.approx(11.8)
     assert rows[1, 5] == pytest.approx(20.5) and rows[1, 0] == 0.5

@@ -43,11 +43,15 @@ class Recorder:
         self._orig = _kernels.construct
         monkeypatch.setattr(_kernels, "construct", self)
 
-    def __call__(self, *a):
-        slot, rows, nrows, background = a[9], a[10], a[11], a[12]
-        pre = (slot.copy(), rows[:nrows].copy(), float(background))
-        rows, nrows, store_cells, store_dirs = self._orig(*a)
-        offsets, reached, costs = (x.copy() for x in a[28:31])
+    def __call__(self, tables, pheromone, rule, workspace, tours, first_stamp, seeds):
+        pre = (pheromone.slot.copy(), pheromone.rows[:pheromone.nrows].copy(),
+               float(pheromone.background))
+        pheromone, tours, cheapest = self._orig(tables, pheromone, rule, workspace, tours,
+                                                first_stamp, seeds)
+        slot, rows, nrows, background = pheromone
+        store_cells, store_dirs = tours.cells, tours.dirs
+        offsets, reached, costs = (x.copy() for x in (tours.offsets, tours.reached,
+                                                       tours.costs))
         # the kernel stores the tours that reached the goal end to end; lay them out per ant
         lengths = np.diff(offsets)
         paths = np.zeros((len(lengths), max(1, lengths.max())), np.int64)
@@ -58,7 +62,7 @@ class Recorder:
         post = (slot.copy(), rows[:nrows].copy(), float(background))
         self.calls.append({"pre": pre, "post": post, "paths": paths, "dirs": dirs,
                            "lengths": lengths, "reached": reached, "costs": costs})
-        return rows, nrows, store_cells, store_dirs
+        return pheromone, tours, cheapest
 
 
 def as_dense(state) -> tuple[dict, float]:
@@ -408,17 +412,19 @@ def test_large_beta_still_prefers_the_cell_nearest_the_goal():
 # ================================================================== tabu bookkeeping
 def test_tabu_holds_for_every_stamp_a_long_run_reaches():
     problem = ap.Problem(ap.VoxelGrid(np.zeros((6, 6, 1), bool)), (0, 0, 0), (5, 5, 0))
-    px, py, _ = problem.padded_shape
     n = problem.blocked.shape[0]
+    rule = _kernels.TourRule(alpha=1.0, eta_pow_by_d2=eta_pow_table(problem.grid.shape, 1.0, 0.0),
+                             log_weights=False, q0=0.0, max_steps=199, backtrack=True,
+                             local_xi=0.0, local_tau0=0.0)
     for stamp in (1, 2**31 + 3):   # 2**31 + 3 = ants * iterations of e.g. 31 ants, 7e7 its
         tabu = np.zeros(n, np.int32)
         cells, dirs = np.empty(200, np.int64), np.empty(200, np.int64)
-        top, ok, _, _, _ = _kernels.walk_ant(
-            problem.blocked, px, px * py, problem.start_flat, problem.goal_flat,
-            problem.move_offsets, problem.check_offsets, problem.check_counts,
-            problem.move_costs, np.full(n, -1, np.int32), np.empty((4, 26)), 0, 1.0, 1.0,
-            eta_pow_table(problem.grid.shape, 1.0, 0.0), False, 0.0, tabu, stamp, np.uint64(7),
-            199, True, 0.0, 0.0, cells, dirs, np.zeros(n, np.uint32))
+        pheromone = _kernels.Pheromone(slot=np.full(n, -1, np.int32), rows=np.empty((4, 26)),
+                                       nrows=0, background=1.0)
+        workspace = _kernels.Workspace(tabu=tabu, move_mask=np.zeros(n, np.uint32),
+                                       cells=cells, dirs=dirs)
+        top, ok, _, _ = _kernels.walk_ant(problem.tables, pheromone, rule, workspace, stamp,
+                                          np.uint64(7))
         assert ok
         assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
 

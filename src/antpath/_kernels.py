@@ -1,19 +1,49 @@
 """Compiled hot loops (numba).  Private: pure functions over flat arrays.
 
-Every function here works on the padded flat layout built by :class:`antpath.problem.Problem`:
-``blocked[p]`` is 1 for occupied or outside cells, ``move_offsets[d]`` the flat step of move
-``d``, ``check_offsets[d, :check_counts[d]]`` the flat offsets (from the source) of the cells
-that move ``d`` needs free under the corner rule, ``move_costs[d]`` its cost W.
+Every function here works on the padded flat layout built by :class:`antpath.problem.Problem`
+and handed over as one :class:`Tables`: ``blocked[p]`` is 1 for occupied or outside cells,
+``move_offsets[d]`` the flat step of move ``d``, ``check_offsets[d, :check_counts[d]]`` the
+flat offsets (from the source) of the cells that move ``d`` needs free under the corner rule,
+``move_costs[d]`` its cost W.
 
-No function here draws random numbers from a library RNG or touches Python objects; the
-colony's randomness arrives as 64-bit seeds and is expanded by the small splitmix64 stream
-below, so each ant's stream is fixed by its seed alone.
+The arguments travel in a few named tuples (numba takes, builds and returns them): their
+arrays change in place, and a kernel that replaces one (a store that grows) returns a new
+tuple, which the caller keeps.  No function here draws random numbers from a library RNG or
+touches Python objects; the colony's randomness arrives as 64-bit seeds and is expanded by
+the small splitmix64 stream below, so each ant's stream is fixed by its seed alone.
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
+
+#: The query's flat tables, read only (:attr:`antpath.problem.Problem.tables`); ``px`` and
+#: ``pxy`` are the flat strides of y and z, ``start`` and ``goal`` flat cells.
+Tables = namedtuple("Tables", "blocked px pxy start goal move_offsets check_offsets "
+                              "check_counts move_costs")
+
+#: The lazy pheromone store: the pheromone of move ``d`` out of cell ``u`` is
+#: ``rows[slot[u], d]`` when ``slot[u] >= 0``, else ``background``; ``nrows`` rows are in use.
+Pheromone = namedtuple("Pheromone", "slot rows nrows background")
+
+#: How an ant builds its tour: ``alpha`` and the visibility table of eq. 4 (see
+#: :func:`candidate_weights`), ``q0`` of eq. 5, the step cap, dead ends (backtrack or
+#: discard) and the ACS local update of eq. 6 (``local_xi`` = 0 turns it off).
+TourRule = namedtuple("TourRule", "alpha eta_pow_by_d2 log_weights q0 max_steps backtrack "
+                                  "local_xi local_tau0")
+
+#: An ant's scratch arrays: the tabu list (a cell is tabu when it holds the ant's stamp), the
+#: cache of each cell's legal moves (:func:`candidate_weights`) and the stack of the tour
+#: being built, ``cells`` and ``dirs`` (each ``min(max_steps, free cells) + 1`` long).
+Workspace = namedtuple("Workspace", "tabu move_mask cells dirs")
+
+#: Tours end to end: tour ``k`` is ``cells[offsets[k]:offsets[k + 1]]`` with moves
+#: ``dirs[offsets[k]:offsets[k + 1] - 1]`` and cost ``costs[k]``; an ant that did not reach
+#: the goal (``reached[k]`` false) holds an empty range.
+Tours = namedtuple("Tours", "cells dirs offsets reached costs")
 
 _INF = np.inf
 
@@ -115,10 +145,9 @@ def _sift_down(hf, hg, hn, size):
 
 # ============================================================ exact search
 @njit(cache=True)
-def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets,
-                      check_counts, move_costs, cell_size, climb_weight, climb_abs,
-                      use_heuristic, state, g, parent):
-    """A* (``use_heuristic``) or Dijkstra from ``start`` to ``goal``.
+def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
+                      parent):
+    """A* (``use_heuristic``) or Dijkstra from ``tables.start`` to ``tables.goal``.
 
     ``state``, ``g`` and ``parent`` are the caller's workspace, as long as ``blocked``:
     ``state`` must be all zero (0 unseen, 1 open, 2 closed) and is left all zero again;
@@ -129,13 +158,13 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
     goal is unreachable), its cost W accumulated edge by edge along the path, and the
     number of expanded nodes.
     """
+    (blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
+     move_costs) = tables
     touched = np.empty(1024, np.int64)
-    n_touched = 0
     cap = 1024
     hf = np.empty(cap, np.float64)
     hg = np.empty(cap, np.float64)
     hn = np.empty(cap, np.int64)
-    size = 0
     g[start] = 0.0
     parent[start] = -1
     state[start] = 1
@@ -195,12 +224,10 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
                 hf[size], hg[size], hn[size] = f, gv, v
                 _sift_up(hf, hg, hn, size)
                 size += 1
-    if not found:
-        for i in range(n_touched):
-            state[touched[i]] = 0
-        return np.empty(0, np.int64), _INF, expanded
     for i in range(n_touched):
         state[touched[i]] = 0
+    if not found:
+        return np.empty(0, np.int64), _INF, expanded
     length = 0
     v = goal
     while v != -1:
@@ -215,13 +242,15 @@ def best_first_search(blocked, px, pxy, start, goal, move_offsets, check_offsets
 
 
 @njit(cache=True)
-def cost_to_go(blocked, goal, move_offsets, check_offsets, check_counts, move_costs):
-    """Exact cost W from every cell to ``goal`` (reverse Dijkstra); ``inf`` if unreachable.
+def cost_to_go(tables):
+    """Exact cost W from every cell to ``tables.goal`` (reverse Dijkstra); ``inf`` if
+    unreachable.
 
     Legality is symmetric (the box of a move is the box of its reverse), but costs are not
     when climbing is weighted, so the edge relaxed for a predecessor ``u`` of ``v`` is the
     forward move ``u -> v``.
     """
+    blocked, _, _, _, goal, move_offsets, check_offsets, check_counts, move_costs = tables
     n = blocked.shape[0]
     dist = np.full(n, _INF)
     closed = np.zeros(n, np.uint8)
@@ -229,7 +258,6 @@ def cost_to_go(blocked, goal, move_offsets, check_offsets, check_counts, move_co
     hf = np.empty(cap, np.float64)
     hg = np.empty(cap, np.float64)
     hn = np.empty(cap, np.int64)
-    size = 0
     dist[goal] = 0.0
     hf[0], hg[0], hn[0] = 0.0, 0.0, goal
     size = 1
@@ -274,19 +302,25 @@ def _splitmix_next(state):
 
 
 # ============================================================ ant colony
-# Pheromone storage.  The pheromone of the move ``d`` out of cell ``u`` is
-# ``rows[slot[u], d]`` when ``slot[u] >= 0``.  A cell gets a row only when pheromone on one of
+# Pheromone storage (:class:`Pheromone`).  A cell gets a row only when pheromone on one of
 # its out-edges first differs from the value every untouched edge shares; until then its edges
 # hold ``background``, a single number that evaporates and is clamped exactly like a stored
 # value would be.  This is exact (the same numbers as a dense table) and the memory is
 # proportional to the cells on deposited paths, not to the map.
+#
+# The kernels called once per move or per deposited edge are inlined (``inline="always"``):
+# passing named tuples through a compiled call, or carrying one through a loop, costs time on
+# every step.
 
-@njit(cache=True)
-def ensure_row(slot, rows, nrows, u, background):
-    """Give cell ``u`` a pheromone row (filled with ``background``) if it has none."""
+@njit(cache=True, inline="always")
+def ensure_row(pheromone, u):
+    """Give cell ``u`` a pheromone row (filled with the background) if it has none.
+
+    Returns ``(pheromone, row)``: the store (new when a row was added) and ``u``'s row."""
+    slot, rows, nrows, background = pheromone
     r = slot[u]
     if r >= 0:
-        return rows, nrows, r
+        return pheromone, r
     if nrows == rows.shape[0]:
         grown = np.empty((rows.shape[0] * 2, 26), np.float64)
         grown[:nrows] = rows[:nrows]
@@ -294,43 +328,43 @@ def ensure_row(slot, rows, nrows, u, background):
     for d in range(26):
         rows[nrows, d] = background
     slot[u] = nrows
-    return rows, nrows + 1, nrows
+    return Pheromone(slot, rows, nrows + 1, background), nrows
 
 
-@njit(cache=True)
-def candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets, check_counts,
-                      tabu, stamp, slot, rows, background, alpha, eta_pow_by_d2,
-                      log_weights, out_dirs, out_weights, move_mask):
+@njit(cache=True, inline="always")
+def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, out_weights):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
-    A move is allowed when its target is free, not tabu (``tabu[v] == stamp``) and legal under
-    the corner rule.  Returns the number of allowed moves written to ``out_dirs`` /
-    ``out_weights``, or ``-1 - d`` when the goal itself is reachable by move ``d``: as the
-    distance to the goal tends to 0 its visibility -- and so its probability under eq. 4 --
-    tends to 1, and no detour can be cheaper than the direct move, so the ant takes it.
+    A move is allowed when its target is free, not tabu (``workspace.tabu[v] == stamp``) and
+    legal under the corner rule.  Returns the number of allowed moves written to
+    ``out_dirs`` / ``out_weights``, or ``-1 - d`` when the goal itself is reachable by move
+    ``d``: as the distance to the goal tends to 0 its visibility -- and so its probability
+    under eq. 4 -- tends to 1, and no detour can be cheaper than the direct move.
 
-    The visibility eta_j = 1 / d(j, goal) enters as a lookup: cells have integer
-    coordinates, so d(j, goal)**2 is an integer, and the colony passes
-    ``eta_pow_by_d2[d2] = (cell_size * sqrt(d2))**-beta`` for every d2 in the grid.
+    The visibility eta_j = 1 / d(j, goal) enters as a lookup: d(j, goal)**2 is an integer,
+    and ``rule.eta_pow_by_d2[d2] = (cell_size * sqrt(d2))**-beta`` for every d2 in the grid.
+    With ``rule.log_weights`` the table holds ``log(eta**beta)`` instead and the weights are
+    formed in log space and scaled by the largest before ``exp`` -- the same probabilities,
+    without overflow or underflow when beta (or alpha) is large.
 
-    With ``log_weights`` the table holds ``log(eta**beta)`` instead and the weights are formed
-    in log space and scaled by the largest before ``exp`` -- the same probabilities, without
-    overflow or underflow when beta (or alpha) is large.
-
-    ``move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d), with bit 26
-    marking the entry as filled; it starts all zero and is filled the first time an ant
-    stands on ``u``, so the corner-rule checks are made once per cell, not once per visit.
+    ``workspace.move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d),
+    bit 26 marking the entry as filled; it is filled the first time an ant stands on ``u``,
+    so the corner-rule checks are made once per cell, not once per visit.
     """
+    blocked, move_offsets, goal = tables.blocked, tables.move_offsets, tables.goal
+    slot, rows, background = pheromone.slot, pheromone.rows, pheromone.background
+    alpha, eta_pow_by_d2, log_weights = rule.alpha, rule.eta_pow_by_d2, rule.log_weights
+    tabu, move_mask = workspace.tabu, workspace.move_mask
     mask = move_mask[u]
     if mask == 0:
         mask = np.uint32(1 << 26)
         for d in range(26):
             if not blocked[u + move_offsets[d]] and \
-                    _legal(blocked, u, d, check_offsets, check_counts):
+                    _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
                 mask |= np.uint32(1 << d)
         move_mask[u] = mask
-    ux, uy, uz = _coords(u, px, pxy)
-    gx, gy, gz = _coords(goal, px, pxy)
+    ux, uy, uz = _coords(u, tables.px, tables.pxy)
+    gx, gy, gz = _coords(goal, tables.px, tables.pxy)
     ex, ey, ez = ux - gx, uy - gy, uz - gz
     r = slot[u]
     n = 0
@@ -393,23 +427,25 @@ def choose(out_weights, n, q0, state):
     return n - 1, state
 
 
-@njit(cache=True)
-def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-             move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
-             tabu, stamp, seed, max_steps, backtrack, local_xi, local_tau0, path_cells,
-             path_dirs, move_mask):
-    """One ant's tour from ``start`` (paper sec. 3.2).
+@njit(cache=True, inline="always")
+def walk_ant(tables, pheromone, rule, workspace, stamp, seed):
+    """One ant's tour from ``tables.start`` (paper sec. 3.2).
 
-    The tour is kept as a stack in ``path_cells`` / ``path_dirs`` (each at least
-    ``min(max_steps, free cells) + 1`` long); a dead end either pops the stack (backtracking;
-    the dead cell stays tabu) or ends the ant (discard).  At most ``max_steps`` moves (forward
-    or back) are made.  A cell is tabu when ``tabu[cell]`` holds this ant's stamp; the stamp is
-    stored once and read back, so it is compared in the tabu array's own integer type.  With
-    ``local_xi > 0`` the ACS local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is
-    applied to each edge as it is crossed.
+    The tour is a stack in ``workspace.cells`` / ``dirs``; a dead end either pops it
+    (``rule.backtrack``; the dead cell stays tabu) or ends the ant (discard), within
+    ``rule.max_steps`` moves forward or back.  A cell is tabu when ``workspace.tabu[cell]``
+    holds this ant's stamp, stored once and read back so that it is compared in the tabu
+    array's own integer type.  With ``rule.local_xi > 0`` the ACS local update
+    tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is crossed.
 
-    Returns ``(length_of_stack, reached, cost, rows, nrows)``.
+    Returns ``(length_of_stack, reached, cost, pheromone)``.
     """
+    start, goal, move_offsets, move_costs = (tables.start, tables.goal, tables.move_offsets,
+                                             tables.move_costs)
+    tabu, path_cells, path_dirs = workspace.tabu, workspace.cells, workspace.dirs
+    local_xi, local_tau0 = rule.local_xi, rule.local_tau0
+    max_steps, backtrack, q0 = rule.max_steps, rule.backtrack, rule.q0
+    slot, rows, nrows, background = pheromone  # the step loop carries the parts, see above
     dirs = np.empty(26, np.int64)
     weights = np.empty(26, np.float64)
     state = seed
@@ -422,9 +458,8 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
     reached = False
     while steps < max_steps:
         steps += 1
-        n = candidate_weights(blocked, px, pxy, u, goal, move_offsets, check_offsets,
-                              check_counts, tabu, stamp, slot, rows, background, alpha,
-                              eta_pow_by_d2, log_weights, dirs, weights, move_mask)
+        n = candidate_weights(tables, Pheromone(slot, rows, nrows, background), rule,
+                              workspace, u, stamp, dirs, weights)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -437,7 +472,8 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
             i, state = choose(weights, n, q0, state)
             d = dirs[i]
         if local_xi > 0.0:
-            rows, nrows, r = ensure_row(slot, rows, nrows, u, background)
+            grown, r = ensure_row(Pheromone(slot, rows, nrows, background), u)
+            rows, nrows = grown.rows, grown.nrows
             rows[r, d] = (1.0 - local_xi) * rows[r, d] + local_xi * local_tau0
         v = u + move_offsets[d]
         path_dirs[top] = d
@@ -452,33 +488,34 @@ def walk_ant(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_c
     if reached:
         for i in range(top):
             cost += move_costs[path_dirs[i]]
-    return top + 1, reached, cost, rows, nrows
+    return top + 1, reached, cost, Pheromone(slot, rows, nrows, background)
 
 
 @njit(cache=True)
-def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-              move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights,
-              q0, tabu, stamp0, seeds, max_steps, backtrack, local_xi, local_tau0, work_cells,
-              work_dirs, store_cells, store_dirs, offsets, reached, costs, move_mask):
+def construct(tables, pheromone, rule, workspace, tours, first_stamp, seeds):
     """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones).
 
-    Each tour is built in the shared work stack; the tours that reached the goal are copied
-    one after another into ``store_cells`` / ``store_dirs`` (grown as needed), ant ``k``'s at
-    ``offsets[k]:offsets[k + 1]``, so memory follows the tours, not ants x step cap.
+    Ant ``k`` walks with the seed ``seeds[k]`` and the tabu stamp ``first_stamp + k`` in the
+    shared workspace; the tours that reached the goal are copied one after another into
+    ``tours`` (``cells`` / ``dirs`` grown as needed, the per-ant arrays filled in place), so
+    memory follows the tours, not ants x step cap.
 
-    Returns ``(rows, nrows, store_cells, store_dirs)``.
+    Returns ``(pheromone, tours, cheapest)``, ``cheapest`` the ant of the cheapest tour that
+    reached the goal (the first of equal costs) or -1 if none did.
     """
+    store_cells, store_dirs, offsets, reached, costs = tours
+    work_cells, work_dirs = workspace.cells, workspace.dirs
     pos = 0
+    cheapest = -1
     for k in range(seeds.shape[0]):
-        n, ok, c, rows, nrows = walk_ant(
-            blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-            move_costs, slot, rows, nrows, background, alpha, eta_pow_by_d2, log_weights, q0,
-            tabu, stamp0 + k, seeds[k], max_steps, backtrack, local_xi, local_tau0,
-            work_cells, work_dirs, move_mask)
+        n, ok, c, pheromone = walk_ant(tables, pheromone, rule, workspace, first_stamp + k,
+                                       seeds[k])
         reached[k] = ok
         costs[k] = c
         offsets[k] = pos
         if ok:
+            if cheapest < 0 or c < costs[cheapest]:
+                cheapest = k
             if pos + n > store_cells.shape[0]:
                 cap = max(2 * store_cells.shape[0], pos + n)
                 grown_c = np.empty(cap, np.int64)
@@ -490,7 +527,7 @@ def construct(blocked, px, pxy, start, goal, move_offsets, check_offsets, check_
             store_dirs[pos:pos + n - 1] = work_dirs[:n - 1]
             pos += n
     offsets[seeds.shape[0]] = pos
-    return rows, nrows, store_cells, store_dirs
+    return pheromone, Tours(store_cells, store_dirs, offsets, reached, costs), cheapest
 
 
 @njit(cache=True)
@@ -501,24 +538,25 @@ def evaporate(rows, nrows, persistence):
             rows[r, d] *= persistence
 
 
-@njit(cache=True)
-def deposit(slot, rows, nrows, background, cells, dirs, a, b, model, q, cost, move_costs):
+@njit(cache=True, inline="always")
+def deposit(pheromone, cells, dirs, a, b, model, q, cost, move_costs):
     """One ant's deposit on its path ``cells[a:b]`` with moves ``dirs[a:b - 1]`` (eqs. 8-9).
 
     ``model`` 0 ant-cycle ``Q / W`` (``cost`` = the path's W), 1 ant-quantity ``Q / w_ij``
-    (the move's cost), 2 ant-density ``Q``.  A cell without a pheromone row gets one holding
-    ``background`` first.  Returns ``(rows, nrows)``.
+    (the move's cost ``move_costs[d]``), 2 ant-density ``Q``.  A cell without a pheromone row
+    gets one holding the background first.  Returns the pheromone store.
     """
     for i in range(a, b - 1):
         d = dirs[i]
-        rows, nrows, r = ensure_row(slot, rows, nrows, cells[i], background)
+        pheromone, r = ensure_row(pheromone, cells[i])
+        rows = pheromone.rows
         if model == 0:
             rows[r, d] += q / cost
         elif model == 1:
             rows[r, d] += q / move_costs[d]
         else:
             rows[r, d] += q
-    return rows, nrows
+    return pheromone
 
 
 @njit(cache=True)
@@ -534,27 +572,28 @@ def clamp(rows, nrows, tau_min, tau_max):
 
 
 @njit(cache=True)
-def global_update(slot, rows, nrows, background, persistence, cells, dirs, offsets, costs,
-                  model, q, move_costs, bounded, tau_min, tau_max):
+def global_update(pheromone, depositors, move_costs, persistence, model, q, bounded, tau_min,
+                  tau_max):
     """One iteration's global update (paper eqs. 7-9) and the MAX-MIN clamp, in one call.
 
-    Evaporates every stored edge and the background (``tau <- rho tau``), then adds each
-    depositing path's share: path ``k`` is ``cells[offsets[k]:offsets[k + 1]]`` with moves
-    ``dirs[offsets[k]:offsets[k + 1] - 1]`` and cost ``costs[k]``; ``model`` 0 ant-cycle
-    ``Q / W_k``, 1 ant-quantity ``Q / w_ij``, 2 ant-density ``Q``.  With ``bounded`` every
-    value, the background included, is then clamped to ``[tau_min, tau_max]``.
-
-    Returns ``(rows, nrows, background)``.
+    Evaporates every stored edge and the background (``tau <- rho tau``, rho =
+    ``persistence``), then adds the share of each tour of ``depositors`` (a :class:`Tours`;
+    an empty range deposits nothing) by ``model`` as in :func:`deposit`.  With ``bounded``
+    every value, the background included, is then clamped to ``[tau_min, tau_max]``.
+    Returns the pheromone store.
     """
+    slot, rows, nrows, background = pheromone
     evaporate(rows, nrows, persistence)
     background *= persistence
+    cells, dirs, offsets, _, costs = depositors
     for k in range(offsets.shape[0] - 1):
-        rows, nrows = deposit(slot, rows, nrows, background, cells, dirs, offsets[k],
-                              offsets[k + 1], model, q, costs[k], move_costs)
+        grown = deposit(Pheromone(slot, rows, nrows, background), cells, dirs, offsets[k],
+                        offsets[k + 1], model, q, costs[k], move_costs)
+        rows, nrows = grown.rows, grown.nrows
     if bounded:
         clamp(rows, nrows, tau_min, tau_max)
         if background < tau_min:
             background = tau_min
         elif background > tau_max:
             background = tau_max
-    return rows, nrows, background
+    return Pheromone(slot, rows, nrows, background)

@@ -53,12 +53,9 @@ _WORKSPACE = _Workspace()
 
 def solve_exact(problem: Problem, *, heuristic: bool = True):
     """Run the exact kernel; return ``(path_cells (n, 3), cost W, expanded)``."""
-    px, py, _ = problem.padded_shape
     state, g, parent = _WORKSPACE.get(problem.blocked.shape[0])
     flat, cost, expanded = _kernels.best_first_search(
-        problem.blocked, px, px * py, problem.start_flat, problem.goal_flat,
-        problem.move_offsets, problem.check_offsets, problem.check_counts,
-        problem.move_costs, problem.grid.cell_size, problem.cost.climb_weight,
+        problem.tables, problem.grid.cell_size, problem.cost.climb_weight,
         problem.cost.climb == "abs", heuristic, state, g, parent)
     return problem.from_flat(flat).reshape(-1, 3), float(cost), int(expanded)
 
@@ -68,9 +65,7 @@ def cost_to_go(problem: Problem) -> np.ndarray:
 
     Unreachable and occupied cells hold ``inf``.
     """
-    dist = _kernels.cost_to_go(problem.blocked, problem.goal_flat, problem.move_offsets,
-                               problem.check_offsets, problem.check_counts,
-                               problem.move_costs)
+    dist = _kernels.cost_to_go(problem.tables)
     return dist.reshape(problem.padded_shape, order="F")[1:-1, 1:-1, 1:-1]
 
 

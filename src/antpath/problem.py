@@ -12,6 +12,7 @@ import itertools
 
 import numpy as np
 
+from ._kernels import Tables
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid, _as_index
@@ -113,6 +114,17 @@ class Problem:
         for table in (self.strides, self.move_offsets, self.check_offsets,
                       self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
             table.setflags(write=False)
+        self._tables = Tables(self.blocked, px, px * py, self.start_flat, self.goal_flat,
+                              self.move_offsets, self.check_offsets, self.check_counts,
+                              self.move_costs)
+
+    @property
+    def tables(self) -> Tables:
+        """The flat tables every kernel of :mod:`antpath._kernels` takes, as one named tuple:
+        ``blocked``, the flat strides ``px`` (of y) and ``pxy`` (of z), ``start`` and ``goal``
+        as flat cells, ``move_offsets``, ``check_offsets``, ``check_counts`` and
+        ``move_costs``."""
+        return self._tables
 
     def to_flat(self, cells):
         """Flat index in the padded kernel layout of one 0-based cell (an int) or of an

@@ -1,8 +1,9 @@
 """The ant colony: one engine (:mod:`.engine`), the rules it is composed of (:mod:`.rules`)
-and the named variants built from them (:mod:`.presets`).  Its hot loops live in the
-private compiled module :mod:`antpath._kernels`."""
+and the named variants built from them (:mod:`.presets`); the visibility table of eq. 4
+(:mod:`.visibility`) and the corridor local search (:mod:`.local_search`).  Its hot loops
+live in the private compiled module :mod:`antpath._kernels`."""
 
-from .engine import FLAT_PARAMS, AntColony, eta_pow_table, resolve_seed, visibility_table
+from .engine import FLAT_PARAMS, AntColony, resolve_seed
 from .presets import PRESETS, preset, preset_names
 from .rules import (
     COLONY_PARAMS,
@@ -21,6 +22,7 @@ from .rules import (
     Transition,
     flat_params,
 )
+from .visibility import eta_pow_table, visibility_table
 
 __all__ = [
     "AntColony", "COLONY_PARAMS", "Construction", "DEAD_END_POLICIES", "DEPOSITORS",

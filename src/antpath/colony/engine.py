@@ -3,30 +3,64 @@
 :class:`AntColony` runs the loop of paper sec. 3 -- construct ``m`` tours, update pheromone,
 record the iteration -- with each rule (transition, local update, global update, MAX-MIN
 bounds, construction, stop, local search) given as a frozen object from
-:mod:`antpath.aco_rules`.  The named variants (Ant System, ACS, MMAS, the paper's modified
-algorithm) are presets in :mod:`antpath.presets`.
+:mod:`antpath.colony.rules`.  The named variants (Ant System, ACS, MMAS, the paper's modified
+algorithm) are presets in :mod:`antpath.colony.presets`.
 
 The hot loops (tours, evaporation, deposit, clamping) run in :mod:`antpath._kernels`.  All
 randomness comes from one ``numpy.random.Generator`` seeded per run: each iteration draws one
 64-bit seed per ant, which fixes that ant's whole random stream, so the same seed gives the
 same result bit for bit.
+
+Where each piece of the paper (sec. 3.2-3.3) is computed:
+
+======================================  ===================================================
+paper                                   computed by
+======================================  ===================================================
+tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a cell is tabu when it holds
+                                        the ant's stamp; stamps from :func:`_first_stamp`)
+``allowed`` (free, not tabu, legal)     ``_kernels.candidate_weights``
+dead end (no allowed cell)              ``_kernels.walk_ant``: backtrack or discard
+                                        (``Construction.dead_end``), step cap
+                                        :meth:`AntColony._step_cap`
+m ants per iteration                    ``_kernels.construct``
+iteration-best path                     ``_kernels.construct`` (the cheapest ant) and
+                                        :meth:`AntColony._iteration_best` (local search)
+eq. 4  ``p_ij = tau^a eta^b / sum``     weights ``_kernels.candidate_weights``, with
+                                        ``eta^b`` from :func:`.visibility.visibility_table`;
+                                        the roulette draw ``_kernels.choose``
+eq. 5  greedy with probability q0       ``_kernels.choose``
+eq. 6  local update (ACS)               ``_kernels.walk_ant`` (``TourRule.local_xi``);
+                                        its ``tau0`` from :meth:`AntColony._tour_rule`
+eq. 7  ``tau <- rho tau + delta``       ``_kernels.global_update`` (``_kernels.evaporate``)
+eq. 8  ``delta = sum_k delta^k``        ``_kernels.global_update`` over the depositing
+                                        tours of :meth:`AntColony._depositors`
+eq. 9  ``delta^k = Q / L(k)``           ``_kernels.deposit`` (model 0, ant-cycle; 1 and 2
+                                        are Dorigo's ant-quantity and ant-density)
+eq. 10 ``W = L + h k``                  :class:`antpath.cost.CostModel` (the edge costs
+                                        ``Problem.move_costs``, summed per tour in
+                                        ``_kernels.walk_ant``)
+initial ``tau0`` / ``tau_max``          :meth:`AntColony._initial_pheromone`
+``tau_max``, ``tau_min`` (MAX-MIN)      ``MaxMinBounds.tau_max`` / ``tau_min`` via
+                                        :meth:`AntColony._pheromone_bounds`; the clamp in
+                                        ``_kernels.global_update`` (``_kernels.clamp``)
+======================================  ===================================================
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .. import _kernels
+from .._kernels import Pheromone, TourRule, Tours, Workspace
 from ..cost import CostModel
 from ..errors import InvalidParameterError
-from ..exact import AStar
-from ..grid import VoxelGrid
 from ..problem import Problem
 from ..result import Result
+from .local_search import corridor_search
 from .rules import (
     OPTIONAL_RULES,
     RULES,
@@ -39,6 +73,7 @@ from .rules import (
     Transition,
     flat_params,
 )
+from .visibility import visibility_table
 
 __all__ = ["AntColony", "resolve_seed"]
 
@@ -209,196 +244,178 @@ class AntColony:
             ``"solved"`` with the best path found, or ``"not_found"`` when no ant reached the
             goal (which proves nothing about reachability).
         """
-        t0 = time.perf_counter()
-        if not isinstance(problem, Problem):
-            raise InvalidParameterError(
-                f"solve() needs a Problem, got {type(problem).__name__}")
-        if callback is not None and not callable(callback):
-            raise InvalidParameterError(f"callback must be callable, got {callback!r}")
+        started = time.perf_counter()
+        _check_solve_arguments(problem, callback)
         seed = resolve_seed(seed)
-        rng = np.random.default_rng(seed)
         params = self.get_params()
-        cs = problem.grid.cell_size
-        cost = problem.cost
-        px, py, _ = problem.padded_shape
-        pxy = px * py
-        tr, gu, bounds, stop = self.transition, self.global_update, self.bounds, self.stop
-        m = int(self.ants)
-
         if problem.start == problem.goal:
-            path = np.asarray([problem.start], np.int64)
-            return Result("solved", self.name, problem, path, 0.0, 0.0, 0.0, seed, params,
-                          time.perf_counter() - t0, stats={"iterations": 0,
-                                                           "best_iteration": 0,
-                                                           "stop_reason": "start_is_goal"})
+            return Result("solved", self.name, problem, np.asarray([problem.start], np.int64),
+                          0.0, 0.0, 0.0, seed, params, time.perf_counter() - started,
+                          stats={"iterations": 0, "best_iteration": 0,
+                                 "stop_reason": "start_is_goal"})
 
-        w_lb = cost.lower_bound(problem.start, problem.goal, cs)
-        if bounds is not None:
-            tau_init = bounds.tau_max(gu.q, gu.rho, w_lb)
-        else:
-            tau_init = self.tau0 if self.tau0 is not None else gu.q / w_lb
-        local_xi = self.local_update.xi if self.local_update is not None else 0.0
-        local_tau0 = 0.0
-        if self.local_update is not None:
-            local_tau0 = self.local_update.tau0 if self.local_update.tau0 is not None \
-                else tau_init
-        n_free = problem.grid.n_cells - problem.grid.n_occupied
-        max_steps = self.construction.max_steps
-        if max_steps is None:
-            octile = CostModel(climb_weight=0).lower_bound(problem.start, problem.goal)
-            max_steps = default_max_steps(n_free, octile)
-        backtrack = self.construction.dead_end == "backtrack"
+        initial_pheromone = self._initial_pheromone(problem)
+        free_cells = problem.grid.n_cells - problem.grid.n_occupied  # a count over the map
+        max_steps = self._step_cap(problem, free_cells)
+        rule = self._tour_rule(problem, initial_pheromone, max_steps)
+        pheromone = _new_pheromone(problem, initial_pheromone)
         # a tour is a simple path, so its stack never holds more than the free cells
-        stack = min(max_steps, n_free) + 1
-
-        n = problem.blocked.shape[0]
-        slot = np.full(n, -1, np.int32)  # int32: 4 bytes a cell even on 60 M-cell maps
-        rows = np.empty((1024, 26), np.float64)
-        nrows = 0
-        background = tau_init
-        tabu = np.zeros(n, np.int32)
-        move_mask = np.zeros(n, np.uint32)  # legal moves per cell, filled as ants arrive
+        workspace, tours = _new_workspace(problem, min(max_steps, free_cells) + 1, self.ants)
+        progress = _Progress()
+        history = _History()
+        bounds = None  # MAX-MIN (tau_min, tau_max): they follow the best tour
         stamp = 1
-        work_cells = np.empty(stack, np.int64)
-        work_dirs = np.empty(stack, np.int64)
-        store_cells = np.empty(1024, np.int64)
-        store_dirs = np.empty(1024, np.int64)
-        offsets = np.empty(m + 1, np.int64)
-        reached = np.empty(m, np.bool_)
-        costs = np.empty(m, np.float64)
-        eta_pow, log_weights = visibility_table(problem.grid.shape, cs, tr.alpha, tr.beta)
-        dir_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
-
-        best_cost = math.inf
-        best_cells = best_dirs = None
-        best_iteration = 0
-        tau_min, tau_max = 0.0, math.inf
-        hist = {k: [] for k in ("best_cost", "iteration_best_cost", "mean_cost", "n_reached",
-                                "tau_min", "tau_max")}
         stop_reason = "iterations"
-        since_improvement = 0
-        since_reinit = 0
-        it = 0
-        for it in range(1, stop.iterations + 1):
-            if (it - 1) % _SEED_BLOCK == 0:  # the same stream as one draw per iteration
-                block = rng.integers(0, 2**63 - 1, dtype=np.int64,
-                                     size=(min(_SEED_BLOCK, stop.iterations - it + 1), m))
-                block = block.astype(np.uint64)
-            seeds = block[(it - 1) % _SEED_BLOCK]
-            if stamp + m >= 2**31:  # int32 stamps: start afresh long before they wrap
-                tabu[:] = 0
-                stamp = 1
-            rows, nrows, store_cells, store_dirs = _kernels.construct(
-                problem.blocked, px, pxy, problem.start_flat, problem.goal_flat,
-                problem.move_offsets, problem.check_offsets, problem.check_counts,
-                problem.move_costs, slot, rows, nrows, background, tr.alpha, eta_pow,
-                log_weights, tr.q0, tabu, stamp, seeds, max_steps, backtrack, local_xi,
-                local_tau0, work_cells, work_dirs, store_cells, store_dirs, offsets, reached,
-                costs, move_mask)
-            stamp += m
-            ok = np.flatnonzero(reached)
-            it_cost = math.inf
-            it_cells = it_dirs = None
-            if ok.size:
-                k = int(ok[np.argmin(costs[ok])])
-                it_cost = float(costs[k])
-                it_cells = store_cells[offsets[k]:offsets[k + 1]].copy()
-                it_dirs = store_dirs[offsets[k]:offsets[k + 1] - 1].copy()
-                if self.local_search is not None:
-                    improved = _corridor_search(problem, it_cells, self.local_search.radius)
-                    if improved is not None and improved[1] < it_cost:
-                        it_cells, it_cost = improved
-                        it_dirs = np.asarray([dir_of_offset[int(o)]
-                                              for o in np.diff(it_cells)], np.int64)
-            if it_cost < best_cost:
-                best_cost, best_cells, best_dirs = it_cost, it_cells, it_dirs
-                best_iteration = it
-                since_improvement = 0
-                since_reinit = 0
-            else:
-                since_improvement += 1
-                since_reinit += 1
-
-            # ---- global update: evaporation (eq. 7), deposits (eqs. 8-9), MAX-MIN clamp
-            if gu.depositors == "all":  # ants that missed the goal hold empty ranges
-                dep = (store_cells, store_dirs, offsets, costs)
-            elif gu.depositors == "iteration_best":
-                dep = _one_path(it_cells, it_dirs, it_cost)
-            else:
-                dep = _one_path(best_cells, best_dirs, best_cost)
-            bounded = bounds is not None and best_cells is not None
-            if bounded:
-                tau_max = bounds.tau_max(gu.q, gu.rho, best_cost)
-                tau_min = bounds.tau_min(tau_max, len(best_cells) - 1)
-            rows, nrows, background = _kernels.global_update(
-                slot, rows, nrows, background, gu.rho, *dep, _MODEL_CODES[gu.model], gu.q,
-                problem.move_costs, bounded, tau_min, tau_max)
-            if bounded:
-                if bounds.reinit_after is not None and since_reinit >= bounds.reinit_after:
-                    slot[slot >= 0] = -1
-                    nrows = 0
-                    background = tau_max
-                    since_reinit = 0
-                hist_min, hist_max = tau_min, tau_max
-            else:
-                stored = rows[:nrows]
-                hist_min = min(background, float(stored.min())) if nrows else background
-                hist_max = max(background, float(stored.max())) if nrows else background
-
-            hist["best_cost"].append(best_cost)
-            hist["iteration_best_cost"].append(it_cost)
-            hist["mean_cost"].append(float(costs[ok].mean()) if ok.size else math.nan)
-            hist["n_reached"].append(int(ok.size))
-            hist["tau_min"].append(hist_min)
-            hist["tau_max"].append(hist_max)
-
-            if callback is not None and callback({"iteration": it,
-                                                  "iterations": stop.iterations,
-                                                  "best_cost": best_cost}):
-                stop_reason = "callback"
-                break
-            if stop.target_cost is not None and best_cost <= stop.target_cost:
-                stop_reason = "target_cost"
-                break
-            if stop.patience is not None and since_improvement >= stop.patience:
-                stop_reason = "patience"
-                break
-            if stop.time_limit is not None and time.perf_counter() - t0 >= stop.time_limit:
-                stop_reason = "time_limit"
+        iteration = 0
+        all_seeds = _ant_seeds(np.random.default_rng(seed), self.stop.iterations, self.ants)
+        for iteration, seeds in enumerate(all_seeds, start=1):
+            stamp = _first_stamp(workspace, stamp, self.ants)
+            pheromone, tours, cheapest = _kernels.construct(problem.tables, pheromone, rule,
+                                                            workspace, tours, stamp, seeds)
+            stamp += self.ants
+            iteration_best = self._iteration_best(problem, tours, cheapest)
+            if progress.update(iteration_best, iteration):
+                bounds = self._pheromone_bounds(progress.best)
+            pheromone = self._global_update(problem, pheromone, tours, iteration_best,
+                                            progress, bounds)
+            history.record(progress.best.cost, iteration_best.cost, tours, pheromone, bounds)
+            reason = self._stop_reason(iteration, progress, started, callback)
+            if reason is not None:
+                stop_reason = reason
                 break
 
-        history = {k: np.asarray(v, dtype=float if k != "n_reached" else np.int64)
-                   for k, v in hist.items()}
-        for k in ("best_cost", "iteration_best_cost"):
-            history[k][~np.isfinite(history[k])] = np.nan
-        stats = {"iterations": it, "best_iteration": best_iteration,
+        stats = {"iterations": iteration, "best_iteration": progress.best_iteration,
                  "stop_reason": stop_reason, "max_steps": max_steps,
-                 "pheromone_rows": int(nrows)}
-        elapsed = time.perf_counter() - t0
-        if best_cells is None:
+                 "pheromone_rows": int(pheromone.nrows)}
+        return self._result(problem, progress.best, history.as_arrays(), stats, seed, params,
+                            started)
+
+    # ------------------------------------------------------------ the steps of solve
+    def _initial_pheromone(self, problem: Problem) -> float:
+        """Pheromone on every edge before the first iteration (sec. 3.3).
+
+        With MAX-MIN bounds ``tau_max`` of the lower bound ``W_lb`` from start to goal;
+        without, ``tau0`` or ``Q / W_lb`` (one ant-cycle deposit of a path that cheap).
+        """
+        deposit = self.global_update
+        lower_bound = problem.cost.lower_bound(problem.start, problem.goal,
+                                               problem.grid.cell_size)
+        if self.bounds is not None:
+            return float(self.bounds.tau_max(deposit.q, deposit.rho, lower_bound))
+        return float(self.tau0 if self.tau0 is not None else deposit.q / lower_bound)
+
+    def _step_cap(self, problem: Problem, free_cells: int) -> int:
+        """The most moves an ant makes: ``Construction.max_steps`` or
+        :func:`default_max_steps`."""
+        if self.construction.max_steps is not None:
+            return self.construction.max_steps
+        straight = CostModel(climb_weight=0).lower_bound(problem.start, problem.goal)
+        return default_max_steps(free_cells, straight)
+
+    def _tour_rule(self, problem: Problem, initial_pheromone: float,
+                   max_steps: int) -> TourRule:
+        """How an ant builds its tour: transition (eqs. 4-5), local update (eq. 6), dead
+        ends and step cap, as the kernels take them."""
+        transition, local = self.transition, self.local_update
+        eta_pow, log_weights = visibility_table(problem.grid.shape, problem.grid.cell_size,
+                                                transition.alpha, transition.beta)
+        local_tau0 = 0.0
+        if local is not None:
+            local_tau0 = local.tau0 if local.tau0 is not None else initial_pheromone
+        return TourRule(alpha=transition.alpha, eta_pow_by_d2=eta_pow,
+                        log_weights=log_weights, q0=transition.q0, max_steps=max_steps,
+                        backtrack=self.construction.dead_end == "backtrack",
+                        local_xi=local.xi if local is not None else 0.0,
+                        local_tau0=local_tau0)
+
+    def _iteration_best(self, problem: Problem, tours: Tours, cheapest: int) -> _Tour:
+        """The tour of ant ``cheapest`` (the cheapest to reach the goal; -1: none did),
+        improved by the local search when it is on.
+
+        The tour may be a view into ``tours``, valid until the next construction.
+        """
+        if cheapest < 0:
+            return _Tour()
+        first, end = tours.offsets[cheapest], tours.offsets[cheapest + 1]
+        best = _Tour(float(tours.costs[cheapest]), tours.cells[first:end],
+                     tours.dirs[first:end - 1])
+        if self.local_search is not None:
+            improved = corridor_search(problem, best.cells, self.local_search.radius)
+            if improved is not None and improved[1] < best.cost:
+                cells, cost = improved
+                best = _Tour(cost, cells, _moves_along(problem, cells))
+        return best
+
+    def _pheromone_bounds(self, best: _Tour) -> tuple[float, float] | None:
+        """``(tau_min, tau_max)`` of the MAX-MIN bounds for the best-so-far tour; ``None``
+        when unbounded."""
+        if self.bounds is None:
+            return None
+        tau_max = self.bounds.tau_max(self.global_update.q, self.global_update.rho, best.cost)
+        return self.bounds.tau_min(tau_max, len(best.cells) - 1), tau_max
+
+    def _depositors(self, tours: Tours, iteration_best: _Tour, best: _Tour) -> Tours:
+        """The tours that deposit (eq. 8): every ant's, the iteration best or the best so
+        far (``GlobalUpdate.depositors``)."""
+        who = self.global_update.depositors
+        if who == "all":  # ants that missed the goal hold empty ranges
+            return tours
+        return _as_tours(iteration_best if who == "iteration_best" else best)
+
+    def _global_update(self, problem: Problem, pheromone: Pheromone, tours: Tours,
+                       iteration_best: _Tour, progress: _Progress,
+                       bounds: tuple[float, float] | None) -> Pheromone:
+        """Evaporation (eq. 7), deposits (eqs. 8-9), the MAX-MIN clamp to ``bounds``
+        (``None``: unbounded, or no tour yet) and reset."""
+        deposit = self.global_update
+        tau_min, tau_max = bounds if bounds is not None else (0.0, math.inf)
+        pheromone = _kernels.global_update(
+            pheromone, self._depositors(tours, iteration_best, progress.best),
+            problem.move_costs, deposit.rho, _MODEL_CODES[deposit.model], deposit.q,
+            bounds is not None, tau_min, tau_max)
+        if bounds is not None and self.bounds.reinit_after is not None \
+                and progress.since_reinit >= self.bounds.reinit_after:
+            pheromone = _reset_pheromone(pheromone, tau_max)
+            progress.since_reinit = 0
+        return pheromone
+
+    def _stop_reason(self, iteration: int, progress: _Progress, started: float,
+                     callback) -> str | None:
+        """Why the run stops after ``iteration``, or ``None`` to go on (the stop rule and
+        the callback; running out of iterations ends the loop itself)."""
+        stop, best_cost = self.stop, progress.best.cost
+        if callback is not None and callback({"iteration": iteration,
+                                              "iterations": stop.iterations,
+                                              "best_cost": best_cost}):
+            return "callback"
+        if stop.target_cost is not None and best_cost <= stop.target_cost:
+            return "target_cost"
+        if stop.patience is not None and progress.since_improvement >= stop.patience:
+            return "patience"
+        if stop.time_limit is not None and time.perf_counter() - started >= stop.time_limit:
+            return "time_limit"
+        return None
+
+    def _result(self, problem: Problem, best: _Tour, history: dict, stats: dict, seed: int,
+                params: dict, started: float) -> Result:
+        """The run's record: the best tour in cells with its cost and parts, or
+        ``"not_found"``."""
+        elapsed = time.perf_counter() - started
+        if best.cells is None:
             return Result("not_found", self.name, problem, np.empty((0, 3), np.int64),
                           math.nan, math.nan, math.nan, seed, params, elapsed,
                           history=history, stats=stats)
-        path = problem.from_flat(best_cells).reshape(-1, 3)
-        parts = cost.path_cost(path, cs)
-        return Result("solved", self.name, problem, path, best_cost, parts.length,
+        path = problem.from_flat(best.cells).reshape(-1, 3)
+        parts = problem.cost.path_cost(path, problem.grid.cell_size)
+        return Result("solved", self.name, problem, path, best.cost, parts.length,
                       parts.climb, seed, params, elapsed, history=history, stats=stats)
 
 
+MAX_ANTS = 1_000_000
 _SEED_BLOCK = 64  # iterations whose ant seeds are drawn at once
 _MODEL_CODES = {"ant_cycle": 0, "ant_quantity": 1, "ant_density": 2}
-_NO_PATH = (np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
-            np.empty(0, np.float64))
-
-
-def _one_path(cells, dirs, cost):
-    """One depositing path in the flat layout of :func:`antpath._kernels.global_update`."""
-    if cells is None:
-        return _NO_PATH
-    return cells, dirs, np.array([0, len(cells)], np.int64), np.array([cost], np.float64)
-
-
-MAX_ANTS = 1_000_000
+_HISTORY_KEYS = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_min",
+                 "tau_max")
 
 
 def default_max_steps(n_free: int, octile: float) -> int:
@@ -411,58 +428,134 @@ def default_max_steps(n_free: int, octile: float) -> int:
     return int(min(2 * n_free, max(20_000, 1000 + 100 * math.ceil(octile))))
 
 
-def _log_eta(shape, cell_size: float):
-    d2max = sum((int(s) - 1) ** 2 for s in shape)
-    with np.errstate(divide="ignore"):
-        return np.log(cell_size * np.sqrt(np.arange(d2max + 1, dtype=np.float64)))
+@dataclass
+class _Tour:
+    """A tour as flat cells and moves with its cost W; no tour when ``cells`` is None."""
+
+    cost: float = math.inf
+    cells: np.ndarray | None = None
+    dirs: np.ndarray | None = None
 
 
-def _eta_table(logd: np.ndarray, beta: float, log: bool) -> np.ndarray:
-    with np.errstate(invalid="ignore"):  # d = 0 (index 0) with beta = 0; overwritten below
-        table = -beta * logd if log else np.exp(-beta * logd)
-    table[0] = np.inf  # never read: the goal itself is taken, not weighed
-    return table
+@dataclass
+class _Progress:
+    """The best tour so far and the counters the stop rule and the MAX-MIN reset read."""
+
+    best: _Tour = field(default_factory=_Tour)
+    best_iteration: int = 0
+    since_improvement: int = 0
+    since_reinit: int = 0
+
+    def update(self, iteration_best: _Tour, iteration: int) -> bool:
+        """Count the iteration; whether its best tour is the new best so far."""
+        if iteration_best.cost < self.best.cost:
+            # a copy: the iteration's tour may be a view into the reused tour store
+            self.best = _Tour(iteration_best.cost, iteration_best.cells.copy(),
+                              iteration_best.dirs.copy())
+            self.best_iteration = iteration
+            self.since_improvement = self.since_reinit = 0
+            return True
+        self.since_improvement += 1
+        self.since_reinit += 1
+        return False
 
 
-def eta_pow_table(shape, cell_size: float, beta: float, *, log: bool = False) -> np.ndarray:
-    """``eta**beta = d**-beta`` (paper eq. 4) for every squared cell distance in the grid.
+class _History:
+    """Per-iteration records (one row of :data:`_HISTORY_KEYS` each), turned into the
+    Result's arrays at the end."""
 
-    With ``log`` the table holds ``-beta * log(d)`` for the kernel's log-space weighing.
-    """
-    return _eta_table(_log_eta(shape, cell_size), beta, log)
+    def __init__(self):
+        self.rows: list[tuple] = []
+
+    def record(self, best_cost: float, iteration_best_cost: float, tours: Tours,
+               pheromone: Pheromone, bounds: tuple[float, float] | None) -> None:
+        if bounds is not None:
+            tau_min, tau_max = bounds
+        else:  # the extremes of the store, the background included
+            tau_min = tau_max = pheromone.background
+            if pheromone.nrows:
+                stored = pheromone.rows[:pheromone.nrows]
+                tau_min = min(tau_min, float(stored.min()))
+                tau_max = max(tau_max, float(stored.max()))
+        finished_costs = tours.costs[tours.reached]
+        n_finished = finished_costs.size
+        # sum / count is numpy's own mean, without its overhead
+        mean_cost = float(finished_costs.sum()) / n_finished if n_finished else math.nan
+        self.rows.append((best_cost, iteration_best_cost, mean_cost, n_finished, tau_min,
+                          tau_max))
+
+    def as_arrays(self) -> dict[str, np.ndarray]:
+        columns = list(zip(*self.rows, strict=True)) or [()] * len(_HISTORY_KEYS)
+        arrays = {key: np.asarray(values, dtype=np.int64 if key == "n_reached" else float)
+                  for key, values in zip(_HISTORY_KEYS, columns, strict=True)}
+        for key in ("best_cost", "iteration_best_cost"):
+            arrays[key][~np.isfinite(arrays[key])] = np.nan
+        return arrays
 
 
-def visibility_table(shape, cell_size: float, alpha: float, beta: float):
-    """The eta table the colony's kernel needs, and whether it is in log space.
-
-    Log space is chosen when ``tau**alpha * eta**beta`` could leave float range.
-    """
-    logd = _log_eta(shape, cell_size)
-    span = beta * float(np.abs(logd[1:]).max()) if logd.size > 1 else 0.0
-    log = span > 300 or alpha > 20
-    return _eta_table(logd, beta, log), log
+def _check_solve_arguments(problem, callback) -> None:
+    if not isinstance(problem, Problem):
+        raise InvalidParameterError(f"solve() needs a Problem, got {type(problem).__name__}")
+    if callback is not None and not callable(callback):
+        raise InvalidParameterError(f"callback must be callable, got {callback!r}")
 
 
-def _corridor_search(problem: Problem, flat_cells: np.ndarray, radius: int):
-    """Exact optimum inside the cells within ``radius`` (Chebyshev) of a path.
+def _new_pheromone(problem: Problem, background: float) -> Pheromone:
+    """An empty pheromone store: every edge holds ``background``, no cell has a row yet."""
+    return Pheromone(slot=np.full(problem.blocked.shape[0], -1, np.int32),  # 4 B a cell
+                     rows=np.empty((1024, 26), np.float64), nrows=0, background=background)
 
-    Returns ``(flat_cells, cost)`` of the corridor optimum, or ``None`` if none is found.
-    """
-    cells = problem.from_flat(flat_cells).reshape(-1, 3)
-    shape = np.asarray(problem.grid.shape)
-    lo = np.maximum(cells.min(axis=0) - radius, 0)
-    hi = np.minimum(cells.max(axis=0) + radius + 1, shape)
-    sub = problem.grid.occupancy[lo[0]:hi[0], lo[1]:hi[1], lo[2]:hi[2]]
-    corridor = np.zeros(sub.shape, bool)
-    rel = cells - lo
-    for c in rel:
-        a = np.maximum(c - radius, 0)
-        b = c + radius + 1
-        corridor[a[0]:b[0], a[1]:b[1], a[2]:b[2]] = True
-    sub_grid = VoxelGrid(sub | ~corridor, cell_size=problem.grid.cell_size)
-    sub_problem = Problem(sub_grid, tuple(rel[0]), tuple(rel[-1]), cost=problem.cost,
-                          corner=problem.corner)
-    r = AStar().solve(sub_problem)
-    if not r.solved:
-        return None
-    return problem.to_flat(r.path + lo), r.cost
+
+def _reset_pheromone(pheromone: Pheromone, background: float) -> Pheromone:
+    """Every edge back to ``background`` (MAX-MIN reinitialisation); rows are dropped."""
+    pheromone.slot[pheromone.slot >= 0] = -1
+    return Pheromone(pheromone.slot, pheromone.rows, 0, background)
+
+
+def _new_workspace(problem: Problem, stack: int, ants: int) -> tuple[Workspace, Tours]:
+    """The ants' scratch arrays (a tour stack of ``stack`` cells) and the store of an
+    iteration's tours."""
+    n_cells = problem.blocked.shape[0]
+    workspace = Workspace(tabu=np.zeros(n_cells, np.int32),
+                          move_mask=np.zeros(n_cells, np.uint32),  # filled as ants arrive
+                          cells=np.empty(stack, np.int64), dirs=np.empty(stack, np.int64))
+    tours = Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
+                  offsets=np.empty(ants + 1, np.int64), reached=np.empty(ants, np.bool_),
+                  costs=np.empty(ants, np.float64))
+    return workspace, tours
+
+
+def _ant_seeds(rng: np.random.Generator, iterations: int, ants: int):
+    """Each iteration's 64-bit ant seeds, drawn ``_SEED_BLOCK`` iterations at a time (the
+    same stream as one draw per iteration)."""
+    for first in range(0, iterations, _SEED_BLOCK):
+        block = rng.integers(0, 2**63 - 1, dtype=np.int64,
+                             size=(min(_SEED_BLOCK, iterations - first), ants))
+        yield from block.astype(np.uint64)
+
+
+def _first_stamp(workspace: Workspace, stamp: int, ants: int) -> int:
+    """The tabu stamp of an iteration's first ant (ant ``k`` gets ``stamp + k``)."""
+    if stamp + ants >= 2**31:  # int32 stamps: start afresh long before they wrap
+        workspace.tabu[:] = 0
+        return 1
+    return stamp
+
+
+_REACHED = np.ones(1, np.bool_)  # read by no kernel of the global update
+_NO_TOURS = Tours(np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
+                  np.empty(0, np.bool_), np.empty(0, np.float64))
+
+
+def _as_tours(tour: _Tour) -> Tours:
+    """One tour (or none) in the layout of :func:`antpath._kernels.global_update`."""
+    if tour.cells is None:
+        return _NO_TOURS
+    return Tours(tour.cells, tour.dirs, np.array([0, len(tour.cells)], np.int64), _REACHED,
+                 np.array([tour.cost], np.float64))
+
+
+def _moves_along(problem: Problem, cells: np.ndarray) -> np.ndarray:
+    """The move numbers ``d`` of a path of flat cells."""
+    move_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
+    return np.asarray([move_of_offset[int(o)] for o in np.diff(cells)], np.int64)
