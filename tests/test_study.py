@@ -183,25 +183,17 @@ def dask_cluster():
     cluster.close()
 
 
-def test_same_rows_on_every_executor(tmp_path, dask_cluster):
+def test_same_rows_on_every_executor(tmp_path):
+    """This process, a pool of 1 and of 2, and a LocalCluster of two worker processes."""
+    pytest.importorskip("distributed")
     spec = spec_file(tmp_path, LAB.format(seeds=2))
     runs = {}
     for name, executor in (("inline", Inline()), ("pool1", ProcessPool(1)),
-                           ("pool2", ProcessPool(2)),
-                           ("dask", DaskExecutor(dask_cluster.scheduler_address))):
+                           ("pool2", ProcessPool(2)), ("local", make_executor(2, "local"))):
         run_study(spec, tmp_path / name, executor)
         runs[name] = without_timing(rows_of(tmp_path / name))
-    assert runs["inline"] == runs["pool1"] == runs["pool2"] == runs["dask"]
-    assert all(r["status"] == "solved" for r in runs["dask"])
-
-
-def test_a_local_cluster_of_two_worker_processes(tmp_path):
-    pytest.importorskip("distributed")
-    spec = spec_file(tmp_path, LAB.format(seeds=2))
-    run_study(spec, tmp_path / "pool", ProcessPool(2))
-    run_study(spec, tmp_path / "local", make_executor(2, "local"))
-    assert without_timing(rows_of(tmp_path / "pool")) == without_timing(
-        rows_of(tmp_path / "local"))
+    assert runs["inline"] == runs["pool1"] == runs["pool2"] == runs["local"]
+    assert all(r["status"] == "solved" for r in runs["local"])
 
 
 # ------------------------------------------------------------------ resume
@@ -366,6 +358,7 @@ def test_a_dask_worker_killed_mid_study(tmp_path, dask_cluster):
     assert outcome.errors == 0 and outcome.ran == outcome.tasks
 
 
+@pytest.mark.slow
 def test_a_pool_worker_killed_mid_study(tmp_path):
     spec = spec_file(tmp_path, BUSY.format(seeds=40))
     out = tmp_path / "out"
@@ -374,9 +367,10 @@ def test_a_pool_worker_killed_mid_study(tmp_path):
         "outcome", run_study(spec, out, ProcessPool(2))))
     t.start()
     _wait_for_parts(out, 4)
-    workers = [p for p in psutil.Process().children(recursive=True)
-               if "forkserver" not in " ".join(p.cmdline())
-               and "resource_tracker" not in " ".join(p.cmdline())]
+    # the pool's workers are forked by the fork server (and share its command line)
+    servers = [p for p in psutil.Process().children()
+               if "forkserver" in " ".join(p.cmdline())]
+    workers = [w for p in servers for w in p.children()]
     assert workers
     workers[0].kill()
     t.join(120)
@@ -433,3 +427,23 @@ def test_execute_hands_every_outcome_over_once(tmp_path):
         ex.close()
     assert sorted(seen) == sorted(t.task_id for t in tasks)
     assert not math.isnan(len(seen))
+
+
+def test_ctrl_c_keeps_every_finished_task(tmp_path):
+    spec = spec_file(tmp_path, BUSY.format(seeds=60))
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "antpath.cli", "study", str(spec), "--out", str(out),
+            "--workers", "2", "--quiet"]
+    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for_parts(out, 3)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130 and "interrupted" in err
+    kept = {r["task_id"] for p in (out / "parts").glob("part-*.parquet")
+            for r in read_table(p).to_pylist()}
+    outcome = run_study(spec, out, ProcessPool(2))
+    assert outcome.reused == len(kept) > 0   # (the A* references are the astar tasks)
+    assert len(rows_of(out)) == outcome.tasks == outcome.ran + outcome.reused

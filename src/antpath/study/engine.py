@@ -221,9 +221,8 @@ class DaskExecutor:
         self._client = self._cluster = None
 
     def abort(self) -> None:
-        if self._client is not None:
-            with contextlib.suppress(Exception):
-                self._client.cancel(list(self._maps.values()), force=True)
+        """Stop at once: closing the client releases every future it holds (the
+        scheduler drops them); a LocalCluster's workers end with it."""
         self.close()
 
 
