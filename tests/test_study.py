@@ -447,3 +447,33 @@ def test_ctrl_c_keeps_every_finished_task(tmp_path):
     outcome = run_study(spec, out, ProcessPool(2))
     assert outcome.reused == len(kept) > 0   # (the A* references are the astar tasks)
     assert len(rows_of(out)) == outcome.tasks == outcome.ran + outcome.reused
+
+
+def test_the_optimum_is_computed_once_per_scenario_without_an_astar_planner(tmp_path):
+    out = tmp_path / "out"
+    text = LAB.format(seeds=2).replace('[[planners]]\nname = "astar"\n', "")
+    outcome = run_study(spec_file(tmp_path, text), out, Inline())
+    rows = rows_of(out)
+    assert {r["planner"] for r in rows} == {"paper"} and outcome.tasks == len(rows) == 8
+    assert outcome.ran == len(rows) + 2          # one A* reference per scenario, not per row
+    for case in ("case1", "case2"):
+        assert len({r["optimum"] for r in rows if r["scenario"] == case}) == 1
+
+
+def test_a_batch_carries_no_map(tmp_path):
+    import pickle
+
+    if not (MAI / "DA1.3dmap").exists():
+        pytest.skip("needs the Moving AI data")
+    spec = load_spec(spec_file(tmp_path, f"""
+[[maps]]
+path = "{MAI / 'DA1.3dmap'}"
+scenarios = "{MAI / 'DA1.3dmap.3dscen'}"
+lines = [0, 1, 2, 3]
+[[planners]]
+name = "paper"
+"""))
+    payload = grid_payload(spec.maps[0].grid)
+    tasks, _ = build_tasks(spec, {"DA1": payload.key})
+    assert len(pickle.dumps(tasks)) < 8_000          # DA1 itself packs to 7.8 MB
+    assert payload.bits.nbytes > 7_000_000
