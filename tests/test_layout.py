@@ -108,6 +108,7 @@ ALLOWED_IMPORTERS = {
     "antpath.cli": ("antpath.cli",),
     "antpath.study": ("antpath.cli", "antpath.study"),
     "antpath.viz": ("antpath.cli", "antpath.study", "antpath.viz"),
+    "antpath.tour": ("antpath.cli", "antpath.tour"),
 }
 
 

@@ -32,10 +32,23 @@ from .colony import (
     walk_ant,
 )
 from .grid import Tables
-from .search import best_first_search, cost_to_go
+from .search import best_first_search, cost_to_go, dijkstra_to_targets
+from .tour import (
+    construct_tour,
+    deposit_tour,
+    held_karp,
+    local_search,
+    nearest_neighbour_tour,
+    run_ants,
+    tour_cost,
+)
 
 __all__ = [
     "Pheromone", "Tables", "TourRule", "Tours", "Workspace", "best_first_search",
     "candidate_weights", "choose", "clamp", "construct", "cost_to_go", "deposit", "ensure_row",
     "evaporate", "global_update", "walk_ant",
+]
+__all__ += [
+    "construct_tour", "deposit_tour", "dijkstra_to_targets", "held_karp", "local_search",
+    "nearest_neighbour_tour", "run_ants", "tour_cost",
 ]

@@ -152,3 +152,68 @@ def cost_to_go(tables):
                 _sift_up(hf, hg, hn, size)
                 size += 1
     return dist
+
+
+@njit(cache=True, nogil=True)
+def dijkstra_to_targets(tables, targets, state, g):
+    """Exact cost W from ``tables.start`` to each flat cell of ``targets`` (sorted, unique);
+    ``inf`` for a target that cannot be reached.
+
+    Dijkstra that stops once every target is settled, so one call per waypoint gives a row
+    of the tour's leg matrix.  ``state`` (all zero, left all zero) and ``g`` are the caller's
+    workspace as long as ``blocked``; the kernel releases the GIL, so threads each with their
+    own workspace run rows side by side.  Returns ``(costs, expanded)``.
+    """
+    blocked, _, _, start, _, move_offsets, check_offsets, check_counts, move_costs = tables
+    n_targets = targets.shape[0]
+    out = np.full(n_targets, _INF)
+    touched = np.empty(1024, np.int64)
+    cap = 1024
+    hf = np.empty(cap, np.float64)
+    hg = np.empty(cap, np.float64)
+    hn = np.empty(cap, np.int64)
+    g[start] = 0.0
+    state[start] = 1
+    touched[0] = start
+    n_touched = 1
+    hf[0], hg[0], hn[0] = 0.0, 0.0, start
+    size = 1
+    expanded = 0
+    remaining = n_targets
+    while size > 0 and remaining > 0:
+        u, gu = hn[0], hg[0]
+        size -= 1
+        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
+        _sift_down(hf, hg, hn, size)
+        if state[u] == 2:
+            continue
+        state[u] = 2
+        expanded += 1
+        t = np.searchsorted(targets, u)
+        if t < n_targets and targets[t] == u:
+            out[t] = gu
+            remaining -= 1
+        for d in range(26):
+            v = u + move_offsets[d]
+            sv = state[v]
+            if blocked[v] or sv == 2:
+                continue
+            if not _legal(blocked, u, d, check_offsets, check_counts):
+                continue
+            gv = gu + move_costs[d]
+            if sv == 0 or gv < g[v]:
+                if sv == 0:
+                    if n_touched == touched.shape[0]:
+                        touched = _grow(touched, n_touched)
+                    touched[n_touched] = v
+                    n_touched += 1
+                state[v] = 1
+                g[v] = gv
+                if size == hf.shape[0]:
+                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+                hf[size], hg[size], hn[size] = gv, gv, v
+                _sift_up(hf, hg, hn, size)
+                size += 1
+    for i in range(n_touched):
+        state[touched[i]] = 0
+    return out, expanded

@@ -1,0 +1,245 @@
+"""Inspection tours on a voxel map: :func:`plan_tour` and what it returns.
+
+``plan_tour`` reads top to bottom: check the waypoints, the exact leg-cost matrix
+(:mod:`.legs`), the visiting order (:mod:`.order`: Held-Karp when small, else the ant
+colony), the flown legs (A* paths whose costs are the matrix's), the whole flight, and its
+validation (:func:`validate_tour`) -- a tour that fails it is never returned.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from ..cost import CostModel
+from ..errors import InvalidParameterError, InvalidProblemError
+from ..grid import VoxelGrid
+from ..problem import Problem
+from ..result import Result, _plain
+from ..validate import PathInvalid, validate_path
+from .colony import TOUR_PRESETS, TourColony
+from .legs import check_waypoints, leg_matrix, leg_path
+from .order import solve_order
+
+__all__ = ["TourResult", "plan_tour", "validate_tour"]
+
+
+@dataclass
+class TourResult:
+    """One inspection tour: the visiting order, the flown path and its cost.
+
+    Attributes
+    ----------
+    order : list of int
+        Waypoint indices (0-based, in input order) in visiting order.
+    path : ndarray (n, 3)
+        Cells of the whole flight, from the start (or the first waypoint) through every
+        waypoint in ``order`` (and back when ``closed``).
+    cost, length, climb : float
+        W = L + k·h of the flight (paper eq. 10), its length L and climb h in metres.
+    legs : list of float
+        W of each leg in flying order; they sum to ``cost``.
+    leg_ends : list of int
+        Index in ``path`` where each leg ends (the waypoint it reaches).
+    """
+
+    status: str
+    order: list[int]
+    path: np.ndarray
+    cost: float
+    length: float
+    climb: float
+    legs: list[float]
+    leg_ends: list[int]
+    waypoints: np.ndarray
+    start: tuple[int, int, int] | None
+    closed: bool
+    problem: Problem = field(repr=False)
+    seed: int | None
+    params: dict[str, Any]
+    elapsed_s: float
+    leg_costs: np.ndarray = field(repr=False)
+    stats: dict[str, Any] = field(default_factory=dict)
+    history: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+    @property
+    def stops(self) -> np.ndarray:
+        """The cells the flight stops at, in order (start, waypoints, end)."""
+        return self.path[[0, *self.leg_ends]] if self.leg_ends else self.path[:1]
+
+    def as_result(self) -> Result:
+        """The flight as a plain :class:`~antpath.result.Result` (start = first cell, goal =
+        last), for smoothing, export and figures."""
+        return Result(self.status, "tour", self.problem, self.path, self.cost, self.length,
+                      self.climb, self.seed, self.params, self.elapsed_s,
+                      history=self.history, stats=self.stats)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON record (keys in ``docs/tour.md``)."""
+        return _plain({
+            "status": self.status, "order": self.order, "path": self.path,
+            "cost": self.cost, "length": self.length, "climb": self.climb,
+            "legs": self.legs, "leg_ends": self.leg_ends, "seed": self.seed,
+            "params": self.params, "elapsed_s": self.elapsed_s,
+            "waypoints": self.waypoints, "start": list(self.start) if self.start else None,
+            "closed": self.closed, "problem": self.problem.to_dict(),
+            "leg_costs": self.leg_costs, "stats": self.stats,
+        })
+
+
+def _cells(waypoints) -> np.ndarray:
+    try:
+        w = np.asarray(waypoints)
+        ok = w.size > 0 and w.size % 3 == 0 and np.all(np.equal(np.mod(w, 1), 0))
+    except TypeError:
+        ok = False
+    if not ok:
+        raise InvalidProblemError("waypoints must be a non-empty list of x,y,z cells (whole "
+                                  "numbers)")
+    return w.astype(np.int64).reshape(-1, 3)
+
+
+def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
+              cost: CostModel | None = None, corner: str = "strict", seed: int | None = 0,
+              time_limit: float | None = None, method: str = "auto",
+              colony: TourColony | None = None, workers: int | None = None) -> TourResult:
+    """Plan one flight that visits every waypoint once (and returns, when ``closed``).
+
+    Parameters
+    ----------
+    grid : VoxelGrid
+    waypoints : (n, 3) cells, 0-based
+    start : cell, optional
+        Where the flight starts (and ends, when closed); default the first waypoint of the
+        order found (for a closed tour, waypoint 0).
+    closed : bool
+        Fly back to the start.
+    cost : CostModel, optional
+        W = L + k·h; with ``climb_weight > 0`` legs are asymmetric (ascent is charged,
+        descent is not) and the order is solved as an asymmetric TSP.
+    corner : {"strict", "loose"}
+    seed : int, optional
+        The colony's seed (recorded also when Held-Karp solves the order).
+    time_limit : float, optional
+        Seconds the colony may run.
+    method : {"auto", "exact", "colony"}
+        ``auto``: Held-Karp for small tours (up to 13 waypoints on an open tour with a
+        start, 15 on a closed one), the colony beyond.
+    colony : TourColony, optional
+        Default the ``mmas`` preset.
+    workers : int, optional
+        Threads for the leg searches and the ants; default the machine's cores.
+
+    Raises
+    ------
+    InvalidProblemError
+        A waypoint outside the grid, inside an obstacle, or walled in (named).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath import VoxelGrid, CostModel
+    >>> g = VoxelGrid(np.zeros((5, 5, 1), bool))
+    >>> t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0), (0, 4, 0)],
+    ...               cost=CostModel(climb_weight=0))
+    >>> t.order, round(t.cost, 6), len(t.legs)
+    ([0, 3, 1, 2], 16.0, 4)
+    """
+    t0 = time.perf_counter()
+    cells = _cells(waypoints)
+    names = [f"waypoint {i}" for i in range(len(cells))]
+    node_cells, node_names = cells, names
+    if start is not None:
+        s = _cells(start)
+        if len(s) != 1:
+            raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
+        node_cells = np.concatenate([s, cells])
+        node_names = ["start", *names]
+    check_waypoints(grid, node_cells, node_names)
+    cost = cost if cost is not None else CostModel()
+    base = Problem(grid, node_cells[0], node_cells[0], cost=cost, corner=corner)
+    legs = leg_matrix(base, node_cells, node_names, workers=workers)
+    col = colony or TOUR_PRESETS["mmas"]
+    if workers is not None and colony is None:
+        col = replace(col, workers=workers)
+    ordering = solve_order(legs.costs, start=0 if start is not None or closed else None,
+                           closed=closed, seed=seed, method=method, colony=col,
+                           time_limit=time_limit)
+    seq = [int(v) for v in ordering.sequence]
+    offset = 1 if start is not None else 0
+    order = [v - offset for v in seq if v >= offset]
+    flights = list(zip(seq[:-1], seq[1:], strict=True))
+    if closed and len(seq) > 1:
+        flights.append((seq[-1], seq[0]))
+    t_paths = time.perf_counter()
+    pieces, leg_w, leg_ends = [node_cells[seq[0]][None, :]], [], []
+    n_path = 1
+    for a, b in flights:
+        p = leg_path(base, node_cells[a], node_cells[b])
+        if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
+            raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
+        w = cost.path_cost(p, grid.cell_size).cost
+        if not math.isclose(w, legs.costs[a, b], rel_tol=1e-9, abs_tol=1e-9):
+            raise PathInvalid(f"leg {node_names[a]} -> {node_names[b]} costs {w!r}, the leg "
+                              f"matrix says {legs.costs[a, b]!r}")
+        leg_w.append(w)
+        pieces.append(p[1:])
+        n_path += len(p) - 1
+        leg_ends.append(n_path - 1)
+    path = np.concatenate(pieces).astype(np.int64)
+    flight = Problem(grid, tuple(path[0]), tuple(path[-1]), cost=cost, corner=corner)
+    parts = cost.path_cost(path, grid.cell_size)
+    params = {"method": ordering.method, "requested_method": method,
+              "time_limit": time_limit, "closed": closed, "corner": corner,
+              **cost.to_dict(), "colony": col.get_params()}
+    stats = {"legs_s": legs.elapsed_s, "order_s": ordering.elapsed_s,
+             "paths_s": time.perf_counter() - t_paths, "expanded": legs.expanded,
+             "workers": legs.workers, "leg_matrix_symmetric": legs.symmetric,
+             "order_cost": ordering.cost, **ordering.stats}
+    result = TourResult(
+        "solved", order, path, float(sum(leg_w)), parts.length, parts.climb, leg_w,
+        leg_ends, cells, tuple(int(v) for v in node_cells[0]) if start is not None else None,
+        closed, flight, seed, params, time.perf_counter() - t0, legs.costs, stats,
+        ordering.history)
+    validate_tour(result)
+    return result
+
+
+def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
+    """Check a tour against its map and rules; return its recomputed cost W.
+
+    The whole flight must pass :func:`~antpath.validate.validate_path` (26 moves, free
+    cells, the corner rule) with its reported cost; it must stop at every waypoint, in
+    ``order``, each exactly once, at the start first (and last, when closed); its legs
+    must sum to its cost.
+
+    Raises
+    ------
+    PathInvalid
+    """
+    w = validate_path(tour.problem, tour.path, tour.cost, rel_tol=rel_tol)
+    n = len(tour.waypoints)
+    if sorted(tour.order) != list(range(n)):
+        raise PathInvalid(f"order {tour.order} does not visit each of {n} waypoints once")
+    stops = [tuple(int(v) for v in c) for c in tour.stops]
+    want = [tuple(int(v) for v in tour.waypoints[i]) for i in tour.order]
+    if tour.start is not None:
+        want = [tuple(tour.start), *want]
+    if tour.closed and len(want) > 1:
+        want.append(want[0])
+    if stops != want:
+        raise PathInvalid(f"the flight stops at {stops}, not at the waypoints in order "
+                          f"{want}")
+    if not math.isclose(sum(tour.legs), w, rel_tol=rel_tol, abs_tol=1e-9):
+        raise PathInvalid(f"legs sum to {sum(tour.legs)!r}, the flight costs {w!r}")
+    if len(tour.legs) != len(tour.leg_ends):
+        raise InvalidParameterError("one leg end per leg")
+    return w
