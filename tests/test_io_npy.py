@@ -18,10 +18,17 @@ def test_npy_round_trip_and_placement_loss(tmp_path):
     assert back.occupancy.tolist() == g.occupancy.tolist() and back.cell_size == 1.0
 
 
-@pytest.mark.parametrize("dtype", [np.uint8, np.int64, np.float32])
+@pytest.mark.parametrize("dtype", [np.uint8, np.int64])
 def test_npy_accepts_zero_one_numbers(tmp_path, dtype):
     np.save(tmp_path / "m.npy", some_grid().occupancy.astype(dtype))
     assert read_npy(tmp_path / "m.npy").occupancy.tolist() == some_grid().occupancy.tolist()
+
+
+def test_npy_refuses_a_float_array_even_of_zeros_and_ones(tmp_path):
+    # docs say boolean: a float grid is a cost or distance field saved by mistake
+    np.save(tmp_path / "m.npy", some_grid().occupancy.astype(np.float32))
+    with pytest.raises(MapFormatError, match="got a float array"):
+        read_npy(tmp_path / "m.npy")
 
 
 @pytest.mark.parametrize("array, message", [

@@ -7,7 +7,25 @@ printed as the single line the CLI shows the user.
 
 from __future__ import annotations
 
-__all__ = ["AntpathError", "MapFormatError", "InvalidProblemError", "InvalidParameterError"]
+import re
+
+__all__ = ["AntpathError", "MapFormatError", "InvalidProblemError", "InvalidParameterError",
+           "plain_message"]
+
+
+def plain_message(exc: BaseException, *, limit: int = 120) -> str:
+    """What went wrong in ``exc`` as one short line fit for a user: its first line, with
+    Python object reprs (``<ast.Name object at 0x...>``) replaced by "a value", cut at
+    ``limit`` characters.  A RecursionError says the input is nested too deeply."""
+    if isinstance(exc, RecursionError):
+        return "it is nested too deeply"
+    try:
+        text = str(exc)
+    except Exception:  # noqa: BLE001 - a str() that fails says nothing useful
+        text = ""
+    text = re.sub(r"<[^<>]* at 0x[0-9a-fA-F]+>", "a value", text)
+    text = " ".join(text.split()) or type(exc).__name__
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 class AntpathError(ValueError):

@@ -16,7 +16,7 @@ import numpy as np
 
 from .errors import InvalidParameterError, InvalidProblemError
 
-__all__ = ["VoxelGrid", "MAX_CELLS", "check_grid_shape"]
+__all__ = ["VoxelGrid", "MAX_CELLS", "check_grid_shape", "check_placement"]
 
 #: Largest grid accepted (about 1.07e9 cells: 1 GiB of occupancy before any planning).
 MAX_CELLS = 2**30
@@ -33,6 +33,35 @@ def check_grid_shape(shape, *, path: str | None = None, line: int | None = None)
         raise MapFormatError(
             f"grid {'x'.join(str(int(s)) for s in shape)} has {n:,} cells, more than the "
             f"{MAX_CELLS:,} antpath can hold", path=path, line=line)
+
+
+def check_placement(shape, cell_size: float, origin) -> None:
+    """Raise :class:`InvalidParameterError` unless every position and every path cost on a
+    grid of ``shape``, ``cell_size`` and ``origin`` is a finite float.
+
+    The far corner ``origin + shape * cell_size`` bounds every cell centre; a path visits
+    each cell at most once, so ``n_cells * cell_size * 4`` bounds its length plus its climb
+    (``antpath plan`` checks its climb weight against that bound).
+    """
+    size = np.asarray([float(s) for s in shape], dtype=float)
+    org = np.asarray(origin, dtype=float).reshape(-1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = np.abs(org) + size * float(cell_size)
+        bound = float(np.prod(size)) * float(cell_size) * 4.0
+    if not (np.all(np.isfinite(far)) and math.isfinite(bound)):
+        dims = "x".join(str(int(s)) for s in shape)
+        raise InvalidParameterError(
+            f"a {dims} grid of {float(cell_size):g} m cells at origin "
+            f"({', '.join(f'{v:g}' for v in org)}) has positions or path costs beyond the "
+            f"floating-point range; use a smaller cell size or origin")
+
+
+def _number_text(value) -> str:
+    """A cell number as a message shows it (an integer of thousands of digits cannot be
+    printed whole)."""
+    if isinstance(value, int) and abs(value) >= 10**30:
+        return "(an integer of more than 30 digits)"
+    return str(value) if isinstance(value, int | np.integer) else repr(value)[:40]
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -59,7 +88,7 @@ def _as_index(cell) -> tuple[int, ...] | None:
             return None
         try:
             f = float(v)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             return None
         if not math.isfinite(f) or f != int(f):
             return None
@@ -103,6 +132,7 @@ class VoxelGrid:
         org = np.asarray(origin, dtype=float).reshape(-1)
         if org.shape != (3,) or not np.all(np.isfinite(org)):
             raise InvalidParameterError(f"origin must be 3 finite numbers, got {origin!r}")
+        check_placement(occ.shape, self.cell_size, org)
         org.setflags(write=False)
         self.origin = org
         self.name = name
@@ -164,7 +194,7 @@ class VoxelGrid:
         g = int(number)
         if g != number or not 1 <= g <= self.n_cells:
             raise InvalidProblemError(
-                f"cell number {number} is out of range 1..{self.n_cells} for the "
+                f"cell number {_number_text(number)} is out of range 1..{self.n_cells} for the "
                 f"{self._dims()} grid")
         nx, ny, _ = self.shape
         k = g - 1
@@ -188,7 +218,12 @@ class VoxelGrid:
         raw = list(numbers)
         for v in raw:
             if isinstance(v, bool | np.bool_) or _as_index([v]) is None:
-                raise InvalidProblemError(f"cell number {v!r} is not a whole number")
+                raise InvalidProblemError(f"cell number {_number_text(v)} is not a whole "
+                                          f"number")
+            if not 1 <= v <= flat.size:
+                raise InvalidProblemError(
+                    f"cell number {_number_text(v)} is out of range 1..{flat.size} for the "
+                    f"{'x'.join(map(str, shape))} grid")
         nums = np.asarray(raw, dtype=np.int64)
         if nums.size and (nums.min() < 1 or nums.max() > flat.size):
             bad = nums[(nums < 1) | (nums > flat.size)][0]

@@ -32,7 +32,8 @@ def validate_path(problem: Problem, path, reported_cost: float | None = None, *,
     Checks: it starts at the start and ends at the goal; each step moves to one of the 26
     neighbours; no cell of the path is occupied or outside the grid; under
     ``corner="strict"`` every cell of each step's bounding box is free; and, when
-    ``reported_cost`` is given, it equals the recomputed W within ``rel_tol``.
+    ``reported_cost`` is given, it is finite and equals the recomputed W within
+    ``rel_tol``.
 
     Raises
     ------
@@ -80,6 +81,10 @@ def validate_path(problem: Problem, path, reported_cost: float | None = None, *,
         dz = d[2]
         climb = (max(dz, 0) if problem.cost.climb == "ascent" else abs(dz)) * cs
         total += length + k * climb
+    if not math.isfinite(total):
+        raise PathInvalid(f"the recomputed cost {total!r} is not finite")
+    if reported_cost is not None and not math.isfinite(reported_cost):
+        raise PathInvalid(f"reported cost {reported_cost!r} is not finite")
     if reported_cost is not None and not math.isclose(total, reported_cost, rel_tol=rel_tol,
                                                       abs_tol=1e-9):
         raise PathInvalid(f"reported cost {reported_cost!r} != recomputed cost {total!r}")

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import InvalidParameterError, MapFormatError
+from ..errors import AntpathError, InvalidParameterError, MapFormatError, plain_message
 from ..grid import VoxelGrid
 from . import scenes
 from .binvox import read_binvox, write_binvox
@@ -69,19 +69,53 @@ _WHERE = {"resolution": "the voxelisation options apply to OctoMap (.bt, .ot) an
           "unknown": "it applies to OctoMap (.bt, .ot) maps only"}
 
 
+def _guarded(call, path: str, what: str):
+    """Run ``call()`` (a reader or a voxeliser) so that any failure on a malformed file is
+    the one-line :class:`MapFormatError` naming ``path``.
+
+    The readers check what they know; this is the net under them for whatever a parser or a
+    library raises on input nobody foresaw (a RecursionError on nesting thousands deep, an
+    OverflowError on a 20-digit size): the message never shows a traceback or an object
+    repr.  Out-of-memory and interrupts pass through to the CLI's own handling.
+    """
+    try:
+        return call()
+    except MapFormatError as exc:
+        if exc.path is None:  # name the file the user gave
+            raise MapFormatError(str(exc), path=path) from None
+        raise
+    except AntpathError as exc:  # e.g. a placement VoxelGrid refuses
+        raise MapFormatError(str(exc), path=path) from None
+    except MemoryError:
+        raise
+    except OSError as exc:
+        raise MapFormatError(f"cannot read: {exc.strerror or plain_message(exc)}",
+                             path=path) from None
+    except Exception as exc:  # noqa: BLE001 - see the docstring
+        raise MapFormatError(f"malformed {what} ({plain_message(exc)})", path=path) from None
+
+
 def _read(source) -> Scene:
     text = str(source)
     if text in scenes.names():
         return scenes.get(text)
     path = Path(text)
     suffix = path.suffix.lower()
+    if path.is_dir():
+        raise MapFormatError("is a folder; MAP is a map file (one of "
+                             f"{', '.join(_READERS)}) or a built-in scene name", path=text)
     if suffix not in _READERS:
         if not path.suffix and not path.exists():
             raise MapFormatError(f"unknown scene {text!r}; built-in scenes: "
                                  f"{', '.join(scenes.names())}")
         raise MapFormatError(f"unknown map format {path.suffix!r}; known: "
                              f"{', '.join(_READERS)}", path=text)
-    return _READERS[suffix](path)
+    what = f"{suffix} file"
+    scene = _guarded(lambda: _READERS[suffix](path), text, what)
+    if isinstance(scene, DeferredScene) and scene._voxeliser is not None:
+        voxeliser = scene._voxeliser
+        scene._voxeliser = lambda **opts: _guarded(lambda: voxeliser(**opts), text, what)
+    return scene
 
 
 def load_scene(source, *, resolution: float | None = None, unknown: str = "free") -> Scene:

@@ -56,6 +56,7 @@ def read_3dmap(path) -> VoxelGrid:
     if min(shape) < 1:
         raise MapFormatError(f"grid sizes must be positive, got {shape}", path=str(path),
                              line=1)
+    check_grid_shape(shape, path=str(path), line=1)
     body = [ln for ln in lines[1:]]
     try:
         arr = np.loadtxt(io.StringIO("\n".join(body)), dtype=np.int64, ndmin=2) \
@@ -80,7 +81,6 @@ def read_3dmap(path) -> VoxelGrid:
         raise MapFormatError(f"voxel {tuple(arr[bad].tolist())} is outside the "
                              f"{'x'.join(map(str, shape))} grid", path=str(path),
                              line=nonblank[bad])
-    check_grid_shape(shape, path=str(path), line=1)
     occ = np.zeros(shape, dtype=bool)
     occ[arr[:, 0], arr[:, 1], arr[:, 2]] = True
     return VoxelGrid(occ, name=path.name.split(".")[0])

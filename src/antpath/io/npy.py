@@ -5,30 +5,59 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from numpy.lib import format as npformat
 
-from ..errors import MapFormatError
-from ..grid import VoxelGrid
+from ..errors import MapFormatError, plain_message
+from ..grid import VoxelGrid, check_grid_shape
 from .atomic import atomic_write
 
 __all__ = ["read_npy", "write_npy"]
 
 
 def read_npy(path) -> VoxelGrid:
-    """Read a 3D ``.npy`` array; nonzero means occupied (bool or 0/1 integers)."""
+    """Read a 3D boolean ``.npy`` array (``True`` occupied); 0/1 integer arrays are accepted
+    too.  Float arrays are refused: a float grid is usually a cost or distance field saved
+    by mistake, and any threshold would be a guess."""
     path = Path(path)
     if not path.is_file():
         raise MapFormatError("no such file", path=str(path))
     try:
+        with open(path, "rb") as fh:
+            if fh.read(6) != b"\x93NUMPY":
+                raise MapFormatError("not a valid .npy file (it does not start with the NumPy "
+                                     "magic bytes)", path=str(path))
+            fh.seek(0)
+            version = npformat.read_magic(fh)
+            read_header = npformat.read_array_header_1_0 if version == (1, 0) else \
+                npformat.read_array_header_2_0
+            shape, _, dtype = read_header(fh)
+    except MapFormatError:
+        raise
+    except OSError as exc:
+        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None
+    except Exception as exc:  # noqa: BLE001 - numpy's header parser raises many kinds
+        raise MapFormatError(f"not a valid .npy array: malformed header "
+                             f"({plain_message(exc)})", path=str(path)) from None
+    if len(shape) != 3 or min(shape) < 1:
+        raise MapFormatError(f"expected a non-empty 3D array, got shape {shape}",
+                             path=str(path))
+    if dtype.hasobject:
+        raise MapFormatError("not a valid .npy array: it holds Python objects",
+                             path=str(path))
+    if dtype.kind not in "biu":
+        kind = "float" if dtype.kind == "f" else f"dtype {dtype}"
+        raise MapFormatError(f"expected a boolean or 0/1 integer array, got a {kind} "
+                             f"array; save arr.astype(bool) for occupancy", path=str(path))
+    check_grid_shape(shape, path=str(path))
+    try:
         arr = np.load(path, allow_pickle=False)
-    except (ValueError, OSError, EOFError) as exc:
-        raise MapFormatError(f"not a valid .npy array: {exc}", path=str(path)) from None
-    if not isinstance(arr, np.ndarray) or arr.ndim != 3 or min(arr.shape) < 1:
-        raise MapFormatError(f"expected a non-empty 3D array, got shape "
-                             f"{getattr(arr, 'shape', None)}", path=str(path))
+    except Exception as exc:  # noqa: BLE001 - a short or corrupt body
+        raise MapFormatError(f"not a valid .npy array: {plain_message(exc)}",
+                             path=str(path)) from None
     if arr.dtype != bool:
-        if arr.dtype.kind not in "iuf" or not np.isin(arr, (0, 1)).all():
-            raise MapFormatError(f"expected a boolean or 0/1 array, got dtype {arr.dtype}",
-                                 path=str(path))
+        if not np.isin(arr, (0, 1)).all():
+            raise MapFormatError(f"expected a boolean or 0/1 array, got dtype {arr.dtype} "
+                                 f"with other values", path=str(path))
         arr = arr.astype(bool)
     return VoxelGrid(arr, name=path.stem)
 

@@ -114,6 +114,31 @@ def _check_header(path: Path, head: bytes) -> None:
     raise MapFormatError("OctoMap header has no 'id' line", path=str(path))
 
 
+#: The library keeps coordinates as float32: a tree whose 2^16 cells per axis at its
+#: resolution span beyond float32's range has no finite leaf position.
+_MAX_TREE_RESOLUTION = float(np.finfo(np.float32).max) / 2**17
+
+
+def _check_tree_resolution(path: Path, head: bytes) -> None:
+    """Refuse a header ``res`` for which the tree's positions are not finite, before the
+    library reads it (it would print one error line per leaf)."""
+    for line in head.split(b"\n")[1:]:
+        parts = line.split()
+        if parts[:1] == [b"res"]:
+            try:
+                res = float(parts[1])
+            except (IndexError, ValueError):
+                raise MapFormatError("malformed OctoMap 'res' line", path=str(path)) from None
+            if not (0 < res <= _MAX_TREE_RESOLUTION):
+                raise MapFormatError(f"OctoMap resolution {res:g} is not a positive number "
+                                     f"up to {_MAX_TREE_RESOLUTION:.3g} m (the library's "
+                                     f"float32 positions would not be finite)",
+                                     path=str(path))
+            return
+        if parts[:1] == [b"data"]:
+            return
+
+
 def _check_body(path: Path, data: bytes) -> None:
     """Walk the serialised tree after the header and refuse a file whose node stream ends
     early or disagrees with the header's node count.
@@ -180,6 +205,7 @@ def _read_tree(path: Path):
     po = _binding()
     data = path.read_bytes()
     _check_header(path, data[:4096])
+    _check_tree_resolution(path, data[:4096])
     _check_body(path, data)
     with _captured_stderr() as err:
         if path.suffix.lower() == ".bt":
@@ -250,7 +276,10 @@ def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     _check_unknown(unknown, path)
     res = float(tree.getResolution()) if resolution is None else \
         _check_resolution(resolution, path)
-    centres, sizes, occupied = _leaves(tree)
+    with _captured_stderr():  # the library prints per leaf on trouble: keep it off the terminal
+        centres, sizes, occupied = _leaves(tree)
+    if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(sizes))):
+        raise MapFormatError("the octree has leaves at non-finite positions", path=str(path))
     if len(sizes) == 0:
         raise MapFormatError("the octree has no leaves (an empty map)", path=str(path))
     half = sizes[:, None] / 2

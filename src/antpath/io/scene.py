@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AntpathError, MapFormatError
-from ..grid import VoxelGrid, check_grid_shape
+from ..grid import VoxelGrid, check_grid_shape, check_placement
 from .atomic import write_text_atomic
 
 __all__ = ["DeferredScene", "Scene", "read_scene", "parse_scene", "write_scene"]
@@ -134,19 +134,51 @@ def _line_of_key(text: str, key: str) -> int | None:
     return text.count("\n", 0, m.start()) + 1 if m else None
 
 
+#: largest whole number a scene may hold: every integer up to it is exact as a float
+_MAX_EXACT = 2**53
+
+
+def _shown(value) -> str:
+    """A value as a message shows it: short, on one line."""
+    if isinstance(value, int) and abs(value) >= 10**30:
+        return "an integer of more than 30 digits"
+    try:
+        text = repr(value)
+    except RecursionError:
+        return "a value nested too deeply"
+    except ValueError:  # an integer past Python's digit limit, inside a list
+        return "a list holding a number too long to show"
+    text = " ".join(text.split())
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _vec(value, n, what, kind=float):
     if not isinstance(value, list) or len(value) != n:
-        raise ValueError(f"{what} must be a list of {n} numbers, got {value!r}")
+        raise ValueError(f"{what} must be a list of {n} numbers, got {_shown(value)}")
     out = []
     for v in value:
         if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ValueError(f"{what} must be a list of {n} numbers, got {value!r}")
+            raise ValueError(f"{what} must be a list of {n} numbers, got {_shown(value)}")
+        if isinstance(v, int) and abs(v) > _MAX_EXACT:
+            raise ValueError(f"{what} holds a number too large to place ({_shown(v)})")
         if kind is int and (not float(v).is_integer()):
-            raise ValueError(f"{what} must hold integers, got {value!r}")
+            raise ValueError(f"{what} must hold integers, got {_shown(value)}")
         if not math.isfinite(v):
-            raise ValueError(f"{what} must hold finite numbers, got {value!r}")
+            raise ValueError(f"{what} must hold finite numbers, got {_shown(value)}")
         out.append(kind(v))
     return out
+
+
+def _metre_box(lo_m, hi_m, origin, cell):
+    """A box's corners in metres as (low, high) in cell units along each axis (may be
+    ±inf for corners beyond any float grid; never NaN)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        a = (np.asarray(lo_m, dtype=float) - origin) / cell
+        z = (np.asarray(hi_m, dtype=float) - origin) / cell
+    a, z = np.minimum(a, z), np.maximum(a, z)
+    if np.any(z <= a):
+        raise ValueError("has zero thickness along some axis, so it overlaps no cell")
+    return a, z
 
 
 def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
@@ -158,6 +190,11 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         m = re.search(r"at line (\d+)", msg)
         raise MapFormatError(f"invalid TOML: {msg}", path=path,
                              line=int(m.group(1)) if m else None) from None
+    except RecursionError:
+        raise MapFormatError("invalid TOML: values nested too deeply", path=path) from None
+    except ValueError:  # an integer past Python's digit limit (4300)
+        raise MapFormatError("invalid TOML: an integer has too many digits",
+                             path=path) from None
 
     def fail(msg, line=None):
         raise MapFormatError(msg, path=path, line=line)
@@ -184,11 +221,16 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         shape = _vec(grid_t["size"], 3, "grid size", int)
         if min(shape) < 1:
             raise ValueError(f"grid size must be positive, got {shape}")
-        cell = float(grid_t.get("cell_size", 1.0))
+        raw_cell = grid_t.get("cell_size", 1.0)
+        if isinstance(raw_cell, bool) or not isinstance(raw_cell, int | float) \
+                or (isinstance(raw_cell, int) and abs(raw_cell) > _MAX_EXACT):
+            raise ValueError(f"cell_size must be a positive number, got {_shown(raw_cell)}")
+        cell = float(raw_cell)
         if not math.isfinite(cell) or cell <= 0:
             raise ValueError(f"cell_size must be a positive number, got {cell!r}")
         origin = _vec(grid_t.get("origin", [0.0, 0.0, 0.0]), 3, "origin")
-    except (ValueError, TypeError) as exc:
+        check_placement(shape, cell, origin)
+    except (ValueError, TypeError, OverflowError) as exc:
         fail(str(exc), gl)
     check_grid_shape(shape, path=path, line=gl)
     occ = np.zeros(shape, dtype=bool)
@@ -216,19 +258,16 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
                     raise ValueError(f"cells {lo.tolist()}..{hi.tolist()} reach outside the "
                                      f"{'x'.join(map(str, shape))} grid")
             elif "from_m" in b or "to_m" in b:
-                a = (np.asarray(_vec(b.get("from_m"), 3, "from_m")) - org) / cell
-                z = (np.asarray(_vec(b.get("to_m"), 3, "to_m")) - org) / cell
-                a, z = np.minimum(a, z), np.maximum(a, z)
-                if np.any(z <= a):
-                    raise ValueError("has zero thickness along some axis, so it overlaps "
-                                     "no cell")
-                # every cell the box overlaps with positive volume
-                lo = np.floor(a).astype(int)
-                hi = np.ceil(z).astype(int) - 1
-                if np.any(hi < 0) or np.any(lo >= np.asarray(shape)):
+                a, z = _metre_box(_vec(b.get("from_m"), 3, "from_m"),
+                                  _vec(b.get("to_m"), 3, "to_m"), org, cell)
+                # every cell the box overlaps with positive volume, clipped to the grid in
+                # floating point first: a far corner never reaches an integer cast (which
+                # would wrap it onto cells inside the grid)
+                size = np.asarray(shape, dtype=float)
+                if np.any(z <= 0) or np.any(a >= size):
                     raise ValueError("lies entirely outside the grid")
-                lo = np.clip(lo, 0, np.asarray(shape) - 1)
-                hi = np.clip(hi, 0, np.asarray(shape) - 1)
+                lo = np.floor(np.clip(a, 0.0, size)).astype(np.int64)
+                hi = np.ceil(np.clip(z, 0.0, size)).astype(np.int64) - 1
             else:
                 raise ValueError("needs from/to (cells) or from_m/to_m (metres)")
         except (ValueError, TypeError) as exc:
