@@ -229,7 +229,7 @@ def test_plan_warns_when_the_centre_clearance_blocks_no_cell(capsys):
                  "--margin", "0.1", "-q"])
     err = capsys.readouterr().err
     assert code == 0
-    assert err == ("warning: clearance 0.4 m blocks no extra cell at 1 m cells with "
+    assert err == ("antpath: warning: clearance 0.4 m blocks no extra cell at 1 m cells with "
                    "--clearance-measure centre; use --clearance-measure cell for a guarantee "
                    "at every point\n")
     # more than half a cell blocks cells: no warning

@@ -11,7 +11,7 @@ from .heap import _grow, _sift_down, _sift_up
 _INF = np.inf
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: Ctrl-C is honoured while it runs (cli main thread)
 def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
                       parent):
     """A* (``use_heuristic``) or Dijkstra from ``tables.start`` to ``tables.goal``.
@@ -108,7 +108,7 @@ def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
     return path, g[goal], expanded
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def cost_to_go(tables):
     """Exact cost W from every cell to ``tables.goal`` (reverse Dijkstra); ``inf`` if
     unreachable.

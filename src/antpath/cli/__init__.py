@@ -15,17 +15,25 @@ experiment     :mod:`antpath.cli.experiment`    study.paper, study.report
 Exit codes (:func:`main` is the one place that maps outcomes to them): 0 solved (or a
 command that succeeded), 1 no path (the result file is still written), 2 bad input (one line
 on stderr, no output file), 3 internal error (a planner returned a path that fails
-validation; it is never written), 130 interrupted.
+validation; it is never written), 130 interrupted (one line ``antpath: interrupted``,
+nothing half-written).  Warnings and notes are queued and printed when the command ends,
+so exit 2 prints exactly one line.  ``docs/contract.md`` states the whole contract.
 """
 
 from __future__ import annotations
 
+import errno
+import os
 import sys
+import threading
+import warnings
 
-from ..errors import AntpathError
+from .. import __version__
+from ..errors import AntpathError, plain_message
+from ..io.atomic import abort_writes, allow_writes
 from ..validate import PathInvalid
 from . import compare, experiment, maps, plan, study
-from .args import Parser, join_negative_values
+from .args import Parser, join_negative_values, note, take_notes
 
 __all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NO_PATH",
            "EXIT_OK", "build_parser", "main"]
@@ -49,6 +57,7 @@ def build_parser() -> Parser:
     parser = Parser(prog="antpath",
                     description="Indoor UAV path planning in 3D voxel maps (ant colony "
                                 "optimisation and exact planners).")
+    parser.add_argument("--version", action="version", version=f"antpath {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=Parser, metavar="COMMAND")
     sub.required = True
     plan.add_parser(sub)
@@ -59,31 +68,131 @@ def build_parser() -> Parser:
     return parser
 
 
-def main(argv=None) -> int:
-    """Run one command; returns its exit code (see the module docstring)."""
-    parser = build_parser()
+#: commands that run in the main thread: they wait in Python and handle Ctrl-C themselves
+#: (the study engine aborts its executor and keeps finished tasks)
+MAIN_THREAD_COMMANDS = ("study",)
+
+
+class _GuardedStdout:
+    """``sys.stdout`` for the length of a command: a closed pipe (``| head -1``) or a full
+    device (``> /dev/full``) never stops the command or costs it the files it writes.
+
+    The first failure is remembered; later writes are dropped, and the descriptor is
+    pointed at ``/dev/null`` so that Python's own flush at exit cannot fail again.
+    """
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.failure: OSError | None = None
+
+    def _failed(self, exc: OSError) -> None:
+        if self.failure is None:
+            self.failure = exc
+        try:
+            fd = self.stream.fileno()
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, fd)
+            os.close(null)
+        except (OSError, AttributeError, ValueError):
+            pass
+
+    def write(self, text):
+        if self.failure is None:
+            try:
+                return self.stream.write(text)
+            except OSError as exc:
+                self._failed(exc)
+        return len(text)
+
+    def flush(self):
+        if self.failure is None:
+            try:
+                self.stream.flush()
+            except OSError as exc:
+                self._failed(exc)
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+def _in_worker(run, args):
+    """``run(args)`` in a worker thread while this (the main) thread waits with a timeout,
+    so Ctrl-C is honoured within a fraction of a second even while a compiled kernel runs
+    (the kernels release the GIL)."""
+    box: dict = {}
+
+    def work():
+        try:
+            box["value"] = run(args)
+        except BaseException as exc:  # noqa: BLE001 - handed to the main thread
+            box["error"] = exc
+    worker = threading.Thread(target=work, name=f"antpath-{args.command}", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
+def _outcome(argv) -> tuple[int, str | None]:
+    """Run one command: (exit code, the one error line or None)."""
     try:
+        parser = build_parser()
         args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
-        return EXIT_OK if COMMANDS[args.command](args) else EXIT_NO_PATH
+        run = COMMANDS[args.command]
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            ok = run(args) if args.command in MAIN_THREAD_COMMANDS else _in_worker(run, args)
+        for w in caught:
+            note(f"antpath: warning: {w.message}")
+        return (EXIT_OK if ok else EXIT_NO_PATH), None
     except AntpathError as exc:
-        msg = str(exc)
-        print(msg if msg.startswith("antpath") else f"antpath: error: {msg}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        msg = " ".join(str(exc).split())
+        return EXIT_BAD_INPUT, f"antpath: error: {msg.removeprefix('antpath: error: ')}"
     except PathInvalid as exc:  # a planner bug: never hand the path out, never exit 0/1
-        print(f"antpath: internal error: the planner returned an invalid path ({exc})",
-              file=sys.stderr)
-        return EXIT_INTERNAL
+        return EXIT_INTERNAL, ("antpath: internal error: the planner returned an invalid "
+                               f"path ({' '.join(str(exc).split())})")
     except MemoryError:
-        print("antpath: error: out of memory (the map or the run is too large for this "
-              "machine)", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return EXIT_BAD_INPUT, ("antpath: error: out of memory (the map or the run is too "
+                                "large for this machine)")
     except KeyboardInterrupt:
-        print("antpath: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        abort_writes()
+        return EXIT_INTERRUPTED, "antpath: interrupted"
+    except SystemExit as exc:  # --help, --version: argparse printed them
+        return (exc.code if isinstance(exc.code, int) else EXIT_OK), None
     except OSError as exc:  # e.g. an output folder that cannot be written
-        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-        print(f"antpath: error:{where}: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        where = f" {exc.filename}:" if getattr(exc, "filename", None) else ""
+        return EXIT_BAD_INPUT, f"antpath: error:{where} {exc.strerror or plain_message(exc)}"
+
+
+def main(argv=None) -> int:
+    """Run one command; returns its exit code (see the module docstring and
+    ``docs/contract.md``)."""
+    take_notes()
+    allow_writes()
+    guarded = _GuardedStdout(sys.stdout)
+    sys.stdout = guarded
+    try:
+        try:
+            code, error = _outcome(argv)
+        except KeyboardInterrupt:  # between two steps of the handling above
+            abort_writes()
+            code, error = EXIT_INTERRUPTED, "antpath: interrupted"
+        guarded.flush()
+    finally:
+        sys.stdout = guarded.stream
+    notes = take_notes()
+    if code not in (EXIT_BAD_INPUT, EXIT_INTERRUPTED):
+        failure = guarded.failure
+        if failure is not None and failure.errno != errno.EPIPE:  # a closed pipe is no news
+            notes.append(f"antpath: warning: stdout could not be written "
+                         f"({failure.strerror or failure}); every file was still written")
+        for line in notes:
+            print(line, file=sys.stderr)
+    if error:
+        print(error, file=sys.stderr)
+    return code
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,21 +6,23 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 from pathlib import Path
 
 from ..colony.rules import COLONY_PARAMS, OPTIONAL_RULES, Param, flat_params
 from ..cost import CLIMB_MODES
 from ..errors import AntpathError, InvalidParameterError
-from ..io.atomic import check_writable_folder
+from ..io.atomic import check_writable_folder, is_stream
 from ..problem import CORNER_RULES
 from ..viz.style import FIGURE_FORMATS
 
 __all__ = [
-    "Parser", "UsageError", "add_colony_arguments", "add_problem_arguments", "any_float",
-    "check_output_folder", "check_output_path", "colony_params", "figure_formats",
-    "join_negative_values", "nonneg_float", "nonneg_int", "planner_list", "positive_float",
-    "positive_int", "resolve_endpoints", "triple",
+    "Given", "Parser", "UsageError", "add_colony_arguments", "add_problem_arguments",
+    "any_float", "check_distinct_targets", "check_modifiers", "check_output_folder",
+    "check_output_path", "colony_params", "drop_notes", "figure_formats",
+    "join_negative_values", "nonneg_float", "nonneg_int", "note", "planner_list",
+    "positive_float", "positive_int", "resolve_endpoints", "take_notes", "triple",
 ]
 
 
@@ -29,10 +31,62 @@ class UsageError(AntpathError):
 
 
 class Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line and exit 2 (through ``main``)."""
+    """An argument parser whose errors are one line and exit 2 (through ``main``), and
+    which never guesses an option from its abbreviation (``--plann`` is an error)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):  # one line, exit 2, no usage dump
-        raise UsageError(f"{self.prog}: {message}")
+        command = self.prog.removeprefix("antpath").strip()
+        message = " ".join(str(message).split())
+        raise UsageError(f"{command}: {message}" if command else message)
+
+
+class Given(argparse._StoreAction):
+    """A store action that also records that the option was given (``args.given``), so
+    an option with a default can still be told apart from one the user typed."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        super().__call__(parser, namespace, values, option_string)
+        given = set(getattr(namespace, "given", None) or ())
+        given.add(option_string or self.dest)
+        namespace.given = given
+
+
+def check_modifiers(args, rules) -> None:
+    """Refuse an option that modifies another one when that other one is off.
+
+    ``rules`` maps a modifier flag to ``(is_on, base flag text)``; a modifier counts as
+    given only when the user typed it (see :class:`Given`).
+    """
+    given = getattr(args, "given", None) or set()
+    for flag, (on, base) in rules.items():
+        if flag in given and not on:
+            raise UsageError(f"{flag} needs {base}")
+
+
+# ------------------------------------------------------------------ notes
+#: warnings and notes of the running command: printed when it ends, dropped on exit 2 so
+#: that a refusal is always exactly one line
+_NOTES: list[str] = []
+
+
+def note(message: str) -> None:
+    """Queue a warning or note for stderr (printed by ``main`` unless the run fails)."""
+    _NOTES.append(" ".join(str(message).split()))
+
+
+def take_notes() -> list[str]:
+    """The queued notes, removed from the queue."""
+    out = list(_NOTES)
+    _NOTES.clear()
+    return out
+
+
+def drop_notes() -> None:
+    _NOTES.clear()
 
 
 # ------------------------------------------------------------------ value types
@@ -157,10 +211,11 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pair", metavar="NAME",
                    help="a start/goal pair named in the scene (e.g. case1 for lab); "
                         "--start/--goal options given too replace its ends")
-    p.add_argument("--corner", choices=CORNER_RULES, default="strict",
+    p.add_argument("--corner", action=Given, choices=CORNER_RULES, default="strict",
                    help="corner rule: strict (no cutting of occupied corners, default) or "
                         "loose (any free neighbour, the paper as written)")
-    p.add_argument("--climb-weight", type=nonneg_float, default=1.0, metavar="K",
+    p.add_argument("--climb-weight", action=Given, type=nonneg_float, default=1.0,
+                   metavar="K",
                    help="climb weight k in W = L + k*h (default 1)")
     p.add_argument("--climb", choices=CLIMB_MODES, default="ascent",
                    help="climb height h: total ascent (default) or total |dz|")
@@ -266,8 +321,16 @@ def _check_creatable(p: Path) -> None:
 
 
 def check_output_path(path) -> None:
-    """Fail before a long run, not after it, when the file ``path`` cannot be written."""
+    """Fail before a long run, not after it, when the file ``path`` cannot be written.
+
+    A FIFO or character device is written as a stream; a link is checked at its target."""
+    if is_stream(path):
+        if not os.access(path, os.W_OK):
+            raise InvalidParameterError(f"{path}: cannot be written (permission denied)")
+        return
     p = Path(path)
+    if p.is_symlink():
+        p = Path(os.path.realpath(p))
     if p.is_dir():
         raise InvalidParameterError(f"{p}: is a folder, not a file")
     _check_creatable(p)
@@ -280,3 +343,39 @@ def check_output_folder(path) -> None:
     if p.exists() and not p.is_dir():
         raise InvalidParameterError(f"{p}: is a file, not a folder")
     _check_creatable(p)
+
+
+def _identity(path):
+    """What makes two names the same file: device and inode when it exists, else the
+    resolved path."""
+    try:
+        st = os.stat(path)
+        return ("inode", st.st_dev, st.st_ino)
+    except (OSError, ValueError):
+        return ("path", os.path.realpath(path))
+
+
+def check_distinct_targets(outputs: dict, inputs: dict | None = None) -> None:
+    """Refuse, before any work, two options naming one file, or an output onto an input.
+
+    ``outputs`` and ``inputs`` map an option name (``--out``, ``MAP``) to a path or None;
+    streams (``-``, FIFOs, character devices) are never replaced and may repeat.
+    """
+    seen: dict = {}
+    for option, path in outputs.items():
+        if not path or str(path) == "-" or is_stream(path):
+            continue
+        key = _identity(path)
+        if key in seen:
+            other, other_path = seen[key]
+            raise InvalidParameterError(f"{other} {other_path} and {option} {path} name the "
+                                        f"same file; give each its own")
+        seen[key] = (option, path)
+    for option, path in (inputs or {}).items():
+        if not path or is_stream(path) or not os.path.isfile(path):
+            continue
+        key = _identity(path)
+        if key in seen:
+            out, out_path = seen[key]
+            raise InvalidParameterError(f"{out} {out_path} would overwrite the input "
+                                        f"{option} {path}")

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..io import scenes
 from ..io.maps import load_scene, save_map
-from .args import check_output_path
+from .args import check_distinct_targets, check_output_path
 from .plan import add_map_options
 
 __all__ = ["PLACEMENT_FREE_FORMATS", "add_parsers", "run_convert", "run_scenes",
@@ -36,6 +36,7 @@ def add_parsers(sub) -> None:
 
 def run_convert(args) -> bool:
     check_output_path(args.target)
+    check_distinct_targets({"OUT": args.target}, {"IN": args.source})
     scene = load_scene(args.source)
     g = scene.grid
     suffix = Path(args.target).suffix.lower()
@@ -50,6 +51,7 @@ def run_convert(args) -> bool:
 
 def run_voxelize(args) -> bool:
     check_output_path(args.target)
+    check_distinct_targets({"OUT": args.target}, {"IN": args.source})
     scene = load_scene(args.source, resolution=args.resolution, unknown=args.unknown)
     save_map(scene.grid, args.target, scene=scene)
     g = scene.grid

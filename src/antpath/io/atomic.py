@@ -1,13 +1,54 @@
-"""Write files whole or not at all: a temporary file in the same folder, then a rename."""
+"""Write files whole or not at all: a temporary file in the same folder, then a rename.
+
+What the target is decides how it is written:
+
+- a regular file, or nothing yet: a temporary file beside it, renamed onto it when complete;
+- a symbolic link: the same, onto the file the link points to (the link stays a link);
+- a FIFO or a character device (``/dev/stdout``, ``/dev/null``): opened and written as a
+  stream, never replaced by a regular file.
+
+A temporary file is named ``.NAME.antpath-partial-PID-XXXXXXXX.tmp``: hidden, and saying
+what it is.  One left behind by a process that was killed hard is removed on the next write
+to the same target; while a write is under way, :func:`remove_partial_files` (which the CLI
+calls on Ctrl-C) removes this process's own.
+"""
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["atomic_write", "write_text_atomic", "write_bytes_atomic"]
+__all__ = ["WritesAborted", "abort_writes", "allow_writes", "atomic_write",
+           "check_writable_folder", "is_stream", "remove_partial_files", "write_bytes_atomic",
+           "write_text_atomic"]
+
+_TAG = "antpath-partial"
+#: temporary files this process is writing right now
+_PENDING: set[str] = set()
+#: set on Ctrl-C: no write that is under way may still be renamed onto its target
+_ABORTED = False
+
+
+class WritesAborted(Exception):
+    """A write was stopped because the command was interrupted."""
+
+
+def abort_writes() -> None:
+    """Stop every write: remove this process's temporary files, and let none that is
+    still being written be renamed onto its target (the CLI calls it on Ctrl-C)."""
+    global _ABORTED
+    _ABORTED = True
+    remove_partial_files()
+
+
+def allow_writes() -> None:
+    """Undo :func:`abort_writes` (a new command starts)."""
+    global _ABORTED
+    _ABORTED = False
 
 
 def _umask() -> int:
@@ -24,25 +65,88 @@ def _umask() -> int:
     return mask
 
 
+def is_stream(path) -> bool:
+    """Whether ``path`` (links followed) is a FIFO or a character device: written as a
+    stream, never replaced."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return False
+    return stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)
+
+
+def _prefix(name: str) -> str:
+    # a short name: the user's may already be near the 255-byte limit
+    return f".{name[:40]}.{_TAG}-"
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, ValueError):
+        return True
+    return True
+
+
+def _remove_stale(folder: Path, name: str) -> None:
+    """Remove temporary files of ``name`` whose writing process no longer runs."""
+    pattern = re.compile(re.escape(_prefix(name)) + r"(\d+)-[^/]*\.tmp$")
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return
+    for entry in entries:
+        m = pattern.match(entry.name)
+        if m and int(m.group(1)) != os.getpid() and not _pid_alive(int(m.group(1))):
+            try:
+                os.unlink(entry.path)
+            except OSError:
+                pass
+
+
+def remove_partial_files() -> None:
+    """Remove the temporary files this process is writing (on an interrupt)."""
+    for tmp in list(_PENDING):
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        _PENDING.discard(tmp)
+
+
 def atomic_write(path, writer: Callable[[str], None]) -> Path:
     """Call ``writer(tmp_path)`` and rename the finished file onto ``path``.
 
-    On any error the temporary file is removed and ``path`` is left as it was.
+    On any error the temporary file is removed and ``path`` is left as it was.  A link is
+    followed (its target is replaced, the link stays); a FIFO or character device is handed
+    to ``writer`` itself and written as a stream.
     """
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
+    if _ABORTED:
+        raise WritesAborted(str(path))
+    if is_stream(path):
+        writer(str(path))
+        return path
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    folder = target.parent if str(target.parent) else Path(".")
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        # a short temporary name: the user's name may already be near the 255-byte limit
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name[:40]}.", suffix=".tmp", dir=folder)
+        _remove_stale(folder, target.name)
+        fd, tmp = tempfile.mkstemp(prefix=f"{_prefix(target.name)}{os.getpid()}-",
+                                   suffix=".tmp", dir=folder)
     except OSError as exc:  # name the file the user asked for, not our temporary one
         raise OSError(exc.errno, exc.strerror, str(path)) from None
+    _PENDING.add(tmp)
     os.close(fd)
     try:
         writer(tmp)
         # mkstemp makes the file private (0600); give it the mode a plain open() would
         os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
+        if _ABORTED:
+            raise WritesAborted(str(path))
+        os.replace(tmp, target)
     except BaseException as exc:
         try:
             os.unlink(tmp)
@@ -51,13 +155,15 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
         if isinstance(exc, OSError) and getattr(exc, "filename", None) == tmp:
             raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
+    finally:
+        _PENDING.discard(tmp)
     return path
 
 
 def check_writable_folder(folder) -> None:
     """Raise ``OSError`` (naming ``folder``) unless a file can be created in ``folder``."""
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".antpath-check.", suffix=".tmp", dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=f".{_TAG}-check.", suffix=".tmp", dir=folder)
     except OSError as exc:
         raise OSError(exc.errno, exc.strerror, str(folder)) from None
     os.close(fd)
