@@ -46,6 +46,10 @@ __all__ = [
 #: above this many occupied cells the 3D view draws obstacle centres as points, because
 #: one polygon collection per voxel becomes slow to draw and heavy to save as SVG
 MAX_VOXELS = 6000
+#: most obstacle points a big map's 3D figure draws
+MAX_POINTS = 40_000
+#: a top view draws cell edges and grid lines only up to this many cells along x or y
+MAX_VISIBLE_CELLS = 60
 
 
 def _as_list(results) -> list[Result]:
@@ -83,14 +87,32 @@ def _grid_edges(grid: VoxelGrid) -> list[np.ndarray]:
             for a, n in enumerate(grid.shape)]
 
 
+def _surface_cells(occ: np.ndarray) -> np.ndarray:
+    """Occupied cells with a free (or outside) face neighbour: what can be seen."""
+    pad = np.pad(occ, 1, constant_values=False)
+    inner = np.ones_like(occ)
+    for a in range(3):
+        for d in (-1, 1):
+            inner &= np.roll(pad, d, axis=a)[1:-1, 1:-1, 1:-1]
+    return np.argwhere(occ & ~inner)
+
+
 def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
     occ = grid.occupancy
     if not occ.any():
         return
     if int(occ.sum()) > MAX_VOXELS:
-        pts = grid.cell_to_world(np.argwhere(occ))
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=2, c=OBSTACLE_COLOR, alpha=alpha,
-                   depthshade=False, gid="obstacles")
+        # a big map: the visible surface only, at most MAX_POINTS points, rasterised (an
+        # SVG of every cell is tens of MB); the path is drawn on top of it
+        cells = _surface_cells(occ)
+        if len(cells) > MAX_POINTS:
+            cells = cells[np.random.default_rng(0).choice(len(cells), MAX_POINTS,
+                                                          replace=False)]
+        pts = grid.cell_to_world(cells)
+        size = max(0.5, 2.0 * 150 / max(grid.shape))
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=size, c=OBSTACLE_COLOR,
+                   alpha=min(alpha, 0.25), depthshade=False, gid="obstacles",
+                   rasterized=True, linewidths=0)
         return
     ex, ey, ez = _grid_edges(grid)
     X, Y, Z = np.meshgrid(ex, ey, ez, indexing="ij")
@@ -115,7 +137,10 @@ def _set_equal_3d(ax, grid: VoxelGrid) -> None:
 def _endpoint_markers(ax, grid: VoxelGrid, start, goal, three_d: bool) -> None:
     s = grid.cell_to_world(start)
     g = grid.cell_to_world(goal)
-    n_s, n_g = grid.cell_to_number(start), grid.cell_to_number(goal)
+    if grid.n_cells <= 99_999:  # the paper's numbers; on big maps coordinates say more
+        n_s, n_g = grid.cell_to_number(start), grid.cell_to_number(goal)
+    else:
+        n_s, n_g = ("({},{},{})".format(*map(int, c)) for c in (start, goal))
     for pos, gid, marker, color, text in ((s, "start", "o", "#2ca02c", f"start {n_s}"),
                                           (g, "goal", "*", "#d62728", f"goal {n_g}")):
         if three_d:
@@ -164,15 +189,18 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
     names = _labels(rs, labels)
     grid = _same_grid(rs)
     fig = Figure(figsize=figsize, layout="constrained")
-    ax = fig.add_subplot(projection="3d")
+    # draw in the order given (the path last, on top), not by depth: in a big map's
+    # obstacle cloud a depth-sorted path disappears
+    ax = fig.add_subplot(projection="3d", computed_zorder=False)
     if obstacles:
         _draw_obstacles_3d(ax, grid, obstacle_alpha)
+    big = max(grid.shape) > MAX_VISIBLE_CELLS
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
         if r.solved:
             p = r.path_m
-            ax.plot(p[:, 0], p[:, 1], p[:, 2], "-o", color=color, lw=2.4, ms=3.5,
-                    gid=f"path:{name}", label=f"{name}: {_describe(r)}", zorder=4)
+            ax.plot(p[:, 0], p[:, 1], p[:, 2], "-" if big else "-o", color=color, lw=2.4,
+                    ms=3.5, gid=f"path:{name}", label=f"{name}: {_describe(r)}", zorder=4)
         else:
             ax.plot([], [], [], color=color, gid=f"path:{name}", label=_describe(r))
     _endpoint_markers(ax, grid, rs[0].problem.start, rs[0].problem.goal, three_d=True)
@@ -233,17 +261,22 @@ def _draw_top(ax, grid: VoxelGrid) -> None:
     ex, ey, _ = _grid_edges(grid)
     levels = occ.sum(axis=2).astype(float)
     masked = np.ma.masked_equal(levels, 0.0)
+    # cell edges and grid lines only where cells are big enough to see; a big map's
+    # shading is one raster image (its cells as vector patches make a grey, huge SVG)
+    visible = max(grid.shape[0], grid.shape[1]) <= MAX_VISIBLE_CELLS
     mesh = ax.pcolormesh(ex, ey, masked.T, cmap="YlOrBr", vmin=0, vmax=grid.shape[2],
-                         edgecolors="#bbbbbb", linewidth=0.2)
+                         edgecolors="#bbbbbb" if visible else "face",
+                         linewidth=0.2 if visible else 0.0, rasterized=not visible)
     mesh.set_gid("obstacles")
     cb = ax.figure.colorbar(mesh, ax=ax, shrink=0.8, pad=0.01)
     cb.set_label(f"occupied cells in the column (of {grid.shape[2]})")
     ax.set_xlim(ex[0], ex[-1])
     ax.set_ylim(ey[0], ey[-1])
     ax.set_aspect("equal")
-    ax.set_xticks(ex, minor=True)
-    ax.set_yticks(ey, minor=True)
-    ax.grid(which="minor", color="#dddddd", lw=0.4)
+    if visible:
+        ax.set_xticks(ex, minor=True)
+        ax.set_yticks(ey, minor=True)
+        ax.grid(which="minor", color="#dddddd", lw=0.4)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
 
@@ -277,7 +310,9 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
             cb = fig.colorbar(sc, ax=ax, shrink=0.8, pad=0.01)
             cb.set_label("height of the path point z (m)")
     _endpoint_markers(ax, grid, rs[0].problem.start, rs[0].problem.goal, three_d=False)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=8, ncol=2)
+    # below the axes, outside them: the constrained layout keeps it off the x label
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", fontsize=8,
+               ncol=2)
     if title is None:
         title = f"{grid.name or 'map'}: top view (path points coloured by height z)"
     ax.set_title(title)

@@ -20,7 +20,8 @@ from ..io.atomic import write_text_atomic
 from ..result import Result
 from .style import OBSTACLE_COLOR, path_color
 
-__all__ = ["scene_figure", "write_html", "cost_so_far", "obstacle_mesh", "DIV_ID"]
+__all__ = ["DIV_ID", "MAX_TRIANGLES", "cost_so_far", "display_mesh", "obstacle_mesh",
+           "scene_figure", "write_html"]
 
 #: id of the plot's ``<div>`` in the HTML written by :func:`write_html`
 DIV_ID = "antpath-view"
@@ -61,6 +62,44 @@ def obstacle_mesh(grid: VoxelGrid) -> tuple[np.ndarray, np.ndarray]:
     return grid.origin + v * grid.cell_size, tris.astype(np.int64)
 
 
+#: most triangles the obstacle surface of an HTML view holds (a bigger map is drawn at
+#: coarser blocks: the file stays a few MB and opens quickly)
+MAX_TRIANGLES = 150_000
+
+
+def _coarsened(grid: VoxelGrid, factor: int) -> VoxelGrid:
+    """``grid`` in blocks of ``factor``³ cells, a block occupied if any of its cells is."""
+    occ = grid.occupancy
+    n = [-(-s // factor) * factor for s in occ.shape]
+    pad = np.zeros(n, dtype=bool)
+    pad[:occ.shape[0], :occ.shape[1], :occ.shape[2]] = occ
+    blocks = pad.reshape(n[0] // factor, factor, n[1] // factor, factor, n[2] // factor,
+                         factor).any(axis=(1, 3, 5))
+    return VoxelGrid(blocks, cell_size=grid.cell_size * factor, origin=grid.origin)
+
+
+def _shared_vertices(v: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Merge equal vertices (each corner is shared by up to 12 triangles)."""
+    if len(v) == 0:
+        return v, t
+    uniq, inverse = np.unique(v, axis=0, return_inverse=True)
+    return uniq, inverse.reshape(-1)[t]
+
+
+def display_mesh(grid: VoxelGrid) -> tuple[np.ndarray, np.ndarray, int]:
+    """The obstacle surface an HTML view draws: :func:`obstacle_mesh` of the grid, or of
+    blocks of ``factor``³ cells when that would pass :data:`MAX_TRIANGLES`; returns
+    ``(vertices, triangles, factor)``."""
+    factor = max(1, int(np.ceil((grid.n_cells / 2e6) ** (1 / 3))))
+    while True:
+        g = grid if factor == 1 else _coarsened(grid, factor)
+        v, t = obstacle_mesh(g)
+        if len(t) <= MAX_TRIANGLES:
+            v, t = _shared_vertices(v, t)
+            return v.astype(np.float32), t.astype(np.int32), factor
+        factor += 1
+
+
 def cost_so_far(result: Result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """W, L and h accumulated along the path up to each point: three arrays of length n.
 
@@ -95,7 +134,8 @@ def _hover_text(result: Result, label: str) -> list[str]:
 
 def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
                  labels: Sequence[str] | None = None, title: str | None = None,
-                 obstacle_opacity: float = 0.45) -> go.Figure:
+                 obstacle_opacity: float = 0.45, stops=None,
+                 stop_labels: Sequence[str] | None = None) -> go.Figure:
     """A plotly figure of the map (obstacles as a voxel surface) with the paths drawn.
 
     Parameters
@@ -109,6 +149,9 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
         Legend names; default the planner names.
     title : str, optional
     obstacle_opacity : float, default 0.45
+    stops : (k, 3) cells, optional
+        Stops to mark with ``stop_labels`` (e.g. a tour's waypoints in visiting order),
+        drawn as one last trace named ``"stops (visiting order)"``.
 
     Returns
     -------
@@ -126,11 +169,13 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
         if r.problem.grid is not grid and r.problem.grid != grid:
             raise InvalidParameterError("every result must be planned on the grid shown")
     fig = go.Figure()
-    v, t = obstacle_mesh(grid)
+    v, t, factor = display_mesh(grid)
+    blocks = "" if factor == 1 else f", drawn in blocks of {factor}³"
     fig.add_trace(go.Mesh3d(
         x=v[:, 0], y=v[:, 1], z=v[:, 2], i=t[:, 0], j=t[:, 1], k=t[:, 2],
         color=OBSTACLE_COLOR, opacity=obstacle_opacity, flatshading=True,
-        name=f"obstacles ({grid.n_occupied} cells)", showlegend=True, hoverinfo="skip",
+        name=f"obstacles ({grid.n_occupied} cells{blocks})", showlegend=True,
+        hoverinfo="skip",
         lighting={"ambient": 0.6, "diffuse": 0.7}))
     for i, (r, name) in enumerate(zip(rs, labels, strict=True)):
         color = path_color(i)
@@ -155,6 +200,13 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
                 name=f"{what} {num}", marker={"size": 8, "color": color, "symbol": symbol},
                 hovertemplate=f"{what}<br>cell {tuple(int(c) for c in cell)}<br>"
                               f"number {num}<extra></extra>"))
+    if stops is not None:
+        sp = grid.cell_to_world(np.asarray(stops).reshape(-1, 3)).reshape(-1, 3)
+        names = [str(t) for t in (stop_labels or range(1, len(sp) + 1))]
+        fig.add_trace(go.Scatter3d(
+            x=sp[:, 0], y=sp[:, 1], z=sp[:, 2], mode="markers+text", text=names,
+            name="stops (visiting order)", textposition="top center",
+            marker={"size": 5, "color": "#d62728"}, hovertemplate="%{text}<extra></extra>"))
     lo = grid.origin
     hi = grid.origin + np.asarray(grid.shape) * grid.cell_size
     axis = {"showspikes": False}
