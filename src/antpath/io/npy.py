@@ -26,8 +26,18 @@ def read_npy(path) -> VoxelGrid:
             if fh.read(6) != b"\x93NUMPY":
                 raise MapFormatError("not a valid .npy file (it does not start with the NumPy "
                                      "magic bytes)", path=str(path))
+            version = tuple(fh.read(2))
+            if version not in ((1, 0), (2, 0), (3, 0)):
+                raise MapFormatError(f"not a valid .npy array: unknown format version "
+                                     f"{'.'.join(map(str, version))}", path=str(path))
+            # the header's length, checked against the file before numpy allocates it
+            width = 2 if version == (1, 0) else 4
+            size = int.from_bytes(fh.read(width), "little")
+            if 8 + width + size > path.stat().st_size:
+                raise MapFormatError("not a valid .npy array: the header runs past the end "
+                                     "of the file", path=str(path))
             fh.seek(0)
-            version = npformat.read_magic(fh)
+            npformat.read_magic(fh)
             read_header = npformat.read_array_header_1_0 if version == (1, 0) else \
                 npformat.read_array_header_2_0
             shape, _, dtype = read_header(fh)
