@@ -10,6 +10,7 @@ import pytest
 
 import antpath as ap
 from antpath import _kernels
+from antpath._kernels.colony import _make_tabu
 from antpath.colony import AntColony, eta_pow_table
 from antpath.colony.presets import preset
 from antpath.colony.rules import GlobalUpdate, MaxMinBounds, Transition
@@ -26,26 +27,24 @@ def open_problem(shape=(6, 6, 1), start=(1, 1, 0), goal=(5, 4, 0), **kw):
 def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
     """Run the kernel's candidate rule at ``cell``; return {neighbour: weight}."""
     n = problem.blocked.shape[0]
-    slot = np.full(n, -1, np.int32)
-    tabu = np.zeros(n, np.int32)
     u = problem.to_flat(cell)
-    for c in tabu_cells:
-        tabu[problem.to_flat(c)] = 1
-    if rows is None:
-        rows_arr = np.empty((1, 26))
-    else:
-        rows_arr = np.asarray(rows, float).reshape(1, 26)
-        slot[u] = 0
+    pheromone = _kernels.new_pheromone(1.0)
+    if rows is not None:
+        pheromone, r = _kernels.ensure_row(pheromone, u)
+        pheromone.rows[r] = np.asarray(rows, float).reshape(26)
     dirs = np.empty(26, np.int64)
     w = np.empty(26)
-    pheromone = _kernels.Pheromone(slot=slot, rows=rows_arr, nrows=rows_arr.shape[0],
-                                   background=1.0)
     rule = _kernels.TourRule(
         alpha=alpha, eta_pow_by_d2=eta_pow_table(problem.grid.shape, problem.grid.cell_size,
                                                  beta),
         log_weights=False, q0=0.0, max_steps=1, backtrack=True, local_xi=0.0, local_tau0=0.0)
-    workspace = _kernels.Workspace(tabu=tabu, move_mask=np.zeros(n, np.uint32),
-                                   cells=np.empty(1, np.int64), dirs=np.empty(1, np.int64))
+    size = _kernels.tabu_size(64)
+    workspace = _kernels.Workspace(
+        tabu_cells=np.empty(size, np.int64), tabu_stamps=np.zeros(size, np.int64),
+        move_mask=np.zeros(n, np.uint32), cells=np.empty(1, np.int64),
+        dirs=np.empty(1, np.int64), moves=np.empty(26, np.int64), weights=np.empty(26))
+    for c in tabu_cells:
+        _make_tabu(workspace, problem.to_flat(c), 1)
     count = _kernels.candidate_weights(problem.tables, pheromone, rule, workspace, u, 1, dirs,
                                        w)
     return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
@@ -121,12 +120,9 @@ def test_greedy_colony_walks_straight_to_the_goal():
 
 # ------------------------------------------------------------------ formulas 7-9, MMAS
 def test_evaporation_deposit_and_clamp_kernels():
-    n = 10
-    slot = np.full(n, -1, np.int32)
-    rows = np.empty((1, 26))
-    pheromone, r = _kernels.ensure_row(_kernels.Pheromone(slot, rows, 0, 2.0), 4)
+    pheromone, r = _kernels.ensure_row(_kernels.new_pheromone(2.0), 4)
     rows, nrows = pheromone.rows, pheromone.nrows
-    assert nrows == 1 and slot[4] == 0 and np.all(rows[0] == 2.0)
+    assert nrows == 1 and _kernels.row_of(pheromone, 4) == 0 and np.all(rows[0] == 2.0)
     rows[0, 3] = 6.0
     _kernels.evaporate(rows, nrows, 0.3)
     assert rows[0, 3] == pytest.approx(1.8) and rows[0, 0] == pytest.approx(0.6)
@@ -134,11 +130,12 @@ def test_evaporation_deposit_and_clamp_kernels():
     # ant-quantity (model 1) adds Q / w_ij: w = 2 on move 3 and 1 on move 5 give 10 and 20
     move_costs = np.ones(26)
     move_costs[3] = 2.0
-    pheromone = _kernels.deposit(_kernels.Pheromone(slot, rows, nrows, 0.5),
+    pheromone = _kernels.deposit(pheromone._replace(background=0.5),
                                  np.array([4, 7, 9]), np.array([3, 5]), 0, 3, 1, 20.0, 0.0,
                                  move_costs)
     rows, nrows = pheromone.rows, pheromone.nrows
-    assert nrows == 2 and slot[7] == 1 and slot[9] == -1
+    assert nrows == 2 and _kernels.row_of(pheromone, 7) == 1
+    assert _kernels.row_of(pheromone, 9) == -1
     assert rows[0, 3] == pytest.approx(11.8)
     assert rows[1, 5] == pytest.approx(20.5) and rows[1, 0] == 0.5
     _kernels.clamp(rows, nrows, 1.0, 12.0)
@@ -302,3 +299,22 @@ def test_paper_reaches_the_optimum_in_95_percent_of_100_seeds(case):
         assert r.cost >= opt - 1e-9
         hits += math.isclose(r.cost, opt, rel_tol=1e-9)
     assert hits >= 95, f"{hits}/100 seeds reached the optimum"
+
+
+@pytest.mark.parametrize("name", ["paper", "paper_ls", "ant_colony_system"])
+def test_the_result_is_the_same_for_any_number_of_threads(name):
+    numba = pytest.importorskip("numba")
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case2"])
+    before = numba.get_num_threads()
+    runs = []
+    try:
+        for threads in (1, before if before > 1 else 1, 2 if numba.config.NUMBA_NUM_THREADS >= 2
+                        else 1):
+            numba.set_num_threads(threads)
+            r = preset(name, iterations=12).solve(problem, seed=3)
+            runs.append((r.path.tolist(), r.cost, {k: v.tolist() for k, v in
+                                                   r.history.items()}))
+    finally:
+        numba.set_num_threads(before)
+    assert runs[0] == runs[1] == runs[2]

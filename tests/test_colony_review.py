@@ -35,40 +35,18 @@ def corridor(n=5, cell_size=1.0):
 
 
 # ================================================================== reference of eqs. 7-9
-class Recorder:
-    """Wraps ``_kernels.construct`` to see the pheromone before and after every iteration."""
-
-    def __init__(self, monkeypatch):
-        self.calls = []
-        self._orig = _kernels.construct
-        monkeypatch.setattr(_kernels, "construct", self)
-
-    def __call__(self, tables, pheromone, rule, workspace, tours, first_stamp, seeds):
-        pre = (pheromone.slot.copy(), pheromone.rows[:pheromone.nrows].copy(),
-               float(pheromone.background))
-        pheromone, tours, cheapest = self._orig(tables, pheromone, rule, workspace, tours,
-                                                first_stamp, seeds)
-        slot, rows, nrows, background = pheromone
-        store_cells, store_dirs = tours.cells, tours.dirs
-        offsets, reached, costs = (x.copy() for x in (tours.offsets, tours.reached,
-                                                       tours.costs))
-        # the kernel stores the tours that reached the goal end to end; lay them out per ant
-        lengths = np.diff(offsets)
-        paths = np.zeros((len(lengths), max(1, lengths.max())), np.int64)
-        dirs = np.zeros_like(paths)
-        for k, n in enumerate(lengths):
-            paths[k, :n] = store_cells[offsets[k]:offsets[k + 1]]
-            dirs[k, :max(n - 1, 0)] = store_dirs[offsets[k]:offsets[k + 1] - 1]
-        post = (slot.copy(), rows[:nrows].copy(), float(background))
-        self.calls.append({"pre": pre, "post": post, "paths": paths, "dirs": dirs,
-                           "lengths": lengths, "reached": reached, "costs": costs})
-        return pheromone, tours, cheapest
+def traced(colony, problem, seed):
+    """Run ``colony`` one iteration per call of the fused kernel, recording each iteration:
+    the pheromone before and after as ``({cell: row}, background)``, every ant's cost and
+    arrival and the tours that arrived (all of them when ants walk one by one, else the
+    cheapest)."""
+    calls = []
+    r = colony._solve(problem, seed=seed, trace=calls)
+    return r, calls
 
 
 def as_dense(state) -> tuple[dict, float]:
-    slot, rows, bg = state
-    cells = np.flatnonzero(slot >= 0)
-    return {int(u): rows[slot[u]].copy() for u in cells}, bg
+    return state
 
 
 def value(dense, bg, u, d):
@@ -83,10 +61,12 @@ def reference_step(post, call, colony, problem, best):
     gu, bounds = colony.global_update, colony.bounds
     rho, q = gu.rho, gu.q
     dense, bg = as_dense(post)
-    ok = np.flatnonzero(call["reached"])
-    tours = [(call["paths"][k, :call["lengths"][k]], call["dirs"][k, :call["lengths"][k] - 1],
-              float(call["costs"][k])) for k in ok]
+    tours = call["tours"]
     it_best = min(tours, key=lambda t: t[2]) if tours else None  # first of equal costs
+    ok = call["reached"]
+    assert (it_best is None) == (not ok.any())
+    if it_best is not None:   # the cheapest of every ant's cost
+        assert it_best[2] == call["costs"][ok].min()
     if it_best is not None and it_best[2] < best[0]:
         best[:] = [it_best[2], it_best[0], it_best[1], 0]
     else:
@@ -139,16 +119,19 @@ CONFIGS = {
 
 
 @pytest.mark.parametrize("config", list(CONFIGS))
-def test_pheromone_table_matches_a_dense_reference_of_eqs_7_to_9(monkeypatch, config):
+def test_pheromone_table_matches_a_dense_reference_of_eqs_7_to_9(config):
     name, kw, cost = CONFIGS[config]
     problem = lab("case2", cost=cost)
     colony = preset(name, ants=6, iterations=8, **kw)
-    rec = Recorder(monkeypatch)
-    r = colony.solve(problem, seed=11)
-    assert len(rec.calls) == 8 == len(r.history["best_cost"])
+    r, calls = traced(colony, problem, 11)
+    assert len(calls) == 8 == len(r.history["best_cost"])
+    plain = colony.solve(problem, seed=11)   # a traced run is the same run
+    assert np.array_equal(r.path, plain.path) and r.cost == plain.cost
+    for key, values in plain.history.items():
+        np.testing.assert_array_equal(r.history[key], values)
     # initial pheromone: tau_max of the lower bound with bounds, Q / W_lb without
     w_lb = problem.cost.lower_bound(problem.start, problem.goal, problem.grid.cell_size)
-    dense0, bg0 = as_dense(rec.calls[0]["pre"])
+    dense0, bg0 = as_dense(calls[0]["pre"])
     assert dense0 == {}
     if colony.bounds is not None:
         assert bg0 == pytest.approx(colony.global_update.q / ((1 - colony.global_update.rho)
@@ -156,12 +139,10 @@ def test_pheromone_table_matches_a_dense_reference_of_eqs_7_to_9(monkeypatch, co
     else:
         assert bg0 == pytest.approx(colony.global_update.q / w_lb)
     best = [math.inf, None, None, 0]
-    for t, call in enumerate(rec.calls):
-        # without a local update, construction leaves the pheromone alone
-        post_d, post_bg = as_dense(call["post"])
-        pre_d, pre_bg = as_dense(call["pre"])
-        assert post_bg == pre_bg and post_d.keys() == pre_d.keys()
-        exp, exp_bg, lo, hi = reference_step(call["post"], call, colony, problem, best)
+    for t, call in enumerate(calls):
+        # without a local update the ants only read the pheromone, so the global update
+        # starts from the state before the iteration
+        exp, exp_bg, lo, hi = reference_step(call["pre"], call, colony, problem, best)
         assert r.history["best_cost"][t] == pytest.approx(best[0]) or \
             (math.isnan(r.history["best_cost"][t]) and best[0] == math.inf)
         if lo is not None:
@@ -171,14 +152,15 @@ def test_pheromone_table_matches_a_dense_reference_of_eqs_7_to_9(monkeypatch, co
             vals = [exp_bg] + [float(v) for row in exp.values() for v in row]
             assert r.history["tau_min"][t] == pytest.approx(min(vals), rel=1e-12)
             assert r.history["tau_max"][t] == pytest.approx(max(vals), rel=1e-12)
-        if t + 1 == len(rec.calls):
-            break
-        got, got_bg = as_dense(rec.calls[t + 1]["pre"])
+        got, got_bg = call["post"]
         assert got_bg == pytest.approx(exp_bg, rel=1e-12), f"background after iteration {t+1}"
         for u in set(got) | set(exp):
             want = exp.get(u, np.full(26, exp_bg))
             have = got.get(u, np.full(26, got_bg))
             np.testing.assert_allclose(have, want, rtol=1e-12, err_msg=f"cell {u}, it {t+1}")
+        if t + 1 < len(calls):   # the next call starts where this one ended
+            nxt, nxt_bg = calls[t + 1]["pre"]
+            assert nxt_bg == got_bg and nxt.keys() == got.keys()
 
 
 # ================================================================== hand computations
@@ -223,10 +205,9 @@ def test_deposit_scales_with_the_unit_of_length():
 
 
 # ================================================================== local search
-def test_local_search_never_worsens_the_iteration_best(monkeypatch):
-    rec = Recorder(monkeypatch)
-    r = preset("paper_ls", ants=6, iterations=6).solve(lab("case2"), seed=5)
-    for t, call in enumerate(rec.calls):
+def test_local_search_never_worsens_the_iteration_best():
+    r, calls = traced(preset("paper_ls", ants=6, iterations=6), lab("case2"), 5)
+    for t, call in enumerate(calls):
         ok = call["reached"]
         if ok.any():
             assert r.history["iteration_best_cost"][t] <= call["costs"][ok].min() + 1e-12
@@ -416,15 +397,15 @@ def test_tabu_holds_for_every_stamp_a_long_run_reaches():
     rule = _kernels.TourRule(alpha=1.0, eta_pow_by_d2=eta_pow_table(problem.grid.shape, 1.0, 0.0),
                              log_weights=False, q0=0.0, max_steps=199, backtrack=True,
                              local_xi=0.0, local_tau0=0.0)
-    for stamp in (1, 2**31 + 3):   # 2**31 + 3 = ants * iterations of e.g. 31 ants, 7e7 its
-        tabu = np.zeros(n, np.int32)
+    size = _kernels.tabu_size(200)
+    stamps = np.zeros(size, np.int64)
+    for stamp in (1, 2**31 + 3, 2**40):   # stamps of one run never repeat, nor wrap
         cells, dirs = np.empty(200, np.int64), np.empty(200, np.int64)
-        pheromone = _kernels.Pheromone(slot=np.full(n, -1, np.int32), rows=np.empty((4, 26)),
-                                       nrows=0, background=1.0)
-        workspace = _kernels.Workspace(tabu=tabu, move_mask=np.zeros(n, np.uint32),
-                                       cells=cells, dirs=dirs)
-        top, ok, _, _ = _kernels.walk_ant(problem.tables, pheromone, rule, workspace, stamp,
-                                          np.uint64(7))
+        workspace = _kernels.Workspace(np.empty(size, np.int64), stamps,
+                                       np.zeros(n, np.uint32), cells, dirs,
+                                       np.empty(26, np.int64), np.empty(26))
+        top, ok, _, _ = _kernels.walk_ant(problem.tables, _kernels.new_pheromone(1.0), rule,
+                                          workspace, 199, stamp, np.uint64(7))
         assert ok
         assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
 

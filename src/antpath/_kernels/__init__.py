@@ -29,9 +29,24 @@ from .colony import (
     ensure_row,
     evaporate,
     global_update,
+    new_pheromone,
+    reset_pheromone,
+    row_of,
+    tabu_size,
     walk_ant,
 )
+from .corridor import corridor_search
 from .grid import Tables
+from .run import (
+    HISTORY,
+    Crew,
+    Progress,
+    RunRule,
+    launch_threads,
+    new_progress,
+    run_colony,
+    worker_count,
+)
 from .search import best_first_search, cost_to_go, dijkstra_to_targets
 from .tour import (
     construct_tour,
@@ -51,4 +66,9 @@ __all__ = [
 __all__ += [
     "construct_tour", "deposit_tour", "dijkstra_to_targets", "held_karp", "local_search",
     "nearest_neighbour_tour", "run_ants", "tour_cost",
+]
+__all__ += [
+    "Crew", "HISTORY", "Progress", "RunRule", "corridor_search", "launch_threads",
+    "new_pheromone", "new_progress", "reset_pheromone", "row_of", "run_colony", "tabu_size",
+    "worker_count",
 ]

@@ -1,5 +1,5 @@
 """The ant colony's kernels: the lazy pheromone store, tour construction (eqs. 4-6) and the
-global update (eqs. 7-9) with the MAX-MIN clamp."""
+global update (eqs. 7-9) with the MAX-MIN clamp.  :mod:`.run` strings them into whole runs."""
 
 from __future__ import annotations
 
@@ -12,8 +12,11 @@ from .grid import _MOVES, _coords, _legal
 from .rng import _splitmix_next
 
 #: The lazy pheromone store: the pheromone of move ``d`` out of cell ``u`` is
-#: ``rows[slot[u], d]`` when ``slot[u] >= 0``, else ``background``; ``nrows`` rows are in use.
-Pheromone = namedtuple("Pheromone", "slot rows nrows background")
+#: ``rows[r, d]`` when cell ``u`` has a row ``r`` (``row_cells[r] == u``), else
+#: ``background``; ``nrows`` rows are in use.  ``index`` is an open-addressing hash table
+#: (a power of two long, at most half full) of row numbers (-1: empty), keyed by the row's
+#: cell, so the store's size follows the cells with a row, not the map.
+Pheromone = namedtuple("Pheromone", "index row_cells rows nrows background")
 
 #: How an ant builds its tour: ``alpha`` and the visibility table of eq. 4 (see
 #: :func:`candidate_weights`), ``q0`` of eq. 5, the step cap, dead ends (backtrack or
@@ -21,10 +24,13 @@ Pheromone = namedtuple("Pheromone", "slot rows nrows background")
 TourRule = namedtuple("TourRule", "alpha eta_pow_by_d2 log_weights q0 max_steps backtrack "
                                   "local_xi local_tau0")
 
-#: An ant's scratch arrays: the tabu list (a cell is tabu when it holds the ant's stamp), the
-#: cache of each cell's legal moves (:func:`candidate_weights`) and the stack of the tour
-#: being built, ``cells`` and ``dirs`` (each ``min(max_steps, free cells) + 1`` long).
-Workspace = namedtuple("Workspace", "tabu move_mask cells dirs")
+#: One ant's scratch arrays: its tabu list as an open-addressing hash set of cells
+#: (``tabu_cells`` / ``tabu_stamps``, a power of two long; an entry counts only when it holds
+#: the ant's stamp, so the set is never cleared), the shared cache of each cell's legal moves
+#: (:func:`candidate_weights`), the stack of the tour being built, ``cells`` and ``dirs``, and
+#: room for the candidates of one move (``moves`` / ``weights``, 26 each).
+Workspace = namedtuple("Workspace", "tabu_cells tabu_stamps move_mask cells dirs moves "
+                                    "weights")
 
 #: Tours end to end: tour ``k`` is ``cells[offsets[k]:offsets[k + 1]]`` with moves
 #: ``dirs[offsets[k]:offsets[k + 1] - 1]`` and cost ``costs[k]``; an ant that did not reach
@@ -43,30 +49,117 @@ Tours = namedtuple("Tours", "cells dirs offsets reached costs")
 # every step.
 
 @njit(cache=True, inline="always")
+def _hash(u, mask):
+    h = np.uint64(u) * np.uint64(0x9E3779B97F4A7C15)
+    return np.int64((h ^ (h >> np.uint64(29))) & np.uint64(mask))
+
+
+@njit(cache=True, inline="always")
+def row_of(pheromone, u):
+    """The pheromone row of cell ``u``, or -1 when it has none."""
+    index, row_cells = pheromone.index, pheromone.row_cells
+    mask = index.shape[0] - 1
+    h = _hash(u, mask)
+    while True:
+        r = index[h]
+        if r < 0 or row_cells[r] == u:
+            return r
+        h = (h + 1) & mask
+
+
+@njit(cache=True)
+def _rebuilt_index(row_cells, nrows, size):
+    index = np.full(size, -1, np.int32)
+    mask = size - 1
+    for r in range(nrows):
+        h = _hash(row_cells[r], mask)
+        while index[h] >= 0:
+            h = (h + 1) & mask
+        index[h] = r
+    return index
+
+
+@njit(cache=True)
+def new_pheromone(background):
+    """An empty store: every edge holds ``background``, no cell has a row yet."""
+    return Pheromone(np.full(2048, -1, np.int32), np.empty(1024, np.int64),
+                     np.empty((1024, 26), np.float64), 0, background)
+
+
+@njit(cache=True, inline="always")
 def ensure_row(pheromone, u):
     """Give cell ``u`` a pheromone row (filled with the background) if it has none.
 
     Returns ``(pheromone, row)``: the store (new when a row was added) and ``u``'s row."""
-    slot, rows, nrows, background = pheromone
-    r = slot[u]
+    r = row_of(pheromone, u)
     if r >= 0:
         return pheromone, r
+    index, row_cells, rows, nrows, background = pheromone
     if nrows == rows.shape[0]:
         grown = np.empty((rows.shape[0] * 2, 26), np.float64)
         grown[:nrows] = rows[:nrows]
         rows = grown
+        grown_cells = np.empty(rows.shape[0], np.int64)
+        grown_cells[:nrows] = row_cells[:nrows]
+        row_cells = grown_cells
     for d in range(26):
         rows[nrows, d] = background
-    slot[u] = nrows
-    return Pheromone(slot, rows, nrows + 1, background), nrows
+    row_cells[nrows] = u
+    if 2 * (nrows + 1) > index.shape[0]:
+        index = _rebuilt_index(row_cells, nrows + 1, 2 * index.shape[0])
+    else:
+        mask = index.shape[0] - 1
+        h = _hash(u, mask)
+        while index[h] >= 0:
+            h = (h + 1) & mask
+        index[h] = nrows
+    return Pheromone(index, row_cells, rows, nrows + 1, background), nrows
+
+
+@njit(cache=True)
+def reset_pheromone(pheromone, background):
+    """Every edge back to ``background`` (MAX-MIN reinitialisation); rows are dropped."""
+    index = pheromone.index
+    index[:] = -1
+    return Pheromone(index, pheromone.row_cells, pheromone.rows, 0, background)
+
+
+@njit(cache=True, inline="always")
+def _is_tabu(workspace, v, stamp):
+    keys, stamps = workspace.tabu_cells, workspace.tabu_stamps
+    mask = keys.shape[0] - 1
+    h = _hash(v, mask)
+    while stamps[h] == stamp:
+        if keys[h] == v:
+            return True
+        h = (h + 1) & mask
+    return False
+
+
+@njit(cache=True, inline="always")
+def _make_tabu(workspace, v, stamp):
+    # the caller sizes the set to at least twice the cells one ant can visit
+    keys, stamps = workspace.tabu_cells, workspace.tabu_stamps
+    mask = keys.shape[0] - 1
+    h = _hash(v, mask)
+    while stamps[h] == stamp:
+        h = (h + 1) & mask
+    keys[h] = v
+    stamps[h] = stamp
+
+
+def tabu_size(stack: int) -> int:
+    """Length of a tabu set for an ant whose stack holds ``stack`` cells: a power of two at
+    least twice as many cells as it can visit."""
+    return 1 << max(6, int(2 * stack - 1).bit_length())
 
 
 @njit(cache=True, inline="always")
 def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, out_weights):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
-    A move is allowed when its target is free, not tabu (``workspace.tabu[v] == stamp``) and
-    legal under the corner rule.  Returns the number of allowed moves written to
+    A move is allowed when its target is free, not tabu (in the ant's tabu set under
+    ``stamp``) and legal under the corner rule.  Returns the number of allowed moves written to
     ``out_dirs`` / ``out_weights``, or ``-1 - d`` when the goal itself is reachable by move
     ``d``: as the distance to the goal tends to 0 its visibility -- and so its probability
     under eq. 4 -- tends to 1, and no detour can be cheaper than the direct move.
@@ -79,12 +172,13 @@ def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, ou
 
     ``workspace.move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d),
     bit 26 marking the entry as filled; it is filled the first time an ant stands on ``u``,
-    so the corner-rule checks are made once per cell, not once per visit.
+    so the corner-rule checks are made once per cell, not once per visit.  Ants running in
+    parallel may fill the same entry at once: they write the same value.
     """
     blocked, move_offsets, goal = tables.blocked, tables.move_offsets, tables.goal
-    slot, rows, background = pheromone.slot, pheromone.rows, pheromone.background
+    rows, background = pheromone.rows, pheromone.background
     alpha, eta_pow_by_d2, log_weights = rule.alpha, rule.eta_pow_by_d2, rule.log_weights
-    tabu, move_mask = workspace.tabu, workspace.move_mask
+    move_mask = workspace.move_mask
     mask = move_mask[u]
     if mask == 0:
         mask = np.uint32(1 << 26)
@@ -96,13 +190,13 @@ def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, ou
     ux, uy, uz = _coords(u, tables.px, tables.pxy)
     gx, gy, gz = _coords(goal, tables.px, tables.pxy)
     ex, ey, ez = ux - gx, uy - gy, uz - gz
-    r = slot[u]
+    r = row_of(pheromone, u)
     n = 0
     for d in range(26):
         if not (mask >> d) & 1:
             continue
         v = u + move_offsets[d]
-        if tabu[v] == stamp:
+        if _is_tabu(workspace, v, stamp):
             continue
         if v == goal:
             return -1 - d
@@ -158,38 +252,34 @@ def choose(out_weights, n, q0, state):
 
 
 @njit(cache=True, inline="always")
-def walk_ant(tables, pheromone, rule, workspace, stamp, seed):
-    """One ant's tour from ``tables.start`` (paper sec. 3.2).
+def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
+    """One ant's tour from ``tables.start`` (paper sec. 3.2), within ``max_steps`` moves.
 
     The tour is a stack in ``workspace.cells`` / ``dirs``; a dead end either pops it
     (``rule.backtrack``; the dead cell stays tabu) or ends the ant (discard), within
-    ``rule.max_steps`` moves forward or back.  A cell is tabu when ``workspace.tabu[cell]``
-    holds this ant's stamp, stored once and read back so that it is compared in the tabu
-    array's own integer type.  With ``rule.local_xi > 0`` the ACS local update
-    tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is crossed.
+    ``max_steps`` moves forward or back.  A cell is tabu when the ant's tabu set holds it
+    under this ant's ``stamp`` (unique per ant of a run).  With ``rule.local_xi > 0`` the ACS
+    local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is
+    crossed; without it the ant only reads ``pheromone``, so ants may walk in parallel.
 
     Returns ``(length_of_stack, reached, cost, pheromone)``.
     """
     start, goal, move_offsets, move_costs = (tables.start, tables.goal, tables.move_offsets,
                                              tables.move_costs)
-    tabu, path_cells, path_dirs = workspace.tabu, workspace.cells, workspace.dirs
+    path_cells, path_dirs = workspace.cells, workspace.dirs
     local_xi, local_tau0 = rule.local_xi, rule.local_tau0
-    max_steps, backtrack, q0 = rule.max_steps, rule.backtrack, rule.q0
-    slot, rows, nrows, background = pheromone  # the step loop carries the parts, see above
-    dirs = np.empty(26, np.int64)
-    weights = np.empty(26, np.float64)
+    backtrack, q0 = rule.backtrack, rule.q0
+    dirs, weights = workspace.moves, workspace.weights
     state = seed
     top = 0
     path_cells[0] = start
-    tabu[start] = stamp
-    stamp = tabu[start]
+    _make_tabu(workspace, start, stamp)
     u = start
     steps = 0
     reached = False
     while steps < max_steps:
         steps += 1
-        n = candidate_weights(tables, Pheromone(slot, rows, nrows, background), rule,
-                              workspace, u, stamp, dirs, weights)
+        n = candidate_weights(tables, pheromone, rule, workspace, u, stamp, dirs, weights)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -202,14 +292,14 @@ def walk_ant(tables, pheromone, rule, workspace, stamp, seed):
             i, state = choose(weights, n, q0, state)
             d = dirs[i]
         if local_xi > 0.0:
-            grown, r = ensure_row(Pheromone(slot, rows, nrows, background), u)
-            rows, nrows = grown.rows, grown.nrows
+            pheromone, r = ensure_row(pheromone, u)
+            rows = pheromone.rows
             rows[r, d] = (1.0 - local_xi) * rows[r, d] + local_xi * local_tau0
         v = u + move_offsets[d]
         path_dirs[top] = d
         top += 1
         path_cells[top] = v
-        tabu[v] = stamp
+        _make_tabu(workspace, v, stamp)
         u = v
         if v == goal:
             reached = True
@@ -218,46 +308,53 @@ def walk_ant(tables, pheromone, rule, workspace, stamp, seed):
     if reached:
         for i in range(top):
             cost += move_costs[path_dirs[i]]
-    return top + 1, reached, cost, Pheromone(slot, rows, nrows, background)
+    return top + 1, reached, cost, pheromone
+
+
+@njit(cache=True, inline="always")
+def _stored(tours, pos, n):
+    """``tours`` with room for ``n`` more cells after ``pos`` (grown by doubling)."""
+    store_cells, store_dirs, offsets, reached, costs = tours
+    if pos + n > store_cells.shape[0]:
+        cap = max(2 * store_cells.shape[0], pos + n)
+        grown_c = np.empty(cap, np.int64)
+        grown_d = np.empty(cap, np.int64)
+        grown_c[:pos] = store_cells[:pos]
+        grown_d[:pos] = store_dirs[:pos]
+        return Tours(grown_c, grown_d, offsets, reached, costs)
+    return tours
 
 
 @njit(cache=True)
-def construct(tables, pheromone, rule, workspace, tours, first_stamp, seeds):
+def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp, seeds):
     """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones).
 
     Ant ``k`` walks with the seed ``seeds[k]`` and the tabu stamp ``first_stamp + k`` in the
-    shared workspace; the tours that reached the goal are copied one after another into
-    ``tours`` (``cells`` / ``dirs`` grown as needed, the per-ant arrays filled in place), so
-    memory follows the tours, not ants x step cap.
+    workspace; the tours that reached the goal are copied one after another into ``tours``
+    (``cells`` / ``dirs`` grown as needed, the per-ant arrays filled in place), so memory
+    follows the tours, not ants x step cap.
 
     Returns ``(pheromone, tours, cheapest)``, ``cheapest`` the ant of the cheapest tour that
     reached the goal (the first of equal costs) or -1 if none did.
     """
-    store_cells, store_dirs, offsets, reached, costs = tours
     work_cells, work_dirs = workspace.cells, workspace.dirs
     pos = 0
     cheapest = -1
     for k in range(seeds.shape[0]):
-        n, ok, c, pheromone = walk_ant(tables, pheromone, rule, workspace, first_stamp + k,
-                                       seeds[k])
-        reached[k] = ok
-        costs[k] = c
-        offsets[k] = pos
+        n, ok, c, pheromone = walk_ant(tables, pheromone, rule, workspace, max_steps,
+                                       first_stamp + k, seeds[k])
+        tours.reached[k] = ok
+        tours.costs[k] = c
+        tours.offsets[k] = pos
         if ok:
-            if cheapest < 0 or c < costs[cheapest]:
+            if cheapest < 0 or c < tours.costs[cheapest]:
                 cheapest = k
-            if pos + n > store_cells.shape[0]:
-                cap = max(2 * store_cells.shape[0], pos + n)
-                grown_c = np.empty(cap, np.int64)
-                grown_d = np.empty(cap, np.int64)
-                grown_c[:pos] = store_cells[:pos]
-                grown_d[:pos] = store_dirs[:pos]
-                store_cells, store_dirs = grown_c, grown_d
-            store_cells[pos:pos + n] = work_cells[:n]
-            store_dirs[pos:pos + n - 1] = work_dirs[:n - 1]
+            tours = _stored(tours, pos, n)
+            tours.cells[pos:pos + n] = work_cells[:n]
+            tours.dirs[pos:pos + n - 1] = work_dirs[:n - 1]
             pos += n
-    offsets[seeds.shape[0]] = pos
-    return pheromone, Tours(store_cells, store_dirs, offsets, reached, costs), cheapest
+    tours.offsets[seeds.shape[0]] = pos
+    return pheromone, tours, cheapest
 
 
 @njit(cache=True)
@@ -312,18 +409,18 @@ def global_update(pheromone, depositors, move_costs, persistence, model, q, boun
     every value, the background included, is then clamped to ``[tau_min, tau_max]``.
     Returns the pheromone store.
     """
-    slot, rows, nrows, background = pheromone
+    index, row_cells, rows, nrows, background = pheromone
     evaporate(rows, nrows, persistence)
-    background *= persistence
+    pheromone = Pheromone(index, row_cells, rows, nrows, background * persistence)
     cells, dirs, offsets, _, costs = depositors
     for k in range(offsets.shape[0] - 1):
-        grown = deposit(Pheromone(slot, rows, nrows, background), cells, dirs, offsets[k],
-                        offsets[k + 1], model, q, costs[k], move_costs)
-        rows, nrows = grown.rows, grown.nrows
+        pheromone = deposit(pheromone, cells, dirs, offsets[k], offsets[k + 1], model, q,
+                            costs[k], move_costs)
+    index, row_cells, rows, nrows, background = pheromone
     if bounded:
         clamp(rows, nrows, tau_min, tau_max)
         if background < tau_min:
             background = tau_min
         elif background > tau_max:
             background = tau_max
-    return Pheromone(slot, rows, nrows, background)
+    return Pheromone(index, row_cells, rows, nrows, background)

@@ -6,25 +6,33 @@ bounds, construction, stop, local search) given as a frozen object from
 :mod:`antpath.colony.rules`.  The named variants (Ant System, ACS, MMAS, the paper's modified
 algorithm) are presets in :mod:`antpath.colony.presets`.
 
-The hot loops (tours, evaporation, deposit, clamping) run in :mod:`antpath._kernels`.  All
-randomness comes from one ``numpy.random.Generator`` seeded per run: each iteration draws one
-64-bit seed per ant, which fixes that ant's whole random stream, so the same seed gives the
-same result bit for bit.
+A whole run -- every iteration's tours, local search, best-so-far, bounds, global update,
+history and stop rules -- runs in one compiled call, :func:`antpath._kernels.run_colony`,
+called in chunks of about 20 ms so that a time limit, a callback or Ctrl-C is heard between
+them.  The ants of an iteration walk in parallel threads unless a local update (eq. 6) or
+"every ant deposits" needs them one after another in ant order; either way each ant's
+choices depend only on its seed and the pheromone it sees, so results are the same for any
+number of threads.  All randomness comes from one ``numpy.random.Generator`` seeded per run:
+each iteration draws one 64-bit seed per ant, which fixes that ant's whole random stream, so
+the same seed gives the same result bit for bit.
 
 Where each piece of the paper (sec. 3.2-3.3) is computed:
 
 ======================================  ===================================================
 paper                                   computed by
 ======================================  ===================================================
-tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a cell is tabu when it holds
-                                        the ant's stamp; stamps from :func:`_first_stamp`)
+tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a hash set of cells per
+                                        worker; an entry counts under the ant's stamp)
 ``allowed`` (free, not tabu, legal)     ``_kernels.candidate_weights``
 dead end (no allowed cell)              ``_kernels.walk_ant``: backtrack or discard
                                         (``Construction.dead_end``), step cap
-                                        :meth:`AntColony._step_cap`
-m ants per iteration                    ``_kernels.construct``
-iteration-best path                     ``_kernels.construct`` (the cheapest ant) and
-                                        :meth:`AntColony._iteration_best` (local search)
+                                        :meth:`AntColony._step_cap`, after the first tour
+                                        ``Construction.cap_factor`` (``_kernels.run_colony``)
+m ants per iteration                    ``_kernels.run._walk_in_parallel`` (threads) or
+                                        ``_kernels.construct`` (one by one)
+iteration-best path                     ``_kernels.run_colony`` (the cheapest ant, first of
+                                        equal costs; then the corridor local search
+                                        ``_kernels.corridor_search``)
 eq. 4  ``p_ij = tau^a eta^b / sum``     weights ``_kernels.candidate_weights``, with
                                         ``eta^b`` from :func:`.visibility.visibility_table`;
                                         the roulette draw ``_kernels.choose``
@@ -33,15 +41,17 @@ eq. 6  local update (ACS)               ``_kernels.walk_ant`` (``TourRule.local_
                                         its ``tau0`` from :meth:`AntColony._tour_rule`
 eq. 7  ``tau <- rho tau + delta``       ``_kernels.global_update`` (``_kernels.evaporate``)
 eq. 8  ``delta = sum_k delta^k``        ``_kernels.global_update`` over the depositing
-                                        tours of :meth:`AntColony._depositors`
+                                        tours (``GlobalUpdate.depositors``), chosen in
+                                        ``_kernels.run_colony``
 eq. 9  ``delta^k = Q / L(k)``           ``_kernels.deposit`` (model 0, ant-cycle; 1 and 2
                                         are Dorigo's ant-quantity and ant-density)
 eq. 10 ``W = L + h k``                  :class:`antpath.cost.CostModel` (the edge costs
                                         ``Problem.move_costs``, summed per tour in
                                         ``_kernels.walk_ant``)
 initial ``tau0`` / ``tau_max``          :meth:`AntColony._initial_pheromone`
-``tau_max``, ``tau_min`` (MAX-MIN)      ``MaxMinBounds.tau_max`` / ``tau_min`` via
-                                        :meth:`AntColony._pheromone_bounds`; the clamp in
+``tau_max``, ``tau_min`` (MAX-MIN)      ``MaxMinBounds.tau_max`` / ``tau_min``, computed
+                                        the same way in ``_kernels.run_colony`` whenever
+                                        the best improves; the clamp in
                                         ``_kernels.global_update`` (``_kernels.clamp``)
 ======================================  ===================================================
 """
@@ -50,17 +60,17 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+import weakref
+from dataclasses import replace
 
 import numpy as np
 
 from .. import _kernels
-from .._kernels import Pheromone, TourRule, Tours, Workspace
+from .._kernels import Crew, Pheromone, RunRule, TourRule, Tours
 from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
 from ..result import Result
-from .local_search import corridor_search
 from .rules import (
     OPTIONAL_RULES,
     RULES,
@@ -244,6 +254,11 @@ class AntColony:
             ``"solved"`` with the best path found, or ``"not_found"`` when no ant reached the
             goal (which proves nothing about reachability).
         """
+        return self._solve(problem, seed=seed, callback=callback)
+
+    def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None) -> Result:
+        """:meth:`solve`; with ``trace`` a list, one iteration per compiled call and a record
+        of each (:func:`_traced`) appended to it -- for tests of the fused loop."""
         started = time.perf_counter()
         _check_solve_arguments(problem, callback)
         seed = resolve_seed(seed)
@@ -258,37 +273,51 @@ class AntColony:
         free_cells = problem.grid.n_cells - problem.grid.n_occupied  # a count over the map
         max_steps = self._step_cap(problem, free_cells)
         rule = self._tour_rule(problem, initial_pheromone, max_steps)
-        pheromone = _new_pheromone(problem, initial_pheromone)
+        run = self._run_rule(problem, max_steps)
+        pheromone = _kernels.new_pheromone(initial_pheromone)
         # a tour is a simple path, so its stack never holds more than the free cells
-        workspace, tours = _new_workspace(problem, min(max_steps, free_cells) + 1, self.ants)
-        progress = _Progress()
-        history = _History()
-        bounds = None  # MAX-MIN (tau_min, tau_max): they follow the best tour
-        stamp = 1
-        stop_reason = "iterations"
-        iteration = 0
-        all_seeds = _ant_seeds(np.random.default_rng(seed), self.stop.iterations, self.ants)
-        for iteration, seeds in enumerate(all_seeds, start=1):
-            stamp = _first_stamp(workspace, stamp, self.ants)
-            pheromone, tours, cheapest = _kernels.construct(problem.tables, pheromone, rule,
-                                                            workspace, tours, stamp, seeds)
-            stamp += self.ants
-            iteration_best = self._iteration_best(problem, tours, cheapest)
-            if progress.update(iteration_best, iteration):
-                bounds = self._pheromone_bounds(progress.best)
-            pheromone = self._global_update(problem, pheromone, tours, iteration_best,
-                                            progress, bounds)
-            history.record(progress.best.cost, iteration_best.cost, tours, pheromone, bounds)
-            reason = self._stop_reason(iteration, progress, started, callback)
-            if reason is not None:
-                stop_reason = reason
-                break
-
-        stats = {"iterations": iteration, "best_iteration": progress.best_iteration,
-                 "stop_reason": stop_reason, "max_steps": max_steps,
+        workers = _kernels.worker_count(self.ants) if run.parallel else 1
+        if workers == 1:  # one thread: the same tours, walked without a parallel loop
+            run = run._replace(parallel=False)
+        crew, tours = _new_crew(problem, min(max_steps, free_cells) + 1, self.ants, workers)
+        progress = _kernels.new_progress()
+        _kernels.launch_threads()
+        iterations = self.stop.iterations
+        history = np.empty((min(iterations, _SEED_BLOCK), len(_kernels.HISTORY)))
+        rng = np.random.default_rng(seed)
+        one_by_one = callback is not None or trace is not None
+        chunk = 1 if one_by_one or self.stop.time_limit is not None else 2
+        done, stop_reason = 0, None
+        while stop_reason is None and done < iterations:
+            block = rng.integers(0, 2**63 - 1, dtype=np.int64,
+                                 size=(min(_SEED_BLOCK, iterations - done), self.ants))
+            block = block.astype(np.uint64)
+            if history.shape[0] < done + block.shape[0]:
+                history = np.concatenate([history, np.empty((max(history.shape[0],
+                                                                 block.shape[0]),
+                                                             history.shape[1]))])
+            first = done
+            while stop_reason is None and done - first < block.shape[0]:
+                seeds = block[done - first:done - first + chunk]
+                t0 = time.perf_counter()
+                before = _snapshot(pheromone) if trace is not None else None
+                pheromone, tours, progress = _kernels.run_colony(
+                    problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
+                    history, done)
+                ran, done = int(progress.ints[7]) - done, int(progress.ints[7])
+                if trace is not None:
+                    trace.append(_traced(before, pheromone, tours, crew, run.parallel))
+                stop_reason = self._stop_reason(done, progress, started, callback)
+                if not one_by_one:  # chunks of about 20 ms: a time limit or Ctrl-C is heard
+                    per_iteration = (time.perf_counter() - t0) / max(ran, 1)
+                    chunk = int(min(_SEED_BLOCK, max(1, 0.02 / max(per_iteration, 1e-9))))
+        stats = {"iterations": done, "best_iteration": int(progress.ints[1]),
+                 "stop_reason": stop_reason or "iterations", "max_steps": max_steps,
                  "pheromone_rows": int(pheromone.nrows)}
-        return self._result(problem, progress.best, history.as_arrays(), stats, seed, params,
-                            started)
+        n_best = int(progress.ints[0])
+        best = (float(progress.floats[0]), progress.cells[:n_best].copy()) if n_best else None
+        return self._result(problem, best, _history_arrays(history[:done]), stats, seed,
+                            params, started)
 
     # ------------------------------------------------------------ the steps of solve
     def _initial_pheromone(self, problem: Problem) -> float:
@@ -328,94 +357,66 @@ class AntColony:
                         local_xi=local.xi if local is not None else 0.0,
                         local_tau0=local_tau0)
 
-    def _iteration_best(self, problem: Problem, tours: Tours, cheapest: int) -> _Tour:
-        """The tour of ant ``cheapest`` (the cheapest to reach the goal; -1: none did),
-        improved by the local search when it is on.
+    def _run_rule(self, problem: Problem, max_steps: int) -> RunRule:
+        """What the fused run needs beside the tour rule: updates (eqs. 7-9), bounds, stop
+        rule, local search and the step cap once a tour has arrived."""
+        deposit, bounds, stop = self.global_update, self.bounds, self.stop
+        factor = self.construction.cap_factor
+        straight = CostModel(climb_weight=0).lower_bound(problem.start, problem.goal)
+        return RunRule(
+            persistence=deposit.rho, model=_MODEL_CODES[deposit.model], q=deposit.q,
+            depositors=_DEPOSITOR_CODES[deposit.depositors], bounded=bounds is not None,
+            p_best=bounds.p_best if bounds else 0.5,
+            branching=bounds.branching if bounds else 2.0,
+            reinit_after=(bounds.reinit_after or 0) if bounds else 0,
+            patience=stop.patience or 0,
+            target_cost=-math.inf if stop.target_cost is None else float(stop.target_cost),
+            ls_radius=self.local_search.radius if self.local_search is not None else -1,
+            cell_size=float(problem.grid.cell_size),
+            climb_weight=float(problem.cost.climb_weight),
+            climb_abs=problem.cost.climb == "abs",
+            shape=np.asarray(problem.grid.shape, np.int64), max_steps=int(max_steps),
+            cap_floor=int(min(max_steps, 1000 + 100 * math.ceil(straight))),
+            cap_factor=float(factor) if factor is not None else 0.0,
+            parallel=self.local_update is None and deposit.depositors != "all")
 
-        The tour may be a view into ``tours``, valid until the next construction.
-        """
-        if cheapest < 0:
-            return _Tour()
-        first, end = tours.offsets[cheapest], tours.offsets[cheapest + 1]
-        best = _Tour(float(tours.costs[cheapest]), tours.cells[first:end],
-                     tours.dirs[first:end - 1])
-        if self.local_search is not None:
-            improved = corridor_search(problem, best.cells, self.local_search.radius)
-            if improved is not None and improved[1] < best.cost:
-                cells, cost = improved
-                best = _Tour(cost, cells, _moves_along(problem, cells))
-        return best
-
-    def _pheromone_bounds(self, best: _Tour) -> tuple[float, float] | None:
-        """``(tau_min, tau_max)`` of the MAX-MIN bounds for the best-so-far tour; ``None``
-        when unbounded."""
-        if self.bounds is None:
-            return None
-        tau_max = self.bounds.tau_max(self.global_update.q, self.global_update.rho, best.cost)
-        return self.bounds.tau_min(tau_max, len(best.cells) - 1), tau_max
-
-    def _depositors(self, tours: Tours, iteration_best: _Tour, best: _Tour) -> Tours:
-        """The tours that deposit (eq. 8): every ant's, the iteration best or the best so
-        far (``GlobalUpdate.depositors``)."""
-        who = self.global_update.depositors
-        if who == "all":  # ants that missed the goal hold empty ranges
-            return tours
-        return _as_tours(iteration_best if who == "iteration_best" else best)
-
-    def _global_update(self, problem: Problem, pheromone: Pheromone, tours: Tours,
-                       iteration_best: _Tour, progress: _Progress,
-                       bounds: tuple[float, float] | None) -> Pheromone:
-        """Evaporation (eq. 7), deposits (eqs. 8-9), the MAX-MIN clamp to ``bounds``
-        (``None``: unbounded, or no tour yet) and reset."""
-        deposit = self.global_update
-        tau_min, tau_max = bounds if bounds is not None else (0.0, math.inf)
-        pheromone = _kernels.global_update(
-            pheromone, self._depositors(tours, iteration_best, progress.best),
-            problem.move_costs, deposit.rho, _MODEL_CODES[deposit.model], deposit.q,
-            bounds is not None, tau_min, tau_max)
-        if bounds is not None and self.bounds.reinit_after is not None \
-                and progress.since_reinit >= self.bounds.reinit_after:
-            pheromone = _reset_pheromone(pheromone, tau_max)
-            progress.since_reinit = 0
-        return pheromone
-
-    def _stop_reason(self, iteration: int, progress: _Progress, started: float,
+    def _stop_reason(self, iteration: int, progress, started: float,
                      callback) -> str | None:
-        """Why the run stops after ``iteration``, or ``None`` to go on (the stop rule and
-        the callback; running out of iterations ends the loop itself)."""
-        stop, best_cost = self.stop, progress.best.cost
+        """Why the run stops after ``iteration``, or ``None`` to go on (the callback, the
+        stop rule's criteria, which the fused run checks itself but for the time limit;
+        running out of iterations ends the loop itself)."""
+        stop, best_cost = self.stop, float(progress.floats[0])
         if callback is not None and callback({"iteration": iteration,
                                               "iterations": stop.iterations,
                                               "best_cost": best_cost}):
             return "callback"
-        if stop.target_cost is not None and best_cost <= stop.target_cost:
-            return "target_cost"
-        if stop.patience is not None and progress.since_improvement >= stop.patience:
-            return "patience"
+        code = int(progress.ints[6])
+        if code:
+            return ("target_cost", "patience")[code - 1]
         if stop.time_limit is not None and time.perf_counter() - started >= stop.time_limit:
             return "time_limit"
         return None
 
-    def _result(self, problem: Problem, best: _Tour, history: dict, stats: dict, seed: int,
+    def _result(self, problem: Problem, best, history: dict, stats: dict, seed: int,
                 params: dict, started: float) -> Result:
         """The run's record: the best tour in cells with its cost and parts, or
         ``"not_found"``."""
         elapsed = time.perf_counter() - started
-        if best.cells is None:
+        if best is None:
             return Result("not_found", self.name, problem, np.empty((0, 3), np.int64),
                           math.nan, math.nan, math.nan, seed, params, elapsed,
                           history=history, stats=stats)
-        path = problem.from_flat(best.cells).reshape(-1, 3)
+        cost, cells = best
+        path = problem.from_flat(cells).reshape(-1, 3)
         parts = problem.cost.path_cost(path, problem.grid.cell_size)
-        return Result("solved", self.name, problem, path, best.cost, parts.length,
+        return Result("solved", self.name, problem, path, cost, parts.length,
                       parts.climb, seed, params, elapsed, history=history, stats=stats)
 
 
 MAX_ANTS = 1_000_000
 _SEED_BLOCK = 64  # iterations whose ant seeds are drawn at once
 _MODEL_CODES = {"ant_cycle": 0, "ant_quantity": 1, "ant_density": 2}
-_HISTORY_KEYS = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_min",
-                 "tau_max")
+_DEPOSITOR_CODES = {"all": 0, "iteration_best": 1, "best_so_far": 2}
 
 
 def default_max_steps(n_free: int, octile: float) -> int:
@@ -428,69 +429,13 @@ def default_max_steps(n_free: int, octile: float) -> int:
     return int(min(2 * n_free, max(20_000, 1000 + 100 * math.ceil(octile))))
 
 
-@dataclass
-class _Tour:
-    """A tour as flat cells and moves with its cost W; no tour when ``cells`` is None."""
-
-    cost: float = math.inf
-    cells: np.ndarray | None = None
-    dirs: np.ndarray | None = None
-
-
-@dataclass
-class _Progress:
-    """The best tour so far and the counters the stop rule and the MAX-MIN reset read."""
-
-    best: _Tour = field(default_factory=_Tour)
-    best_iteration: int = 0
-    since_improvement: int = 0
-    since_reinit: int = 0
-
-    def update(self, iteration_best: _Tour, iteration: int) -> bool:
-        """Count the iteration; whether its best tour is the new best so far."""
-        if iteration_best.cost < self.best.cost:
-            # a copy: the iteration's tour may be a view into the reused tour store
-            self.best = _Tour(iteration_best.cost, iteration_best.cells.copy(),
-                              iteration_best.dirs.copy())
-            self.best_iteration = iteration
-            self.since_improvement = self.since_reinit = 0
-            return True
-        self.since_improvement += 1
-        self.since_reinit += 1
-        return False
-
-
-class _History:
-    """Per-iteration records (one row of :data:`_HISTORY_KEYS` each), turned into the
-    Result's arrays at the end."""
-
-    def __init__(self):
-        self.rows: list[tuple] = []
-
-    def record(self, best_cost: float, iteration_best_cost: float, tours: Tours,
-               pheromone: Pheromone, bounds: tuple[float, float] | None) -> None:
-        if bounds is not None:
-            tau_min, tau_max = bounds
-        else:  # the extremes of the store, the background included
-            tau_min = tau_max = pheromone.background
-            if pheromone.nrows:
-                stored = pheromone.rows[:pheromone.nrows]
-                tau_min = min(tau_min, float(stored.min()))
-                tau_max = max(tau_max, float(stored.max()))
-        finished_costs = tours.costs[tours.reached]
-        n_finished = finished_costs.size
-        # sum / count is numpy's own mean, without its overhead
-        mean_cost = float(finished_costs.sum()) / n_finished if n_finished else math.nan
-        self.rows.append((best_cost, iteration_best_cost, mean_cost, n_finished, tau_min,
-                          tau_max))
-
-    def as_arrays(self) -> dict[str, np.ndarray]:
-        columns = list(zip(*self.rows, strict=True)) or [()] * len(_HISTORY_KEYS)
-        arrays = {key: np.asarray(values, dtype=np.int64 if key == "n_reached" else float)
-                  for key, values in zip(_HISTORY_KEYS, columns, strict=True)}
-        for key in ("best_cost", "iteration_best_cost"):
-            arrays[key][~np.isfinite(arrays[key])] = np.nan
-        return arrays
+def _history_arrays(rows: np.ndarray) -> dict[str, np.ndarray]:
+    """The Result's per-iteration arrays from the fused run's history rows."""
+    arrays = {key: rows[:, i].copy() for i, key in enumerate(_kernels.HISTORY)}
+    arrays["n_reached"] = arrays["n_reached"].astype(np.int64)
+    for key in ("best_cost", "iteration_best_cost"):
+        arrays[key][~np.isfinite(arrays[key])] = np.nan
+    return arrays
 
 
 def _check_solve_arguments(problem, callback) -> None:
@@ -500,62 +445,57 @@ def _check_solve_arguments(problem, callback) -> None:
         raise InvalidParameterError(f"callback must be callable, got {callback!r}")
 
 
-def _new_pheromone(problem: Problem, background: float) -> Pheromone:
-    """An empty pheromone store: every edge holds ``background``, no cell has a row yet."""
-    return Pheromone(slot=np.full(problem.blocked.shape[0], -1, np.int32),  # 4 B a cell
-                     rows=np.empty((1024, 26), np.float64), nrows=0, background=background)
+#: the legal-move cache of each problem (:func:`antpath._kernels.candidate_weights`), kept
+#: across runs: zeros until ants arrive, so its pages cost memory only where ants walk
+_MOVE_MASKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _reset_pheromone(pheromone: Pheromone, background: float) -> Pheromone:
-    """Every edge back to ``background`` (MAX-MIN reinitialisation); rows are dropped."""
-    pheromone.slot[pheromone.slot >= 0] = -1
-    return Pheromone(pheromone.slot, pheromone.rows, 0, background)
-
-
-def _new_workspace(problem: Problem, stack: int, ants: int) -> tuple[Workspace, Tours]:
-    """The ants' scratch arrays (a tour stack of ``stack`` cells) and the store of an
-    iteration's tours."""
-    n_cells = problem.blocked.shape[0]
-    workspace = Workspace(tabu=np.zeros(n_cells, np.int32),
-                          move_mask=np.zeros(n_cells, np.uint32),  # filled as ants arrive
-                          cells=np.empty(stack, np.int64), dirs=np.empty(stack, np.int64))
+def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Crew, Tours]:
+    """The ants' scratch space for ``workers`` threads (a tour stack of ``stack`` cells each)
+    and the store of an iteration's tours."""
+    mask = _MOVE_MASKS.get(problem)
+    if mask is None:
+        mask = _MOVE_MASKS[problem] = np.zeros(problem.blocked.shape[0], np.uint32)
+    size = _kernels.tabu_size(stack)
+    crew = Crew(tabu_cells=np.empty((workers, size), np.int64),
+                tabu_stamps=np.zeros((workers, size), np.int64), move_mask=mask,
+                cells=np.empty((workers, stack), np.int64),
+                dirs=np.empty((workers, stack), np.int64),
+                moves=np.empty((workers, 26), np.int64),
+                weights=np.empty((workers, 26), np.float64),
+                best_cells=np.empty((workers, stack), np.int64),
+                best_dirs=np.empty((workers, stack), np.int64),
+                best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64))
     tours = Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
-                  offsets=np.empty(ants + 1, np.int64), reached=np.empty(ants, np.bool_),
+                  offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
                   costs=np.empty(ants, np.float64))
-    return workspace, tours
+    return crew, tours
 
 
-def _ant_seeds(rng: np.random.Generator, iterations: int, ants: int):
-    """Each iteration's 64-bit ant seeds, drawn ``_SEED_BLOCK`` iterations at a time (the
-    same stream as one draw per iteration)."""
-    for first in range(0, iterations, _SEED_BLOCK):
-        block = rng.integers(0, 2**63 - 1, dtype=np.int64,
-                             size=(min(_SEED_BLOCK, iterations - first), ants))
-        yield from block.astype(np.uint64)
+def _snapshot(pheromone: Pheromone) -> tuple[dict, float]:
+    """The pheromone store as ``({cell: row of 26}, background)``."""
+    n = pheromone.nrows
+    return ({int(u): pheromone.rows[r].copy() for r, u in enumerate(pheromone.row_cells[:n])},
+            float(pheromone.background))
 
 
-def _first_stamp(workspace: Workspace, stamp: int, ants: int) -> int:
-    """The tabu stamp of an iteration's first ant (ant ``k`` gets ``stamp + k``)."""
-    if stamp + ants >= 2**31:  # int32 stamps: start afresh long before they wrap
-        workspace.tabu[:] = 0
-        return 1
-    return stamp
-
-
-_REACHED = np.ones(1, np.bool_)  # read by no kernel of the global update
-_NO_TOURS = Tours(np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
-                  np.empty(0, np.bool_), np.empty(0, np.float64))
-
-
-def _as_tours(tour: _Tour) -> Tours:
-    """One tour (or none) in the layout of :func:`antpath._kernels.global_update`."""
-    if tour.cells is None:
-        return _NO_TOURS
-    return Tours(tour.cells, tour.dirs, np.array([0, len(tour.cells)], np.int64), _REACHED,
-                 np.array([tour.cost], np.float64))
-
-
-def _moves_along(problem: Problem, cells: np.ndarray) -> np.ndarray:
-    """The move numbers ``d`` of a path of flat cells."""
-    move_of_offset = {int(o): d for d, o in enumerate(problem.move_offsets)}
-    return np.asarray([move_of_offset[int(o)] for o in np.diff(cells)], np.int64)
+def _traced(before, pheromone: Pheromone, tours: Tours, crew: Crew, parallel: bool) -> dict:
+    """One iteration's record for tests: the pheromone before and after, every ant's cost
+    and arrival, and the tours that arrived (the cheapest only when ants walked in
+    parallel)."""
+    reached, costs = tours.reached.copy(), tours.costs.copy()
+    arrived = []
+    if parallel:
+        ks = [int(k) for k in crew.best_ant if k >= 0]
+        if ks:
+            k = min(ks, key=lambda k: (costs[k], k))
+            w, n = k % crew.best_cells.shape[0], int(crew.lengths[k])
+            arrived.append((crew.best_cells[w, :n].copy(), crew.best_dirs[w, :n - 1].copy(),
+                            float(costs[k])))
+    else:
+        for k in np.flatnonzero(reached):
+            a, b = tours.offsets[k], tours.offsets[k + 1]
+            arrived.append((tours.cells[a:b].copy(), tours.dirs[a:b - 1].copy(),
+                            float(costs[k])))
+    return {"pre": before, "post": _snapshot(pheromone), "reached": reached, "costs": costs,
+            "tours": arrived}

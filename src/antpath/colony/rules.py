@@ -269,13 +269,21 @@ class Construction(_Rule):
         is discarded for this iteration.
     max_steps : int or None
         Moves (forward and back) an ant may make; ``None`` picks
-        ``min(2 * free cells, 1000 + 100 * octile(start, goal))``.
+        ``min(2 * free cells, max(20000, 1000 + 100 * octile(start, goal)))``.
+    cap_factor : float or None
+        Once a tour has arrived, an ant stops after
+        ``max(1000 + 100 * octile(start, goal), cap_factor * moves of the best tour)`` steps
+        (never more than ``max_steps``): a walk that long cannot come back cheap, and this
+        bounds the wandering of tours on large open maps.  ``None`` keeps ``max_steps``.
     """
 
     owner = "construction"
     dead_end: str = _param("backtrack", "what an ant does at a dead end", kind="choice",
                            choices=DEAD_END_POLICIES)
     max_steps: int | None = _param(None, "step cap of one ant", kind="int", optional=True)
+    cap_factor: float | None = _param(
+        2.0, "once a tour arrived, cap an ant at max(1000 + 100 x octile, N x the best "
+             "tour's moves) steps", lo=0, lo_open=True, optional=True)
 
 
 @dataclass(frozen=True)
