@@ -105,7 +105,7 @@ def test_the_cycle_finder_finds_one():
 
 #: who may import a room: the CLI is a client only, studies and figures serve the CLI
 ALLOWED_IMPORTERS = {
-    "antpath.cli": ("antpath.cli",),
+    "antpath.cli": ("antpath.cli", "antpath.__main__"),
     "antpath.study": ("antpath.cli", "antpath.study"),
     "antpath.viz": ("antpath.cli", "antpath.study", "antpath.viz"),
     "antpath.tour": ("antpath.cli", "antpath.tour"),
@@ -135,8 +135,8 @@ def test_no_module_is_past_600_lines(name):
 
 def test_import_antpath_stays_light():
     code = ("import sys, antpath; "
-            "print(sorted(m for m in ('matplotlib', 'plotly', 'pyoctomap', 'tqdm') "
-            "if m in sys.modules))")
+            "print(sorted(m for m in ('matplotlib', 'plotly', 'pyoctomap', 'tqdm', 'scipy', "
+            "'numba') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, timeout=120).stdout
     assert out.strip() == "[]"

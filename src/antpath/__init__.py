@@ -18,24 +18,62 @@ Examples
 True
 """
 
-from . import io
-from .colony.engine import AntColony
-from .colony.presets import preset, preset_names
-from .cost import CostModel, PathCost
-from .errors import (
-    AntpathError,
-    InvalidParameterError,
-    InvalidProblemError,
-    MapFormatError,
-)
-from .exact import AStar, Dijkstra, cost_to_go
-from .grid import VoxelGrid
-from .io.maps import load_map, load_scene, save_map
-from .planners import make_planner, planner_names
-from .problem import Problem
-from .result import Result
-from .smooth import SmoothPath, shortcut, smooth, spline
-from .validate import PathInvalid, validate_path
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
+#: public name -> the module that defines it; loaded on first use, so ``import antpath``
+#: loads numpy and nothing heavier (numba, scipy, matplotlib... load where they are used)
+_EXPORTS = {
+    "AStar": "exact", "Dijkstra": "exact", "cost_to_go": "exact",
+    "AntColony": "colony.engine",
+    "preset": "colony.presets", "preset_names": "colony.presets",
+    "CostModel": "cost", "PathCost": "cost",
+    "AntpathError": "errors", "InvalidParameterError": "errors",
+    "InvalidProblemError": "errors", "MapFormatError": "errors",
+    "VoxelGrid": "grid",
+    "load_map": "io.maps", "load_scene": "io.maps", "save_map": "io.maps",
+    "make_planner": "planners", "planner_names": "planners",
+    "Problem": "problem",
+    "Result": "result",
+    "PathInvalid": "validate", "validate_path": "validate",
+}
+
+
+def __getattr__(name: str):
+    if name == "io":
+        module = importlib.import_module(".io", __name__)
+        globals()["io"] = module
+        return module
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module("." + _EXPORTS[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'antpath' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS) | {"io"})
+
+
+# ``smooth`` is both a function and the module that defines it: bound here, at import, the
+# function wins (a lazy name would be shadowed by the submodule once anything imports it)
+from .smooth import SmoothPath, shortcut, smooth, spline  # noqa: E402  (numpy only)
+
+if TYPE_CHECKING:  # what the names are, for type checkers and editors
+    from . import io
+    from .colony.engine import AntColony
+    from .colony.presets import preset, preset_names
+    from .cost import CostModel, PathCost
+    from .errors import AntpathError, InvalidParameterError, InvalidProblemError, MapFormatError
+    from .exact import AStar, Dijkstra, cost_to_go
+    from .grid import VoxelGrid
+    from .io.maps import load_map, load_scene, save_map
+    from .planners import make_planner, planner_names
+    from .problem import Problem
+    from .result import Result
+    from .validate import PathInvalid, validate_path
 
 __version__ = "0.1.0"
 
