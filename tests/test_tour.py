@@ -3,6 +3,7 @@ path checked leg by leg, asymmetric legs under the climb weight, and the CLI."""
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -21,7 +22,7 @@ from antpath.tour import (
     validate_tour,
 )
 from antpath.tour.order import sequence_cost
-from helpers import grid
+from helpers import grid, run
 
 TSPLIB = Path("/work/shared/benchmarks/tsplib")
 
@@ -218,3 +219,115 @@ def test_a_tampered_tour_fails_validation():
     t.order = t.order[::-1]
     with pytest.raises(PathInvalid):
         validate_tour(t)
+
+
+# ------------------------------------------------------------------ the command line
+RECORD_KEYS = {"status", "order", "path", "cost", "length", "climb", "legs", "seed", "params",
+               "elapsed_s"}
+LAB_WPS = ["0,0,0", "7,1,0", "2,6,1", "1,9,0", "9,2,2", "4,4,3"]
+
+
+def test_cli_tour_on_lab_writes_the_record(tmp_path, capsys):
+    csv = tmp_path / "w.csv"
+    csv.write_text("x,y,z\n" + "\n".join(LAB_WPS[:4]) + "\n")
+    out = tmp_path / "tour.json"
+    code, stdout, err = run(capsys, "tour", "lab", "--waypoints", csv, "--waypoint",
+                            LAB_WPS[4], "--waypoint", LAB_WPS[5], "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    assert RECORD_KEYS <= set(rec) and rec["status"] == "solved"
+    assert sorted(rec["order"]) == list(range(6)) and "order" in stdout
+    assert rec["cost"] == pytest.approx(sum(rec["legs"])) and len(rec["legs"]) == 6
+    path = np.array(rec["path"])
+    assert tuple(path[0]) == tuple(path[-1]) == (0, 0, 0)     # closed, from waypoint 0
+    scene = load_scene("lab")
+    assert validate_path(Problem(scene.grid, (0, 0, 0), (0, 0, 0)), path,
+                         rec["cost"]) == pytest.approx(rec["cost"])
+
+
+def test_cli_tour_open_with_a_start(tmp_path, capsys):
+    out = tmp_path / "tour.json"
+    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
+    code, _, err = run(capsys, "tour", "lab", *args, "--start", "6,0,0", "--open",
+                       "--climb-weight", "2", "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    assert rec["path"][0] == [6, 0, 0] and rec["path"][-1] != [6, 0, 0]
+    assert len(rec["legs"]) == 6 and rec["closed"] is False
+    assert rec["path"][-1] == [int(v) for v in LAB_WPS[rec["order"][-1]].split(",")]
+
+
+def test_cli_tour_exit_2_names_the_unreachable_waypoints(tmp_path, capsys):
+    from antpath.io import save_map
+    g = grid((6, 6, 1), blocked=[(x, y, 0) for x in (3, 4, 5) for y in (3, 4, 5)
+                                 if (x, y) != (4, 4)])
+    f = save_map(g, tmp_path / "walled.npy")
+    out = tmp_path / "t.json"
+    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0", "--waypoint", "1,5,0",
+                       "--waypoint", "4,4,0", "--waypoint", "5,0,0", "--out", out)
+    assert code == 2 and "waypoint 2 (4,4,0)" in err and err.count("\n") == 1
+    assert "waypoint 1 " not in err and not out.exists()
+
+
+def test_cli_tour_bad_waypoint_file_is_exit_2(tmp_path, capsys):
+    csv = tmp_path / "w.csv"
+    csv.write_text("x,y,z\n0,0,0\n1,2\n")
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", csv)
+    assert code == 2 and "line 3" in err
+    code, _, err = run(capsys, "tour", "lab")
+    assert code == 2 and "no waypoints" in err
+
+
+def test_cli_tour_figures_html_and_export(tmp_path, capsys):
+    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
+    code, _, err = run(capsys, "tour", "lab", *args, "--plot", tmp_path / "fig",
+                       "--plot-formats", "png", "--html", tmp_path / "t.html", "--export",
+                       tmp_path / "t.plan", "--home", "47.4,8.5,400", "--smooth", "shortcut",
+                       "--out", tmp_path / "t.json")
+    assert code == 0, err
+    assert (tmp_path / "fig" / "tour.png").exists()
+    assert "stops (visiting order)" in (tmp_path / "t.html").read_text()
+    plan = json.loads((tmp_path / "t.plan").read_text())
+    assert plan["fileType"] == "Plan" and len(plan["mission"]["items"]) >= 7
+    rec = json.loads((tmp_path / "t.json").read_text())
+    assert rec["stats"]["smoothing"]["method"] == "shortcut"
+
+
+@pytest.mark.skipif(not TSPLIB.is_dir(), reason="needs the shared TSPLIB files")
+def test_cli_tour_on_a_tsplib_file(tmp_path, capsys):
+    from antpath.io.tsplib import read_tsplib, tour_length
+    out = tmp_path / "e.json"
+    code, stdout, err = run(capsys, "tour", TSPLIB / "eil51.tsp", "--seed", "1",
+                            "--time-limit", "10", "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    inst = read_tsplib(TSPLIB / "eil51.tsp")
+    assert sorted(rec["order"]) == list(range(51))
+    assert rec["length"] == tour_length(inst.matrix, rec["order"]) <= 426 * 1.01
+    assert isinstance(rec["length"], int) and "length" in stdout
+
+
+def test_cli_tour_tsplib_refuses_map_options(tmp_path, capsys):
+    f = tmp_path / "t.tsp"
+    f.write_text("NAME : t\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+                 "NODE_COORD_SECTION\n1 0 0\n2 0 1\n3 1 1\n4 1 0\nEOF\n")
+    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0")
+    assert code == 2 and "--waypoint" in err
+    out = tmp_path / "t.json"
+    code, _, _ = run(capsys, "tour", f, "--out", out)
+    rec = json.loads(out.read_text())
+    assert code == 0 and rec["length"] == 4 and rec["params"]["method"] == "held_karp"
+
+
+@pytest.mark.parametrize("climb", ["ascent", "abs"])
+def test_the_leg_matrix_equals_a_star_both_ways(climb):
+    from antpath import AStar
+    from antpath.tour import leg_matrix
+    g = room()
+    cost = CostModel(climb_weight=2.5, climb=climb)
+    base = Problem(g, WAYPOINTS[0], WAYPOINTS[0], cost=cost)
+    m = leg_matrix(base, WAYPOINTS, [f"w{i}" for i in range(6)], workers=2).costs
+    for i, a in enumerate(WAYPOINTS):
+        for j, b in enumerate(WAYPOINTS):
+            want = 0.0 if i == j else AStar().solve(Problem(g, a, b, cost=cost)).cost
+            assert m[i, j] == pytest.approx(want, rel=1e-12, abs=1e-12)

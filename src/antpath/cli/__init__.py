@@ -32,7 +32,7 @@ from .. import __version__
 from ..errors import AntpathError, plain_message
 from ..io.atomic import abort_writes, allow_writes
 from ..validate import PathInvalid
-from . import compare, experiment, maps, plan, study
+from . import compare, experiment, maps, plan, study, tour
 from .args import Parser, join_negative_values, note, take_notes
 
 __all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NO_PATH",
@@ -49,6 +49,7 @@ COMMANDS = {
     "compare": compare.run,
     "experiment": experiment.run,
     "study": study.run,
+    "tour": tour.run,
 }
 
 
@@ -65,6 +66,7 @@ def build_parser() -> Parser:
     experiment.add_parser(sub)
     compare.add_parser(sub)
     study.add_parser(sub)
+    tour.add_parser(sub)
     return parser
 
 

@@ -20,12 +20,13 @@ from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
 from ..result import Result, _plain
+from ..smooth import smooth
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path
 from .order import solve_order
 
-__all__ = ["TourResult", "plan_tour", "validate_tour"]
+__all__ = ["TourResult", "plan_tour", "smooth_tour", "validate_tour"]
 
 
 @dataclass
@@ -243,3 +244,31 @@ def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
     if len(tour.legs) != len(tour.leg_ends):
         raise InvalidParameterError("one leg end per leg")
     return w
+
+
+def smooth_tour(tour: TourResult, method: str) -> tuple[np.ndarray, dict]:
+    """The flight smoothed leg by leg (so no waypoint is cut), as waypoints in metres.
+
+    Returns ``(points (m, 3), record)``; every stop stays a point of the smoothed flight.
+    """
+    grid, cost = tour.problem.grid, tour.problem.cost
+    ends = [0, *tour.leg_ends]
+    pieces = [grid.cell_to_world(tour.path[:1]).reshape(-1, 3)]
+    length = climb = 0.0
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
+        if b == a:
+            continue
+        cells = tour.path[a:b + 1]
+        leg = Problem(grid, tuple(cells[0]), tuple(cells[-1]), cost=cost,
+                      corner=tour.problem.corner)
+        parts = cost.path_cost(cells, grid.cell_size)
+        sp = smooth(Result("solved", "tour", leg, cells, parts.cost, parts.length,
+                           parts.climb, tour.seed, {}, 0.0), method)
+        pieces.append(sp.waypoints_m[1:])
+        length += sp.length
+        climb += sp.climb
+    pts = np.concatenate(pieces)
+    record = {"method": method, "waypoints": len(pts), "length": length, "climb": climb,
+              "cost": length + cost.climb_weight * climb, "length_before": tour.length,
+              "climb_before": tour.climb, "cost_before": tour.cost}
+    return pts, record

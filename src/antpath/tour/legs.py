@@ -1,11 +1,11 @@
 """Exact legs between waypoints: the leg-cost matrix and the flown legs' paths.
 
-Row ``a`` of the matrix is one Dijkstra from waypoint ``a`` that stops once every other
+Row ``a`` of the matrix is one Dijkstra from waypoint ``a`` that stops once every later
 waypoint is settled (:func:`antpath._kernels.dijkstra_to_targets`); rows run on several
 threads, since the kernel releases the GIL.  Under the climb weight the cost of a -> b
-(ascent charged) is not that of b -> a, so the matrix is asymmetric and every row is a
-search of its own.  A leg's path is an A* query on the same tables
-(:func:`antpath._kernels.best_first_search`), and its cost is that of the matrix.
+(ascent charged) is not that of b -> a, so the matrix is asymmetric; its lower triangle
+follows exactly from the upper one (see :func:`leg_matrix`).  A leg's path is an A* query on
+the same tables (:func:`antpath._kernels.best_first_search`), and its cost is the matrix's.
 """
 
 from __future__ import annotations
@@ -104,21 +104,31 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None) ->
         what = ", ".join(f"{names[i]} ({_fmt(cells[i])})" for i in cut)
         raise InvalidProblemError(f"unreachable: {what} cannot be reached from the other "
                                   f"waypoints (walled in)")
-    costs = np.zeros((n, n))
+    costs = np.full((n, n), np.nan)
     costs[0] = first[where]
-    done: dict[int, np.ndarray] = {int(flat[0]): first}
-    rest = [i for i in range(1, n)]
-    unique_rest = sorted({int(flat[i]) for i in rest} - set(done))
-    if workers > 1 and len(unique_rest) > 1:
+    # One search per pair suffices: legality is symmetric and a path reversed keeps its
+    # length L while its ascent becomes its descent, ascent - descent being the net climb
+    # dz of any path from a to b; so W(b -> a) = W(a -> b) - k dz cell_size under "ascent"
+    # and W(b -> a) = W(a -> b) under "abs".  Row i searches only the waypoints after i.
+    z = cells[:, 2].astype(float) * problem.grid.cell_size
+    k = problem.cost.climb_weight if problem.cost.climb == "ascent" else 0.0
+
+    def row(i):
+        later = np.unique(flat[i + 1:])
+        return i, later, _row(problem, int(flat[i]), later)
+
+    todo = [i for i in range(1, n - 1)]
+    if workers > 1 and len(todo) > 1:
         with ThreadPoolExecutor(workers) as pool:
-            rows = list(pool.map(lambda f: _row(problem, f, targets), unique_rest))
+            rows = list(pool.map(row, todo))
     else:
-        rows = [_row(problem, f, targets) for f in unique_rest]
-    for f, (row, exp) in zip(unique_rest, rows, strict=True):
-        done[f] = row
+        rows = [row(i) for i in todo]
+    for i, later, (dist, exp) in rows:
         expanded += int(exp)
-    for i in rest:
-        costs[i] = done[int(flat[i])][where]
+        costs[i, i + 1:] = dist[np.searchsorted(later, flat[i + 1:])]
+    for i in range(n):
+        for j in range(i + 1, n):
+            costs[j, i] = costs[i, j] - k * (z[j] - z[i])
     np.fill_diagonal(costs, 0.0)
     return LegMatrix(problem, cells, costs, time.perf_counter() - t0, int(expanded), workers)
 

@@ -1,0 +1,94 @@
+"""Figures of an inspection tour: the flight with its stops numbered in visiting order.
+
+Like the rest of :mod:`antpath.viz`, these take plain data -- the flight as a
+:class:`~antpath.result.Result` and the stops as cells -- and know nothing of how the tour
+was planned.  Artists carry ``gid`` labels: ``"obstacles"``, ``"flight"``, ``"stops"``,
+``"stop:<k>"`` (the label of the k-th stop), ``"best_cost"``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..result import Result
+from .plot import _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
+from .style import DEFAULT_FIGURE_FORMATS, path_color
+
+__all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
+
+
+def _stops_m(flight: Result, stops) -> np.ndarray:
+    return flight.problem.grid.cell_to_world(np.asarray(stops).reshape(-1, 3)).reshape(-1, 3)
+
+
+def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None = None,
+              figsize=(13.0, 6.5), elev: float = 28.0, azim: float = -62.0) -> Figure:
+    """The flight in 3D beside its top view, each stop marked with its label.
+
+    Parameters
+    ----------
+    flight : Result
+        The whole flight (one path through every stop).
+    stops : (k, 3) cells
+        Where the flight stops, in visiting order.
+    labels : sequence of str
+        One label per stop, e.g. ``"1: wp 4"``.
+    """
+    grid = flight.problem.grid
+    pts = _stops_m(flight, stops)
+    labels = [str(s) for s in labels]
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(1, 2, 2)
+    _draw_obstacles_3d(ax3, grid, 0.25)
+    _draw_top(ax2, grid)
+    p = flight.path_m
+    color = path_color(0)
+    label = f"W = {flight.cost:.2f} (L = {flight.length:.2f} m, h = {flight.climb:.2f} m)"
+    ax3.plot(p[:, 0], p[:, 1], p[:, 2], "-", color=color, lw=2.0, gid="flight", label=label)
+    ax2.plot(p[:, 0], p[:, 1], "-", color=color, lw=1.8, gid="flight", label=label)
+    for ax, three_d in ((ax3, True), (ax2, False)):
+        coords = (pts[:, 0], pts[:, 1], pts[:, 2]) if three_d else (pts[:, 0], pts[:, 1])
+        sc = ax.scatter(*coords, s=46, c="#d62728", edgecolors="black", zorder=5)
+        sc.set_gid("stops")
+        for k, (pt, text) in enumerate(zip(pts, labels, strict=True)):
+            xyz = tuple(pt) if three_d else tuple(pt[:2])
+            t = ax.text(*xyz, f" {text}", fontsize=7, zorder=6)
+            t.set_gid(f"stop:{k}")
+    _set_equal_3d(ax3, grid)
+    ax3.view_init(elev=elev, azim=azim)
+    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=8)
+    ax2.set_title("top view")
+    fig.suptitle(title or f"{grid.name or 'map'}: tour through {len(set(labels))} stops")
+    return fig
+
+
+def plot_tour_convergence(best_cost, time_s, *, title: str | None = None,
+                          figsize=(7.0, 4.0)) -> Figure:
+    """The ordering colony's best tour cost over time."""
+    fig = Figure(figsize=figsize, layout="constrained")
+    ax = fig.add_subplot()
+    line, = ax.plot(np.asarray(time_s), np.asarray(best_cost), "-", color=path_color(0))
+    line.set_gid("best_cost")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("best tour cost")
+    ax.set_title(title or "ordering colony: best tour so far")
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def save_tour_figures(flight: Result, stops, labels: Sequence[str], out_dir, *,
+                      formats: Sequence[str] = DEFAULT_FIGURE_FORMATS) -> list[Path]:
+    """The tour's figures saved into ``out_dir``: ``tour`` and, when the colony ordered
+    it, ``tour_convergence``.  Returns the files written."""
+    out = Path(out_dir)
+    written = save_figure(plot_tour(flight, stops, labels), out / "tour", formats)
+    h = flight.history
+    if h.get("best_cost") is not None and len(h["best_cost"]):
+        written += save_figure(plot_tour_convergence(h["best_cost"], h["time_s"]),
+                               out / "tour_convergence", formats)
+    return written
