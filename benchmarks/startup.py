@@ -1,0 +1,66 @@
+"""Start-up time of antpath's commands: ``import antpath``, ``antpath scenes`` and
+``antpath plan lab --planner astar``, each a fresh interpreter (numba's disk cache warm).
+
+Give ``--src DIR`` once or more to time other checkouts' ``src`` folders side by side in the
+same run (e.g. a worktree of an older commit), so before and after are measured together::
+
+    python benchmarks/startup.py --src /tmp/antpath-old/src --src src
+
+Prints the median of ``--repeat`` runs per command and checkout, in seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from _machine import load, machine
+
+COMMANDS = {
+    "import antpath": "import antpath",
+    "antpath scenes": "from antpath.cli import main; main(['scenes'])",
+    "plan lab --planner astar": ("from antpath.cli import main; "
+                                 "main(['plan', 'lab', '--pair', 'case1', '--planner', 'astar',"
+                                 " '-q'])"),
+}
+
+
+def time_once(code: str, src: str) -> float:
+    env = dict(os.environ, PYTHONPATH=src)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--src", action="append", default=None,
+                    help="a src folder to time (default: this checkout's)")
+    ap.add_argument("--repeat", type=int, default=7)
+    args = ap.parse_args()
+    srcs = args.src or [str(Path(__file__).resolve().parents[1] / "src")]
+    for key, value in machine(("numpy", "numba")).items():
+        print(f"{key}: {value}")
+    print(f"load before: {load()}")
+    base = time_once("pass", srcs[0])
+    print(f"bare interpreter: {base:.3f} s")
+    head = "| command | " + " | ".join(srcs) + " |"
+    print(head)
+    print("|---|" + "---|" * len(srcs))
+    for name, code in COMMANDS.items():
+        cells = []
+        for src in srcs:
+            time_once(code, src)  # warm numba's cache and the OS file cache
+            cells.append(statistics.median(time_once(code, src) for _ in range(args.repeat)))
+        print(f"| {name} | " + " | ".join(f"{c:.3f} s" for c in cells) + " |")
+    print(f"load after: {load()}")
+
+
+if __name__ == "__main__":
+    main()
