@@ -331,3 +331,16 @@ def test_the_leg_matrix_equals_a_star_both_ways(climb):
         for j, b in enumerate(WAYPOINTS):
             want = 0.0 if i == j else AStar().solve(Problem(g, a, b, cost=cost)).cost
             assert m[i, j] == pytest.approx(want, rel=1e-12, abs=1e-12)
+
+
+def test_cli_tour_refuses_two_outputs_on_one_file_and_an_output_onto_its_input(tmp_path,
+                                                                                capsys):
+    wp = tmp_path / "w.csv"
+    wp.write_text("x,y,z\n7,1,0\n2,6,1\n5,2,0\n")
+    same = tmp_path / "r.json"
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", same, "--html", same)
+    assert code == 2 and err.count("\n") == 1 and "same file" in err
+    assert not same.exists()
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", wp)
+    assert code == 2 and "input" in err
+    assert wp.read_text() == "x,y,z\n7,1,0\n2,6,1\n5,2,0\n"

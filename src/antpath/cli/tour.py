@@ -29,6 +29,7 @@ from ..tour.order import METHODS
 from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     any_float,
+    check_distinct_targets,
     check_output_folder,
     check_output_path,
     figure_formats,
@@ -125,6 +126,10 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
 
 
 def _check_outputs(args) -> None:
+    """Every output target can be written, no two name one file, none is an input."""
+    check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
+                            "--html": args.html},
+                           {"MAP": args.map, "--waypoints": args.waypoints})
     if args.out:
         check_output_path(args.out)
     if args.export:
@@ -232,6 +237,7 @@ def summary(tour, grid) -> str:
 
 
 def _run_tsplib(args) -> bool:
+    check_distinct_targets({"--out": args.out}, {"MAP": args.map})
     if args.out:
         check_output_path(args.out)
     given = [f for f, v in (("--waypoints", args.waypoints), ("--waypoint", args.waypoint),
