@@ -14,11 +14,13 @@ from pathlib import Path
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pypcd4 import Encoding, PointCloud
 
 from antpath import MapFormatError, VoxelGrid, cli
 from antpath.io import load_scene, save_map
 
-SUFFIXES = (".toml", ".3dmap", ".npy", ".binvox", ".bt", ".ot", ".ply", ".pcd", ".xyz")
+SUFFIXES = (".toml", ".3dmap", ".npy", ".binvox", ".bt", ".ot", ".ply", ".pcd", ".xyz", ".las",
+            ".laz")
 #: a reader may take this long and this much memory on a file of a few hundred bytes
 READ_S, READ_BYTES = 2.0, 200 * 2**20
 
@@ -33,6 +35,13 @@ def _seed_files() -> dict[str, bytes]:
             p = Path(d) / f"seed{suffix}"
             save_map(g if suffix not in (".3dmap", ".npy") else VoxelGrid(occ), p)
             out[suffix] = p.read_bytes()
+        # and an encoding only a library writes: binary_compressed PCD (pypcd4)
+        pts = np.repeat(np.array([[1.25, -1.75, 0.25], [1.75, -1.75, 0.75]], np.float32),
+                        4, axis=0)
+        p = Path(d) / "compressed.pcd"
+        PointCloud.from_xyz_points(pts).save(p, encoding=Encoding.BINARY_COMPRESSED)
+        out["compressed.pcd"] = p.read_bytes()
+    assert b"DATA binary_compressed" in out["compressed.pcd"]
     return out
 
 
@@ -46,8 +55,9 @@ ABSURD = [b"1e308", b"-1e308", b"nan", b"inf", b"9" * 25, b"-1", b"0", b"[[[[[[[
 
 @st.composite
 def mutated(draw):
-    suffix = draw(st.sampled_from(SUFFIXES))
-    data = bytearray(SEEDS[suffix])
+    key = draw(st.sampled_from(sorted(SEEDS)))
+    suffix = Path(key).suffix or key
+    data = bytearray(SEEDS[key])
     for _ in range(draw(st.integers(1, 4))):
         kind = draw(st.sampled_from(["flip", "insert", "delete", "cut", "absurd", "repeat"]))
         i = draw(st.integers(0, max(len(data) - 1, 0)))

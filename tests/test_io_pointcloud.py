@@ -1,4 +1,5 @@
-"""Point clouds (.ply ascii/binary, .pcd ascii/binary, .xyz): voxelisation on the world
+"""Point clouds (.ply ascii/binary, .pcd ascii/binary/binary_compressed, .xyz; LAS/LAZ in
+test_io_las.py): voxelisation on the world
 lattice, hand-made files of each format, and malformed files giving one-line
 MapFormatErrors."""
 
@@ -115,7 +116,7 @@ def test_pcd_ascii_and_xyz(tmp_path):
     ("a.pcd", b"VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nPOINTS 1\nDATA ascii\n1 2\n",
      "no z field"),
     ("a.pcd", b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\n"
-              b"DATA binary_compressed\n", "binary_compressed"),
+              b"DATA binary_compressed\n", "binary_compressed PCD data ends before its sizes"),
     ("a.pcd", b"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA binary\n"
               + bytes(12), "ends early"),
     ("a.pcd", b"FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n", "disagree"),
@@ -159,3 +160,49 @@ def test_pcd_xyz_field_with_count_2_is_a_map_format_error(tmp_path):
               + np.array([0.5, 7.5, 0.5, 0.5], "<f4").tobytes())
     with pytest.raises(MapFormatError, match="needs COUNT 1"):
         read_pointcloud(p, resolution=1.0)
+
+
+# ------------------------------------------------------------------ binary_compressed (pypcd4)
+def compressed_pcd(path, pts, fields=None):
+    """A ``DATA binary_compressed`` PCD as PCL would write it, by pypcd4."""
+    from pypcd4 import Encoding, PointCloud
+    pts = np.asarray(pts, np.float32)
+    pc = PointCloud.from_xyz_points(pts) if fields is None else \
+        PointCloud.from_points(pts, fields, (np.float32,) * len(fields))
+    pc.save(path, encoding=Encoding.BINARY_COMPRESSED)
+    assert b"DATA binary_compressed" in path.read_bytes()
+    return path
+
+
+def test_pcd_binary_compressed_is_read(tmp_path):
+    pts = [(0.25, 0.25, 0.25), (1.25, 0.75, 0.25), (0.75, 0.25, 1.75)] * 6
+    g = read_pointcloud(compressed_pcd(tmp_path / "c.pcd", pts), resolution=0.5)
+    assert g.origin.tolist() == [0, 0, 0] and g.shape == (3, 2, 4)
+    assert {tuple(c) for c in np.argwhere(g.occupancy).tolist()} == {(0, 0, 0), (2, 1, 0),
+                                                                     (1, 0, 3)}
+
+
+def test_pcd_binary_compressed_with_extra_fields_and_nans(tmp_path):
+    pts = [(9, 0.1, 0.1, 0.1), (9, np.nan, np.nan, np.nan), (9, 0.9, 0.1, 0.1)] * 6
+    path = compressed_pcd(tmp_path / "c.pcd", pts, fields=("intensity", "x", "y", "z"))
+    g = io.load_map(path, resolution=0.5)
+    assert g.shape == (2, 1, 1) and g.occupancy.all()
+
+
+def _sizes(data: bytes) -> int:
+    return data.index(b"DATA binary_compressed\n") + len(b"DATA binary_compressed\n")
+
+
+@pytest.mark.parametrize("damage, match", [
+    (lambda d, i: d[:i + 4], "ends before its sizes"),
+    (lambda d, i: d[:i + 4] + np.uint32(2**31).tobytes() + d[i + 8:], "uncompressed"),
+    (lambda d, i: d[:i] + np.uint32(2**31).tobytes() + d[i + 4:], "ends early"),
+    (lambda d, i: d[:i + 8] + bytes(len(d) - i - 8), "malformed binary_compressed"),
+    (lambda d, i: d[:-3], "ends early"),
+    (lambda d, i: d.replace(b"POINTS 18", b"POINTS 17").replace(b"WIDTH 18", b"WIDTH 17"),
+     "uncompressed"),
+])
+def test_pcd_binary_compressed_damaged_is_refused_in_one_line(tmp_path, damage, match):
+    pts = [(0.25, 0.25, 0.25), (1.25, 0.75, 0.25), (0.75, 0.25, 1.75)] * 6
+    good = compressed_pcd(tmp_path / "g.pcd", pts).read_bytes()
+    assert_refused(tmp_path / "bad.pcd", damage(good, _sizes(good)), match)

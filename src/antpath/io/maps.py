@@ -44,6 +44,8 @@ _FORMATS = {
     ".ply": (load_pointcloud_scene, lambda g, p, s: write_pointcloud(g, p)),
     ".pcd": (load_pointcloud_scene, lambda g, p, s: write_pointcloud(g, p)),
     ".xyz": (load_pointcloud_scene, lambda g, p, s: write_pointcloud(g, p)),
+    ".las": (load_pointcloud_scene, lambda g, p, s: write_pointcloud(g, p)),
+    ".laz": (load_pointcloud_scene, lambda g, p, s: write_pointcloud(g, p)),
 }
 _READERS = {suffix: rw[0] for suffix, rw in _FORMATS.items()}
 _WRITERS = {suffix: rw[1] for suffix, rw in _FORMATS.items()}
@@ -65,7 +67,7 @@ def register_format(suffix: str, reader=None, writer=None) -> None:
 
 
 _WHERE = {"resolution": "the voxelisation options apply to OctoMap (.bt, .ot) and "
-                        "point-cloud (.ply, .pcd, .xyz) maps only",
+                        "point-cloud (.ply, .pcd, .xyz, .las, .laz) maps only",
           "unknown": "it applies to OctoMap (.bt, .ot) maps only"}
 
 

@@ -1,4 +1,5 @@
-"""Point clouds (``.ply``, ``.pcd``, ``.xyz``) voxelised into occupancy grids.
+"""Point clouds (``.ply``, ``.pcd``, ``.xyz``, ``.las``, ``.laz``) voxelised into occupancy
+grids.
 
 Every point marks the cell that contains it as occupied.  Cells are cubes of edge
 ``resolution`` metres on a lattice anchored at the world origin (so two clouds voxelised at
@@ -7,9 +8,11 @@ Non-finite points (the NaNs of organised PCD clouds) are dropped.
 
 Readers: PLY ``ascii``, ``binary_little_endian`` and ``binary_big_endian`` (the ``vertex``
 element's ``x y z`` properties; other elements are skipped); PCD v0.7 ``DATA ascii`` and
-``binary`` (``binary_compressed`` is refused with a clear error); XYZ text, one point a line
-(``x y z`` and optional further columns, separated by spaces, tabs or commas; ``#`` starts a
-comment).
+``binary`` (our parsers, measured faster and stricter than plyfile and pypcd4 -- see
+docs/benchmarks.md) and ``binary_compressed`` (LZF, decoded by ``pypcd4`` once our header
+checks pass); XYZ text, one point a line (``x y z`` and optional further columns, separated
+by spaces, tabs or commas; ``#`` starts a comment); LAS and LAZ through ``laspy``
+(:mod:`antpath.io.las`).
 
 Writers put one point at the centre of every occupied cell and a comment
 ``antpath grid NX NY NZ CELL_SIZE OX OY OZ`` holding the grid's shape and placement; a reader
@@ -18,15 +21,19 @@ that finds it (and is given no other resolution) rebuilds exactly the grid that 
 
 from __future__ import annotations
 
+import io
 import math
 import re
+import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import MapFormatError
+from ..errors import MapFormatError, plain_message
 from ..grid import VoxelGrid
 from .atomic import write_text_atomic
+from .las import LAS_SUFFIXES, read_las_points, write_las
 from .scene import DeferredScene
 
 __all__ = ["DEFAULT_RESOLUTION", "MAX_CELLS", "read_pointcloud", "voxelize_points",
@@ -36,7 +43,7 @@ __all__ = ["DEFAULT_RESOLUTION", "MAX_CELLS", "read_pointcloud", "voxelize_point
 DEFAULT_RESOLUTION = 0.1
 #: Largest grid a reader will build (cells); beyond it choose a coarser resolution.
 MAX_CELLS = 2**27
-POINTCLOUD_SUFFIXES = (".ply", ".pcd", ".xyz")
+POINTCLOUD_SUFFIXES = (".ply", ".pcd", ".xyz") + LAS_SUFFIXES
 
 _META = re.compile(r"antpath grid\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)")
 
@@ -140,7 +147,8 @@ def load_pointcloud_scene(path) -> DeferredScene:
 
 # ------------------------------------------------------------------ readers
 def read_points(path) -> tuple[np.ndarray, tuple | None]:
-    """The points (n, 3) of a ``.ply``/``.pcd``/``.xyz`` file and its grid comment, if any."""
+    """The points (n, 3) of a ``.ply``/``.pcd``/``.xyz``/``.las``/``.laz`` file and its grid
+    comment, if any."""
     path = Path(path)
     if not path.is_file():
         raise MapFormatError("no such file", path=str(path))
@@ -152,6 +160,8 @@ def read_points(path) -> tuple[np.ndarray, tuple | None]:
         return _read_pcd(data, path)
     if suffix == ".xyz":
         return _read_xyz(data, path)
+    if suffix in LAS_SUFFIXES:
+        return read_las_points(data, path)
     raise MapFormatError(f"not a point cloud suffix: {path.suffix!r}", path=str(path))
 
 
@@ -161,7 +171,7 @@ def read_pointcloud(path, *, resolution: float | None = None) -> VoxelGrid:
     Parameters
     ----------
     path : path-like
-        A ``.ply``, ``.pcd`` or ``.xyz`` file.
+        A ``.ply``, ``.pcd``, ``.xyz``, ``.las`` or ``.laz`` file.
     resolution : float, optional
         Cell size in metres.  Default: the grid named by the file's ``antpath grid`` comment
         if it has one, else :data:`DEFAULT_RESOLUTION`.
@@ -298,6 +308,23 @@ def _read_ply(data: bytes, path):
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+def _ascii_table(lines: list[str], width: int, cols: list[int]) -> np.ndarray | None:
+    """Columns ``cols`` of ``lines`` of exactly ``width`` numbers each, parsed at numpy
+    speed (3-4x the line loop); None when any line differs, and the caller's line loop then
+    reads the file with its own rules and names the bad line."""
+    if not lines:
+        return np.empty((0, 3))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            table = np.loadtxt(lines, dtype=float, comments=None, ndmin=2)
+    except (ValueError, TypeError, OverflowError):
+        return None
+    if table.shape != (len(lines), width):
+        return None
+    return np.ascontiguousarray(table[:, cols])
+
+
 def _xyz_columns(arr) -> np.ndarray:
     """The ``x``, ``y``, ``z`` fields of a structured array as an (n, 3) float array."""
     return np.stack([arr[a].astype(float) for a in "xyz"], axis=1)
@@ -315,6 +342,9 @@ def _ply_ascii(body: bytes, elements, path, *, first_line: int):
         if len(text) < row + count:
             raise MapFormatError(f"PLY data ends early: {count} vertices announced, "
                                  f"{max(len(text) - row, 0)} lines found", path=str(path))
+        pts = _ascii_table(text[row:row + count], len(pnames), cols)
+        if pts is not None:
+            return pts
         pts = np.empty((count, 3))
         for i in range(count):
             parts = text[row + i].split()
@@ -412,6 +442,10 @@ def _read_pcd(data: bytes, path):
                 col[f] = width
             width += c
         rows = data[body:].decode("ascii", errors="replace").splitlines()
+        xyz = [col[a] for a in "xyz"]
+        pts = _ascii_table(rows[:n_points], width, xyz) if len(rows) >= n_points else None
+        if pts is not None:  # no blank line among them: numpy speed
+            return pts, meta
         rows = [(i, r) for i, r in enumerate(rows) if r.strip()]
         if len(rows) < n_points:
             raise MapFormatError(f"PCD data ends early: {n_points} points announced, "
@@ -428,9 +462,44 @@ def _read_pcd(data: bytes, path):
                                      path=str(path), line=len(lines) + i + 1) from None
         return pts, meta
     if mode == "binary_compressed":
-        raise MapFormatError("PCD DATA binary_compressed is not supported; save the cloud "
-                             "as ascii or binary", path=str(path))
+        return _pcd_compressed(data, body, dtype, n_points, path), meta
     raise MapFormatError(f"unknown PCD DATA mode {' '.join(head['DATA'])!r}", path=str(path))
+
+
+def _pcd_compressed(data: bytes, body: int, dtype, n_points: int, path) -> np.ndarray:
+    """``DATA binary_compressed``: two little-endian uint32 (compressed and uncompressed
+    size), then the fields one after another, LZF-compressed.  Decoded by ``pypcd4``, once
+    the sizes are checked against the header (so a damaged size is refused, never a request
+    for gigabytes or a cloud read with shifted fields)."""
+    need = dtype.itemsize * n_points
+    if len(data) - body < 8:
+        raise MapFormatError("binary_compressed PCD data ends before its sizes",
+                             path=str(path))
+    csize, usize = struct.unpack_from("<II", data, body)
+    if usize != need:
+        raise MapFormatError(f"binary_compressed PCD data holds {usize} bytes uncompressed; "
+                             f"{n_points} points need {need}", path=str(path))
+    if csize > len(data) - body - 8:
+        raise MapFormatError(f"binary_compressed PCD data ends early: {csize} compressed "
+                             f"bytes announced, {len(data) - body - 8} found", path=str(path))
+    if n_points == 0:
+        return np.empty((0, 3))
+    from pypcd4 import PointCloud  # imports pydantic: only when such a file is read
+
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            pts = PointCloud.from_fileobj(io.BytesIO(data)).numpy(("x", "y", "z"))
+    except MemoryError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - pypcd4 and LZF raise many kinds
+        raise MapFormatError(f"malformed binary_compressed PCD data ({plain_message(exc)})",
+                             path=str(path)) from None
+    pts = np.asarray(pts, dtype=float).reshape(-1, 3)
+    if len(pts) != n_points:
+        raise MapFormatError(f"binary_compressed PCD data holds {len(pts)} points, "
+                             f"{n_points} announced", path=str(path))
+    return pts
 
 
 def _read_xyz(data: bytes, path):
@@ -460,9 +529,12 @@ def _read_xyz(data: bytes, path):
 
 # ------------------------------------------------------------------ writers
 def write_pointcloud(grid: VoxelGrid, path) -> Path:
-    """Write the centres of the occupied cells as a text cloud, with the grid comment."""
+    """Write the centres of the occupied cells as a text cloud (LAS/LAZ: binary, see
+    :func:`antpath.io.las.write_las`), with the grid comment."""
     path = Path(path)
     suffix = path.suffix.lower()
+    if suffix in LAS_SUFFIXES:
+        return write_las(grid, path)
     pts = grid.cell_to_world(np.argwhere(grid.occupancy)).reshape(-1, 3)
     ox, oy, oz = (repr(float(v)) for v in grid.origin)
     nx, ny, nz = grid.shape
