@@ -34,7 +34,7 @@ Three sections, each printing Markdown tables:
 ``movingai``
     50 scenarios each of Moving AI 3D ``Simple`` and ``Complex``, spread evenly over the
     scenario file (short to long), strict corners and k = 0 as the benchmark's optima
-    assume, presets ``paper`` and ``paper_ls``, one seed per scenario: runs with a valid
+    assume, presets ``paper``, ``paper_ls`` and ``guided``, one seed per scenario: runs with a valid
     path, median / 95th-percentile gap to the listed optimum, time per problem, and what
     limits the colony (how late the best path was found, how many ants arrive).
 
@@ -72,7 +72,7 @@ from antpath.colony import preset
 DEFAULT_SHARED = Path(__file__).resolve().parents[2] / "shared"
 SECTIONS = ("lab", "peers", "movingai")
 LAB_PRESETS = ("paper", "ant_system", "ant_colony_system")
-MAI_PRESETS = ("paper", "paper_ls")
+MAI_PRESETS = ("paper", "paper_ls", "guided")
 ANTS, ITERATIONS = 31, 50          # Table 1: m, M
 ALPHA, BETA, PERSISTENCE, Q = 1.0, 5.0, 0.3, 100.0  # Table 1: α, β, ρ, Q
 SUCCESS_RTOL = 1e-9                # "exact optimum reached" on lab (A* optimum)
@@ -165,15 +165,17 @@ def first_call() -> dict:
             "second_solve_s": second}
 
 
-def time_split(colony, problem, seeds: int) -> tuple[float, float]:
-    """Median time per run and the part of it spent in the tour-construction kernel.
+def time_split(colony, problem, seeds: int) -> tuple[float, float, float]:
+    """Median time per run, the part of it inside the compiled run (``run_colony``) and the
+    ant steps of a run (moves forward and back, counted by the kernel in its progress).
 
-    Wraps the private ``antpath._kernels.construct`` for the measurement only.
+    Wraps the private ``antpath._kernels.run_colony`` and ``new_progress`` for the
+    measurement only.
     """
     from antpath import _kernels
 
-    original = _kernels.construct
-    spent = [0.0]
+    original, original_progress = _kernels.run_colony, _kernels.new_progress
+    spent, made = [0.0], []
 
     def timed(*args):
         t = time.perf_counter()
@@ -181,17 +183,61 @@ def time_split(colony, problem, seeds: int) -> tuple[float, float]:
         spent[0] += time.perf_counter() - t
         return out
 
-    _kernels.construct = timed
+    def progress():
+        made.append(original_progress())
+        return made[-1]
+
+    _kernels.run_colony, _kernels.new_progress = timed, progress
     try:
-        totals, kernel = [], []
+        totals, kernel, steps = [], [], []
         for seed in range(seeds):
             spent[0] = 0.0
             _, dt = timed_solve(colony, problem, seed)
             totals.append(dt)
             kernel.append(spent[0])
+            steps.append(int(made[-1].ints[8]))
     finally:
-        _kernels.construct = original
-    return med(totals), med(kernel)
+        _kernels.run_colony, _kernels.new_progress = original, original_progress
+    return med(totals), med(kernel), med(steps)
+
+
+def weighing_floor(problem, reps: int = 200_000) -> float:
+    """Seconds to weigh the 26 candidates of an open cell and draw one (eqs. 4-5): the
+    least one ant step can cost in the kernel."""
+    from numba import njit
+
+    from antpath import _kernels
+    from antpath.colony.visibility import visibility_table
+
+    @njit(cache=False)
+    def loop(tables, pheromone, rule, ws, u, reps):
+        acc = 0
+        state = np.uint64(1)
+        for k in range(reps):
+            n = _kernels.candidate_weights(tables, pheromone, rule, ws, u, k + 1, ws.moves,
+                                           ws.weights)
+            i, state = _kernels.choose(ws.weights, n, rule.q0, state)
+            acc += i
+        return acc
+
+    open_map = ap.Problem(ap.VoxelGrid(np.zeros((9, 9, 9), bool)), (4, 4, 4), (8, 8, 8))
+    eta, log = visibility_table(open_map.grid.shape, 1.0, ALPHA, BETA)
+    rule = _kernels.TourRule(alpha=ALPHA, eta_pow_by_d2=eta, log_weights=log, q0=0.5,
+                             max_steps=1, backtrack=True, local_xi=0.0, local_tau0=0.0)
+    size = _kernels.tabu_size(8)
+    ws = _kernels.Workspace(np.empty(size, np.int64), np.zeros(size, np.int64),
+                            np.zeros(open_map.blocked.shape[0], np.uint32),
+                            np.empty(1, np.int64), np.empty(1, np.int64),
+                            np.empty(26, np.int64), np.empty(26))
+    args = (open_map.tables, _kernels.new_pheromone(1.0), rule, ws,
+            open_map.to_flat((4, 4, 4)))
+    loop(*args, 10)
+    best = math.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        loop(*args, reps)
+        best = min(best, (time.perf_counter() - t) / reps)
+    return best
 
 
 # ============================================================ section 1: lab
@@ -238,16 +284,22 @@ def section_lab(seeds: int) -> dict:
     print(table(["case", "corner", "preset", "optimum W", "success", "mean gap", "max gap",
                  "invalid", "time/run (median)", "time/run (p95)"], rows))
     split = []
+    floor = weighing_floor(lab_problem("case1", "strict"))
     for case in ("case1", "case2"):
         problem = lab_problem(case, "strict")
         colony = preset("paper", ants=ANTS, iterations=ITERATIONS)
-        total, kernel = time_split(colony, problem, min(seeds, 30))
+        total, kernel, steps = time_split(colony, problem, min(seeds, 30))
+        per_step = kernel / max(steps, 1)
         split.append([case, "strict", "paper", fmt_t(total), fmt_t(kernel),
-                      fmt_pct(kernel / total, 0), fmt_t(kernel / (ANTS * ITERATIONS)),
-                      fmt_t((total - kernel) / ITERATIONS)])
-    print("\nWhere a `paper` run's time goes (medians):\n")
-    print(table(["case", "corner", "preset", "run", "tour kernel", "share", "kernel per ant",
-                 "rest per iteration"], split))
+                      fmt_pct(kernel / total, 0), f"{steps:.0f}", f"{per_step * 1e9:.0f} ns",
+                      f"{floor * 1e9:.0f} ns", f"{per_step / floor:.1f}x",
+                      fmt_t(total - kernel)])
+    print("\nWhere a `paper` run's time goes (medians; an ant step is one move forward or "
+          "back, counted by the kernel; the floor is weighing the 26 candidates of an open "
+          "cell and drawing one, eqs. 4-5, in a compiled loop):\n")
+    print(table(["case", "corner", "preset", "run", "compiled run", "share", "ant steps",
+                 "per ant step", "floor (26 weighed)", "step / floor", "Python per run"],
+                split))
     print(f"\nfirst call in a fresh process (numba cache on disk, nothing compiled): import "
           f"antpath {fmt_t(fc['import_s'])}; first cached kernel call (numba runtime start) "
           f"{fmt_t(fc['numba_first_kernel_s'])}; then first paper solve "
@@ -460,7 +512,6 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
                                        cost=ap.CostModel(climb_weight=0.0)))
             build.append(time.perf_counter() - t)
         runs = [(name, preset(name)) for name in MAI_PRESETS]
-        runs.append(("paper, M = 200 (diagnostic)", preset("paper", iterations=200)))
         for name, colony in runs:
             t = time.perf_counter()
             colony.solve(problems[0], seed=WARMUP_SEED)
@@ -509,36 +560,26 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
                  "ants reaching the goal (mean)", "listed optima W", "Problem build (median)"],
                 diag))
     print("\nThe three slowest `paper` runs per map; their time split is measured again over "
-          "3 seeds. The last column is the cost of allocating two int32 arrays over the "
-          "padded map, as the colony does once per run.\n")
+          "3 seeds.\n")
     print(table(["map", "scenario", "time", "gap", "listed optimum W",
                  "ants arriving in iteration 1", "iteration 1's best W", "step cap",
-                 "tour kernel share (3 seeds)", "kernel per ant", "rest per run",
-                 "2 x int32 over the map"], slow))
+                 "ant steps (3 seeds, median)", "per ant step", "Python per run"], slow))
     print(f"\nload after: {load()}")
     return out
 
 
 def slowest_runs(map_name, colony, scen, detail, k: int = 3) -> list[list[str]]:
     """Rows describing the ``k`` slowest runs: what the first iteration looked like and
-    where the time goes (tour kernel against the rest, re-measured over 3 seeds)."""
+    where the time goes (compiled run against the rest, re-measured over 3 seeds)."""
     rows = []
     for dt, i, problem, r in sorted(detail, key=lambda d: -d[0])[:k]:
-        total, kernel = time_split(colony, problem, 3)
-        n = problem.blocked.shape[0]
-        alloc = []
-        for _ in range(5):
-            t = time.perf_counter()
-            a, b = np.full(n, -1, np.int32), np.zeros(n, np.int32)
-            alloc.append(time.perf_counter() - t)
-            del a, b
+        total, kernel, steps = time_split(colony, problem, 3)
         gap = r.cost / scen[i].optimal - 1 if r.status == "solved" else math.nan
         rows.append([map_name, f"{i}", fmt_t(dt), fmt_pct(max(gap, 0.0)),
                      fmt_num(scen[i].optimal), f"{int(r.history['n_reached'][0])}/{colony.ants}",
                      fmt_num(float(r.history["iteration_best_cost"][0]), 1),
-                     f"{r.stats['max_steps']}", fmt_pct(kernel / total, 0),
-                     fmt_t(kernel / (colony.ants * r.stats["iterations"])),
-                     fmt_t(total - kernel), fmt_t(med(alloc))])
+                     f"{r.stats['max_steps']}", f"{steps:.0f}",
+                     f"{kernel / max(steps, 1) * 1e9:.0f} ns", fmt_t(total - kernel)])
     return rows
 
 

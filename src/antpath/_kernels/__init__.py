@@ -37,6 +37,7 @@ from .colony import (
 )
 from .corridor import corridor_search
 from .grid import Tables
+from .guide import bounded_cost_to_go, seed_pheromone
 from .run import (
     HISTORY,
     Crew,
@@ -68,7 +69,7 @@ __all__ += [
     "nearest_neighbour_tour", "run_ants", "tour_cost",
 ]
 __all__ += [
-    "Crew", "HISTORY", "Progress", "RunRule", "corridor_search", "launch_threads",
-    "new_pheromone", "new_progress", "reset_pheromone", "row_of", "run_colony", "tabu_size",
-    "worker_count",
+    "Crew", "HISTORY", "Progress", "RunRule", "bounded_cost_to_go", "corridor_search",
+    "launch_threads", "new_pheromone", "new_progress", "reset_pheromone", "row_of",
+    "run_colony", "seed_pheromone", "tabu_size", "worker_count",
 ]

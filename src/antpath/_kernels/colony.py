@@ -20,9 +20,15 @@ Pheromone = namedtuple("Pheromone", "index row_cells rows nrows background")
 
 #: How an ant builds its tour: ``alpha`` and the visibility table of eq. 4 (see
 #: :func:`candidate_weights`), ``q0`` of eq. 5, the step cap, dead ends (backtrack or
-#: discard) and the ACS local update of eq. 6 (``local_xi`` = 0 turns it off).
+#: discard) and the ACS local update of eq. 6 (``local_xi`` = 0 turns it off).  With a
+#: non-empty ``guide`` (the ``guided`` preset, beyond the paper) the visibility is instead
+#: ``eta_j = 1 / h_j`` with ``h_j = guide[B, 0] + |j - guide[B, 1:4]|`` for j's block B of
+#: ``guide_b``³ cells (block index ``bx + by * guide_nx + bz * guide_nxy``): the coarse
+#: cost-to-go of the block plus the distance to its anchor, in cells; ``beta`` is then
+#: applied per candidate (``log_weights`` as for the table).
 TourRule = namedtuple("TourRule", "alpha eta_pow_by_d2 log_weights q0 max_steps backtrack "
-                                  "local_xi local_tau0")
+                                  "local_xi local_tau0 beta guide guide_b guide_nx guide_nxy",
+                      defaults=(0.0, np.zeros((0, 4)), 1, 1, 1))
 
 #: One ant's scratch arrays: its tabu list as an open-addressing hash set of cells
 #: (``tabu_cells`` / ``tabu_stamps``, a power of two long; an entry counts only when it holds
@@ -178,6 +184,9 @@ def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, ou
     blocked, move_offsets, goal = tables.blocked, tables.move_offsets, tables.goal
     rows, background = pheromone.rows, pheromone.background
     alpha, eta_pow_by_d2, log_weights = rule.alpha, rule.eta_pow_by_d2, rule.log_weights
+    guide, gb, gnx, gnxy, beta = rule.guide, rule.guide_b, rule.guide_nx, rule.guide_nxy, \
+        rule.beta
+    guided = guide.shape[0] > 0
     move_mask = workspace.move_mask
     mask = move_mask[u]
     if mask == 0:
@@ -201,10 +210,28 @@ def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, ou
         if v == goal:
             return -1 - d
         t = rows[r, d] if r >= 0 else background
-        ax = ex + _MOVES[d, 0]
-        ay = ey + _MOVES[d, 1]
-        az = ez + _MOVES[d, 2]
-        eta = eta_pow_by_d2[ax * ax + ay * ay + az * az]
+        if guided:
+            vx = ux + _MOVES[d, 0] - 1
+            vy = uy + _MOVES[d, 1] - 1
+            vz = uz + _MOVES[d, 2] - 1
+            blk = vx // gb + (vy // gb) * gnx + (vz // gb) * gnxy
+            hx = vx - guide[blk, 1]
+            hy = vy - guide[blk, 2]
+            hz = vz - guide[blk, 3]
+            togo = guide[blk, 0] + np.sqrt(hx * hx + hy * hy + hz * hz)
+            if log_weights:
+                eta = -beta * np.log(togo)
+            elif beta == 5.0:  # Table 1's beta: no pow per candidate
+                inv = 1.0 / togo
+                inv2 = inv * inv
+                eta = inv2 * inv2 * inv
+            else:
+                eta = togo ** -beta
+        else:
+            ax = ex + _MOVES[d, 0]
+            ay = ey + _MOVES[d, 1]
+            az = ez + _MOVES[d, 2]
+            eta = eta_pow_by_d2[ax * ax + ay * ay + az * az]
         out_dirs[n] = d
         if log_weights:
             out_weights[n] = alpha * np.log(t) + eta
@@ -262,7 +289,8 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is
     crossed; without it the ant only reads ``pheromone``, so ants may walk in parallel.
 
-    Returns ``(length_of_stack, reached, cost, pheromone)``.
+    Returns ``(length_of_stack, reached, cost, pheromone, steps)``, ``steps`` the moves
+    made (forward and back).
     """
     start, goal, move_offsets, move_costs = (tables.start, tables.goal, tables.move_offsets,
                                              tables.move_costs)
@@ -308,7 +336,7 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     if reached:
         for i in range(top):
             cost += move_costs[path_dirs[i]]
-    return top + 1, reached, cost, pheromone
+    return top + 1, reached, cost, pheromone, steps
 
 
 @njit(cache=True, inline="always")
@@ -334,15 +362,18 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
     (``cells`` / ``dirs`` grown as needed, the per-ant arrays filled in place), so memory
     follows the tours, not ants x step cap.
 
-    Returns ``(pheromone, tours, cheapest)``, ``cheapest`` the ant of the cheapest tour that
-    reached the goal (the first of equal costs) or -1 if none did.
+    Returns ``(pheromone, tours, cheapest, steps)``, ``cheapest`` the ant of the cheapest
+    tour that reached the goal (the first of equal costs) or -1 if none did, ``steps`` the
+    moves all ants made.
     """
     work_cells, work_dirs = workspace.cells, workspace.dirs
     pos = 0
     cheapest = -1
+    steps = 0
     for k in range(seeds.shape[0]):
-        n, ok, c, pheromone = walk_ant(tables, pheromone, rule, workspace, max_steps,
-                                       first_stamp + k, seeds[k])
+        n, ok, c, pheromone, s = walk_ant(tables, pheromone, rule, workspace, max_steps,
+                                          first_stamp + k, seeds[k])
+        steps += s
         tours.reached[k] = ok
         tours.costs[k] = c
         tours.offsets[k] = pos
@@ -354,7 +385,7 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
             tours.dirs[pos:pos + n - 1] = work_dirs[:n - 1]
             pos += n
     tours.offsets[seeds.shape[0]] = pos
-    return pheromone, tours, cheapest
+    return pheromone, tours, cheapest, steps
 
 
 @njit(cache=True)

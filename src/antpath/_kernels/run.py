@@ -37,14 +37,16 @@ RunRule = namedtuple("RunRule", "persistence model q depositors bounded p_best b
 
 #: The ants' scratch space, one row per worker thread (see :class:`~.colony.Workspace`), the
 #: cheapest tour each worker saw in an iteration (``best_cells`` / ``best_dirs``, its ant in
-#: ``best_ant``, -1: none) and, per ant, its tour's ``lengths``.
+#: ``best_ant``, -1: none) and, per ant, its tour's ``lengths`` and the moves it made
+#: (``steps``, forward and back).
 Crew = namedtuple("Crew", "tabu_cells tabu_stamps move_mask cells dirs moves weights "
-                          "best_cells best_dirs best_ant lengths")
+                          "best_cells best_dirs best_ant lengths steps")
 
 #: What a run carries from one call to the next: the best tour so far (``cells[:length]``)
 #: and the counters ``ints`` = (length, best iteration, iterations since improvement, since
 #: reinitialisation, next tabu stamp, bounds set, stop code (1 target cost, 2 patience),
-#: iterations done) and ``floats`` = (best cost, tau_min, tau_max).
+#: iterations done, moves made by all ants) and ``floats`` =
+#: (best cost, tau_min, tau_max).
 Progress = namedtuple("Progress", "cells dirs ints floats")
 
 #: columns of the history rows a run fills
@@ -53,8 +55,8 @@ HISTORY = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_mi
 
 @njit(cache=True)
 def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
-                moves, weights, best_cells, best_dirs, best_ant, lengths, reached, costs, cap,
-                stamp, seeds):
+                moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached, costs,
+                cap, stamp, seeds):
     """Worker ``w``'s share of an iteration's ants: ``w, w + W, ...`` (W workers), keeping
     the cheapest of their tours (the first of equal costs)."""
     workers = cells.shape[0]
@@ -62,7 +64,8 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
                    weights[w])
     mine = -1
     for k in range(w, seeds.shape[0], workers):
-        n, ok, c, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
+        n, ok, c, _, s = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
+        steps[k] = s
         reached[k] = ok
         costs[k] = c
         lengths[k] = n
@@ -75,8 +78,8 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
 
 @njit(cache=True, parallel=True)
 def _walk_in_parallel(tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
-                      moves, weights, best_cells, best_dirs, best_ant, lengths, reached, costs,
-                      cap, stamp, seeds):
+                      moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached,
+                      costs, cap, stamp, seeds):
     """The ants of one iteration in parallel threads, one :func:`_walk_share` per worker.
 
     No ant writes pheromone here (no local update), so each tour depends on its ant's seed
@@ -87,8 +90,8 @@ def _walk_in_parallel(tables, pheromone, rule, tabu_cells, tabu_stamps, move_mas
     """
     for w in prange(cells.shape[0]):
         _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells,
-                    dirs, moves, weights, best_cells, best_dirs, best_ant, lengths, reached,
-                    costs, cap, stamp, seeds)
+                    dirs, moves, weights, best_cells, best_dirs, best_ant, lengths, steps,
+                    reached, costs, cap, stamp, seeds)
 
 
 @njit(cache=True)
@@ -183,8 +186,10 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
             _walk_in_parallel(tables, pheromone, rule, crew.tabu_cells, crew.tabu_stamps,
                               crew.move_mask, crew.cells, crew.dirs, crew.moves,
                               crew.weights, crew.best_cells,
-                              crew.best_dirs, crew.best_ant, crew.lengths, tours.reached,
-                              tours.costs, cap, stamp, seeds[i])
+                              crew.best_dirs, crew.best_ant, crew.lengths, crew.steps,
+                              tours.reached, tours.costs, cap, stamp, seeds[i])
+            for k in range(ants):
+                ints[8] += crew.steps[k]
             cheapest = -1
             for w in range(crew.best_ant.shape[0]):
                 k = crew.best_ant[w]
@@ -200,8 +205,9 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
         else:
             ws = Workspace(crew.tabu_cells[0], crew.tabu_stamps[0], crew.move_mask,
                            crew.cells[0], crew.dirs[0], crew.moves[0], crew.weights[0])
-            pheromone, tours, cheapest = construct(tables, pheromone, rule, ws, tours, cap,
-                                                   stamp, seeds[i])
+            pheromone, tours, cheapest, steps = construct(tables, pheromone, rule, ws, tours,
+                                                          cap, stamp, seeds[i])
+            ints[8] += steps
             it_cells, it_dirs, it_len = best_cells[:0].copy(), best_dirs[:0].copy(), 0
             if cheapest >= 0:
                 a, b = tours.offsets[cheapest], tours.offsets[cheapest + 1]
@@ -285,7 +291,7 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
 def new_progress() -> Progress:
     """A run before its first iteration: no tour, no bounds."""
     return Progress(np.empty(64, np.int64), np.empty(64, np.int64),
-                    np.array([0, 0, 0, 0, 1, 0, 0, 0], np.int64),
+                    np.array([0, 0, 0, 0, 1, 0, 0, 0, 0], np.int64),
                     np.array([np.inf, 0.0, np.inf]))
 
 

@@ -1,6 +1,7 @@
 """The ant colony: one engine (:mod:`.engine`), the rules it is composed of (:mod:`.rules`)
 and the named variants built from them (:mod:`.presets`); the visibility table of eq. 4
-(:mod:`.visibility`) and the corridor local search (:mod:`.local_search`).  Its hot loops
+(:mod:`.visibility`), the corridor local search (:mod:`.local_search`) and the coarse
+cost-to-go guidance of the ``guided`` preset (:mod:`.guidance`).  Its hot loops
 live in the private compiled module :mod:`antpath._kernels`."""
 
 from .engine import FLAT_PARAMS, AntColony, resolve_seed
@@ -14,6 +15,7 @@ from .rules import (
     RULES,
     Construction,
     GlobalUpdate,
+    Guidance,
     LocalSearch,
     LocalUpdate,
     MaxMinBounds,
@@ -26,7 +28,7 @@ from .visibility import eta_pow_table, visibility_table
 
 __all__ = [
     "AntColony", "COLONY_PARAMS", "Construction", "DEAD_END_POLICIES", "DEPOSITORS",
-    "DEPOSIT_MODELS", "FLAT_PARAMS", "GlobalUpdate", "LocalSearch", "LocalUpdate",
+    "DEPOSIT_MODELS", "FLAT_PARAMS", "GlobalUpdate", "Guidance", "LocalSearch", "LocalUpdate",
     "MaxMinBounds", "OPTIONAL_RULES", "PRESETS", "Param", "RULES", "StopRule", "Transition",
     "eta_pow_table", "flat_params", "preset", "preset_names", "resolve_seed",
     "visibility_table",

@@ -71,11 +71,13 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
 from ..result import Result
+from .guidance import coarse_guide, coarse_route_path
 from .rules import (
     OPTIONAL_RULES,
     RULES,
     Construction,
     GlobalUpdate,
+    Guidance,
     LocalSearch,
     LocalUpdate,
     MaxMinBounds,
@@ -125,6 +127,8 @@ class AntColony:
         Iterations M and the other stop criteria.
     local_search : LocalSearch or None
         Beyond the paper: exact re-optimisation of the iteration-best inside a corridor.
+    guidance : Guidance or None
+        Beyond the paper: visibility from a coarse cost-to-go field instead of 1 / d.
     tau0 : float or None
         Initial pheromone without bounds; ``None`` uses ``Q / W_lb`` (one ant-cycle deposit
         of a path as cheap as the lower bound W_lb from start to goal).
@@ -139,8 +143,8 @@ class AntColony:
                  local_update: LocalUpdate | None = None,
                  bounds: MaxMinBounds | None = None,
                  construction: Construction | None = None, stop: StopRule | None = None,
-                 local_search: LocalSearch | None = None, tau0: float | None = None,
-                 name: str = "aco"):
+                 local_search: LocalSearch | None = None, guidance: Guidance | None = None,
+                 tau0: float | None = None, name: str = "aco"):
         self.ants = ants
         self.transition = transition or Transition()
         self.global_update = global_update or GlobalUpdate()
@@ -149,6 +153,7 @@ class AntColony:
         self.construction = construction or Construction()
         self.stop = stop or StopRule()
         self.local_search = local_search
+        self.guidance = guidance
         self.tau0 = tau0
         self.name = name
         self._check()
@@ -281,6 +286,8 @@ class AntColony:
             run = run._replace(parallel=False)
         crew, tours = _new_crew(problem, min(max_steps, free_cells) + 1, self.ants, workers)
         progress = _kernels.new_progress()
+        if self.guidance is not None:
+            pheromone, progress = self._seeded(problem, pheromone, progress)
         _kernels.launch_threads()
         iterations = self.stop.iterations
         history = np.empty((min(iterations, _SEED_BLOCK), len(_kernels.HISTORY)))
@@ -333,6 +340,33 @@ class AntColony:
             return float(self.bounds.tau_max(deposit.q, deposit.rho, lower_bound))
         return float(self.tau0 if self.tau0 is not None else deposit.q / lower_bound)
 
+    def _seeded(self, problem: Problem, pheromone: Pheromone, progress):
+        """The ``guided`` start: the best tour so far is the optimum inside the tube around
+        the coarse route, and (with bounds) its moves hold tau_max while every other edge
+        starts at tau_min -- the state a colony would be in had an ant found it."""
+        block = self.guidance.block
+        seed = coarse_route_path(problem, block, 2 * block)
+        if seed is None:
+            return pheromone, progress
+        cells, cost = seed
+        n = cells.shape[0]
+        if self.bounds is not None:
+            deposit = self.global_update
+            tau_max = self.bounds.tau_max(deposit.q, deposit.rho, cost)
+            tau_min = self.bounds.tau_min(tau_max, n - 1)
+            pheromone, dirs = _kernels.seed_pheromone(_kernels.new_pheromone(tau_min),
+                                                      problem.tables, cells, tau_max)
+            progress.floats[1], progress.floats[2] = tau_min, tau_max
+            progress.ints[5] = 1
+        else:
+            _, dirs = _kernels.seed_pheromone(_kernels.new_pheromone(1.0), problem.tables,
+                                              cells, 1.0)
+        best_cells, best_dirs = np.empty(2 * n, np.int64), np.empty(2 * n, np.int64)
+        best_cells[:n], best_dirs[:n] = cells, dirs[:n]
+        progress.ints[0] = n
+        progress.floats[0] = cost
+        return pheromone, progress._replace(cells=best_cells, dirs=best_dirs)
+
     def _step_cap(self, problem: Problem, free_cells: int) -> int:
         """The most moves an ant makes: ``Construction.max_steps`` or
         :func:`default_max_steps`."""
@@ -351,11 +385,19 @@ class AntColony:
         local_tau0 = 0.0
         if local is not None:
             local_tau0 = local.tau0 if local.tau0 is not None else initial_pheromone
-        return TourRule(alpha=transition.alpha, eta_pow_by_d2=eta_pow,
+        rule = TourRule(alpha=transition.alpha, eta_pow_by_d2=eta_pow,
                         log_weights=log_weights, q0=transition.q0, max_steps=max_steps,
                         backtrack=self.construction.dead_end == "backtrack",
                         local_xi=local.xi if local is not None else 0.0,
                         local_tau0=local_tau0)
+        if self.guidance is not None:
+            guide, nx, ny = coarse_guide(problem, self.guidance.block)
+            # h^-beta stays in float range unless beta * log(h) can pass 300 (h < 1e9 cells)
+            log = transition.alpha > 20 or transition.beta * math.log(1e9) > 300
+            rule = rule._replace(log_weights=log, beta=float(transition.beta), guide=guide,
+                                 guide_b=int(self.guidance.block), guide_nx=nx,
+                                 guide_nxy=nx * ny)
+        return rule
 
     def _run_rule(self, problem: Problem, max_steps: int) -> RunRule:
         """What the fused run needs beside the tour rule: updates (eqs. 7-9), bounds, stop
@@ -376,7 +418,8 @@ class AntColony:
             climb_weight=float(problem.cost.climb_weight),
             climb_abs=problem.cost.climb == "abs",
             shape=np.asarray(problem.grid.shape, np.int64), max_steps=int(max_steps),
-            cap_floor=int(min(max_steps, 1000 + 100 * math.ceil(straight))),
+            cap_floor=int(min(max_steps, 1000 + 100 * math.ceil(straight)))
+            if self.guidance is None else 0,
             cap_factor=float(factor) if factor is not None else 0.0,
             parallel=self.local_update is None and deposit.depositors != "all")
 
@@ -465,7 +508,8 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Cr
                 weights=np.empty((workers, 26), np.float64),
                 best_cells=np.empty((workers, stack), np.int64),
                 best_dirs=np.empty((workers, stack), np.int64),
-                best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64))
+                best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
+                steps=np.zeros(ants, np.int64))
     tours = Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
                   offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
                   costs=np.empty(ants, np.float64))

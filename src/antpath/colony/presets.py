@@ -14,6 +14,9 @@
                        after 20 iterations without improvement.
 ``paper_ls``           Beyond the paper: ``paper`` plus exact re-optimisation of the
                        iteration-best path inside a corridor of radius 2 cells.
+``guided``             Beyond the paper: ``paper_ls`` with the visibility of a coarse
+                       cost-to-go field (blocks of 8³ cells) that sees around obstacles, the
+                       search started from the optimum in a tube round the coarse route.
 =====================  ===================================================================
 """
 
@@ -77,12 +80,18 @@ def _paper_ls() -> AntColony:
                                 local_search_radius=2)
 
 
+def _guided() -> AntColony:
+    return _paper().with_params(name="guided", local_search=True, local_search_radius=2,
+                                guidance=True, guide_block=8, patience=10)
+
+
 PRESETS = {
     "paper": _paper,
     "ant_system": _ant_system,
     "ant_colony_system": _ant_colony_system,
     "max_min_ant_system": _max_min_ant_system,
     "paper_ls": _paper_ls,
+    "guided": _guided,
 }
 
 

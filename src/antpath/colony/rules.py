@@ -23,6 +23,7 @@ __all__ = [
     "Construction",
     "StopRule",
     "LocalSearch",
+    "Guidance",
     "Param",
     "RULES",
     "OPTIONAL_RULES",
@@ -327,15 +328,34 @@ class LocalSearch(_Rule):
                          flat="local_search_radius", flag="--local-search")
 
 
+@dataclass(frozen=True)
+class Guidance(_Rule):
+    """Visibility that sees around obstacles (beyond the paper; the ``guided`` preset).
+
+    Replaces eq. 4's ``eta_j = 1 / d(j, goal)`` by ``1 / h_j`` with ``h_j`` the cost-to-go
+    of j's block on a grid coarsened to blocks of ``block``³ cells (exact Dijkstra on the
+    coarse graph, a block free when any of its cells is) plus j's distance to the block's
+    centre (:mod:`antpath.colony.guidance`).  The run starts from the exact optimum inside
+    the tube of cells within ``2 * block`` of the coarse route (its moves at tau_max, every
+    other edge at tau_min, as if an ant had found it).  Paths are still tours or corridor
+    optima, so no result is below the exact optimum.
+    """
+
+    owner = "guidance"
+    block: int = _param(8, "coarse cost-to-go visibility on blocks of N cells a side "
+                           "(beyond the paper)", kind="int", lo=1, flat="guide_block",
+                        flag="--guide-block")
+
+
 #: attribute of :class:`~antpath.colony.engine.AntColony` -> the rule type it holds, in the
 #: order the flat parameters are listed
 RULES: dict[str, type[_Rule]] = {
     "transition": Transition, "local_update": LocalUpdate, "global_update": GlobalUpdate,
     "bounds": MaxMinBounds, "construction": Construction, "stop": StopRule,
-    "local_search": LocalSearch,
+    "local_search": LocalSearch, "guidance": Guidance,
 }
 #: the rules a colony may go without (``None``): switched by a flat boolean of that name
-OPTIONAL_RULES = ("local_update", "bounds", "local_search")
+OPTIONAL_RULES = ("local_update", "bounds", "local_search", "guidance")
 
 #: the colony's own parameters, beside its rules' (checked by the colony itself)
 COLONY_PARAMS: dict[str, Param] = {
