@@ -103,3 +103,18 @@ def test_las_cli_plans_on_a_scanners_file(tmp_path, capsys):
     code = cli.main(["plan", str(path), "--resolution", "0.5", "--start", "0,0,1",
                      "--goal", "7,7,1", "--quiet"])
     assert code == 0, capsys.readouterr().err
+
+
+def test_a_laz_chunk_table_announcing_four_billion_chunks_is_refused(tmp_path):
+    """lazrs allocates 16 bytes a chunk up front and aborts the process (not an exception)
+    when 64 GiB fail: the count is checked before laspy sees the file."""
+    import struct
+    data = laspy_file(tmp_path / "g.laz", PTS).read_bytes()
+    offset = struct.unpack_from("<I", data, 96)[0]
+    table = struct.unpack_from("<q", data, offset)[0]
+    bad = data[:table + 4] + struct.pack("<I", 2**32 - 1) + data[table + 8:]
+    path = tmp_path / "chunks.laz"
+    path.write_bytes(bad)
+    refused(path, "chunk table announces 4294967295 chunks")
+    path.write_bytes(data[:offset] + struct.pack("<q", 10**12) + data[offset + 8:])
+    refused(path, "chunk table offset")

@@ -138,6 +138,8 @@ def _check_raw(data: bytes, compressed: bool, path) -> None:
     if not all(math.isfinite(v) for v in offsets):
         _fail(f"LAS offsets must be finite, got {[f'{v:g}' for v in offsets]}", path)
     body = len(data) - offset
+    if compressed:
+        _check_chunk_table(data, offset, max(counts), path)
     for n in counts:
         if not compressed and n * record > body:
             _fail(f"LAS data ends early: {n} points of {record} bytes need {n * record} "
@@ -145,6 +147,23 @@ def _check_raw(data: bytes, compressed: bool, path) -> None:
         if compressed and n * record > _MAX_LAZ_RATIO * max(body, 1):
             _fail(f"LAZ header announces {n} points, more than {body} bytes of compressed "
                   f"data can hold", path)
+
+
+def _check_chunk_table(data: bytes, offset: int, n_points: int, path) -> None:
+    """LAZ point data starts with the offset of its chunk table (-1: none), which starts
+    with a version and the number of chunks; lazrs allocates 16 bytes a chunk up front and
+    aborts the whole process when that fails (2**32 - 1 chunks: 64 GiB).  A chunk holds at
+    least one point and one byte."""
+    if len(data) - offset < 8:
+        _fail("LAZ point data ends before its chunk table offset", path)
+    (table,) = struct.unpack_from("<q", data, offset)
+    if table == -1:
+        return
+    if not offset + 8 <= table <= len(data) - 8:
+        _fail(f"LAZ chunk table offset {table} lies outside the file", path)
+    (chunks,) = struct.unpack_from("<I", data, table + 4)
+    if chunks > min(n_points + 1, len(data) - offset):
+        _fail(f"LAZ chunk table announces {chunks} chunks for {n_points} points", path)
 
 
 def _check_header(header, size: int, compressed: bool, path) -> None:
