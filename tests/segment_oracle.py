@@ -2,7 +2,7 @@
 
 A segment meets a closed cube iff the slab intervals of the segment parameter intersect,
 computed in exact rational arithmetic (``fractions.Fraction``) for every cell near the
-segment -- no voxel traversal, so it shares no code with :mod:`antpath.smooth`.
+segment -- no voxel traversal, so it shares no code with :mod:`antpath.smoothing`.
 """
 
 import itertools

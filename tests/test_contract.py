@@ -210,3 +210,28 @@ def test_a_full_stdout_never_costs_the_files(tmp_path):
     assert p.returncode == 0
     assert err.count("\n") == 1 and "stdout could not be written" in err
     assert json.loads(out.read_text())["status"] == "solved"
+
+
+def test_sigint_during_a_colony_run_exits_130_within_a_second(tmp_path):
+    out = tmp_path / "r.json"
+    p = _cli("plan", "lab", "--pair", "case2", "--planner", "paper", "--iterations",
+             "100000000", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
+    time.sleep(4.0)  # imports, kernels loaded, well into the run
+    assert p.poll() is None, p.stderr.read()
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=10)
+    assert time.monotonic() - sent < 1.0 + 0.5  # 0.5 s of slack for a loaded machine
+    assert p.returncode == 130 and err == "antpath: interrupted\n"
+    assert not out.exists() and not list(tmp_path.iterdir())
+
+
+def test_sigint_while_the_command_line_loads_is_one_line_and_130():
+    p = subprocess.Popen([sys.executable, "-m", "antpath", "scenes"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.15)  # the interpreter is up, the libraries are loading (or just loaded)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    if p.returncode == 0:  # the whole command was already done: nothing to interrupt
+        pytest.skip("the command finished before the signal arrived")
+    assert p.returncode == 130 and err == "antpath: interrupted\n", err

@@ -20,7 +20,7 @@ from antpath.export import (
     read_qgc_wpl,
     read_waypoints_file,
 )
-from antpath.smooth import shortcut
+from antpath.smoothing import shortcut
 from helpers import lab
 
 WPTS = np.array([[0.5, 0.5, 0.5], [3.5, 1.5, 1.5], [7.25, -2.0, 2.0], [10.0, 10.0, 0.5]])

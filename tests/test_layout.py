@@ -136,7 +136,7 @@ def test_no_module_is_past_600_lines(name):
 def test_import_antpath_stays_light():
     code = ("import sys, antpath; "
             "print(sorted(m for m in ('matplotlib', 'plotly', 'pyoctomap', 'tqdm', 'scipy', "
-            "'numba') if m in sys.modules))")
+            "'numba', 'numpy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, timeout=120).stdout
     assert out.strip() == "[]"

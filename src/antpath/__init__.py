@@ -24,7 +24,7 @@ import importlib
 from typing import TYPE_CHECKING
 
 #: public name -> the module that defines it; loaded on first use, so ``import antpath``
-#: loads numpy and nothing heavier (numba, scipy, matplotlib... load where they are used)
+#: loads nothing heavy (numpy, numba, scipy, matplotlib... load where they are used)
 _EXPORTS = {
     "AStar": "exact", "Dijkstra": "exact", "cost_to_go": "exact",
     "AntColony": "colony.engine",
@@ -38,6 +38,8 @@ _EXPORTS = {
     "Problem": "problem",
     "Result": "result",
     "PathInvalid": "validate", "validate_path": "validate",
+    "SmoothPath": "smoothing", "shortcut": "smoothing", "smooth": "smoothing",
+    "spline": "smoothing",
 }
 
 
@@ -57,10 +59,6 @@ def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_EXPORTS) | {"io"})
 
 
-# ``smooth`` is both a function and the module that defines it: bound here, at import, the
-# function wins (a lazy name would be shadowed by the submodule once anything imports it)
-from .smooth import SmoothPath, shortcut, smooth, spline  # noqa: E402  (numpy only)
-
 if TYPE_CHECKING:  # what the names are, for type checkers and editors
     from . import io
     from .colony.engine import AntColony
@@ -73,6 +71,7 @@ if TYPE_CHECKING:  # what the names are, for type checkers and editors
     from .planners import make_planner, planner_names
     from .problem import Problem
     from .result import Result
+    from .smoothing import SmoothPath, shortcut, smooth, spline
     from .validate import PathInvalid, validate_path
 
 __version__ = "0.1.0"

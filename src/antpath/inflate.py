@@ -16,7 +16,7 @@ Obstacles are the closed cubes of the occupied cells.  Two measures are offered:
     the Euclidean distance between the free cell's whole cube and the nearest occupied cube.
     After inflating, *every point* of every free cell is at least ``r`` from every originally
     occupied cube, so any segment that stays inside free cells (strict-corner moves,
-    :func:`antpath.smooth.shortcut` segments) keeps the clearance along its whole length.
+    :func:`antpath.smoothing.shortcut` segments) keeps the clearance along its whole length.
 
 With ``"centre"`` a point elsewhere inside a free cell is at least ``r - (sqrt(3)/2)·cell_size``
 from obstacles; choose ``"cell"`` (or add that much margin) to guarantee the clearance along

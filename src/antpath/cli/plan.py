@@ -32,7 +32,7 @@ from ..planners import is_colony, make_planner, planner_names, warm_up
 from ..problem import Problem
 from ..progress import Progress
 from ..result import Result, to_json
-from ..smooth import SMOOTHERS, smooth
+from ..smoothing import SMOOTHERS, smooth
 from ..validate import validate_path
 from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (

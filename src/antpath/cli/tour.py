@@ -22,7 +22,7 @@ from ..io.maps import load_scene
 from ..io.tsplib import read_tsplib, tour_length
 from ..problem import CORNER_RULES
 from ..result import to_json
-from ..smooth import SMOOTHERS
+from ..smoothing import SMOOTHERS
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
 from ..tour.api import smooth_tour
 from ..tour.order import METHODS

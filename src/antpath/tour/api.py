@@ -20,7 +20,7 @@ from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
 from ..result import Result, _plain
-from ..smooth import smooth
+from ..smoothing import smooth
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from antpath import AStar, InvalidParameterError, Problem, VoxelGrid
 from antpath.inflate import inflate
-from antpath.smooth import (
+from antpath.smoothing import (
     segment_cells,
     segment_is_free,
     shortcut,
