@@ -265,7 +265,8 @@ def test_a_column_grid_and_a_goal_next_door(name, corner):
 
 
 def test_backtracking_reaches_every_reachable_goal_within_the_default_cap():
-    # a depth-first walk with backtracking needs at most 2 * (free cells) steps
+    # a depth-first walk with backtracking needs at most 2 * (free cells) steps; that cap
+    # holds until a tour has arrived (then Construction.cap_factor bounds the walks)
     rng = np.random.default_rng(4)
     for _ in range(15):
         occ = rng.random((5, 5, 3)) < 0.35
@@ -275,7 +276,9 @@ def test_backtracking_reaches_every_reachable_goal_within_the_default_cap():
         exact = ap.AStar().solve(problem)
         r = preset("ant_system", ants=4, iterations=2).solve(problem, seed=0)
         if exact.solved:
-            assert np.all(r.history["n_reached"] == 4)
+            assert r.history["n_reached"][0] == 4
+            assert np.all(preset("ant_system", ants=4, iterations=2, cap_factor=None)
+                          .solve(problem, seed=0).history["n_reached"] == 4)
             assert r.cost >= exact.cost - 1e-9
         else:
             assert r.status == "not_found" and np.all(r.history["n_reached"] == 0)

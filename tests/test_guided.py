@@ -82,11 +82,11 @@ def test_the_guide_is_kept_per_problem_and_the_goal_block_anchors_on_the_goal():
                     reason="needs ../shared/benchmarks/movingai3d")
 @pytest.mark.parametrize("map_name", ["Simple", "Complex"])
 def test_guided_reaches_the_moving_ai_optimum(map_name):
-    """12 scenarios spread over the file, strict corners, k = 0: every run valid and never
-    below the listed optimum, the optimum in >= 75 % of them, none more than 5 % above."""
+    """25 scenarios spread over the file, strict corners, k = 0: every run valid and never
+    below the listed optimum, the optimum in >= 80 % of them, none more than 5 % above."""
     grid = ap.io.load_map(SHARED / f"{map_name}.3dmap")
     scen = ap.io.load_scenarios(SHARED / f"{map_name}.3dmap.3dscen")
-    idx = np.linspace(0, len(scen) - 1, 12).round().astype(int)
+    idx = np.linspace(0, len(scen) - 1, 25).round().astype(int)
     colony = preset("guided")
     gaps = []
     for i in idx:
@@ -98,5 +98,5 @@ def test_guided_reaches_the_moving_ai_optimum(map_name):
         gaps.append(w / scen[i].optimal - 1)
     gaps = np.asarray(gaps)
     assert gaps.min() > -1e-7
-    assert np.mean(gaps <= 1e-7) >= 0.75, gaps
+    assert np.mean(gaps <= 1e-7) >= 0.8, gaps
     assert gaps.max() <= 0.05, gaps

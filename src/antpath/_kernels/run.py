@@ -29,7 +29,8 @@ from .corridor import corridor_search
 #: (-1 = off) with what its A* needs (``cell_size``, ``climb_weight``, ``climb_abs``, the
 #: grid's unpadded ``shape``), the step cap ``max_steps`` and, once a tour has arrived, the
 #: cap ``max(cap_floor, cap_factor * moves of the best tour)`` (no more than ``max_steps``;
-#: ``cap_factor`` 0 keeps ``max_steps``), and whether ants walk ``parallel``.
+#: ``cap_factor`` 0 keeps ``max_steps``; the engine's floor is 0), and whether ants walk
+#: ``parallel``.
 RunRule = namedtuple("RunRule", "persistence model q depositors bounded p_best branching "
                                 "reinit_after patience target_cost ls_radius cell_size "
                                 "climb_weight climb_abs shape max_steps cap_floor cap_factor "

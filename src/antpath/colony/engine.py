@@ -404,7 +404,6 @@ class AntColony:
         rule, local search and the step cap once a tour has arrived."""
         deposit, bounds, stop = self.global_update, self.bounds, self.stop
         factor = self.construction.cap_factor
-        straight = CostModel(climb_weight=0).lower_bound(problem.start, problem.goal)
         return RunRule(
             persistence=deposit.rho, model=_MODEL_CODES[deposit.model], q=deposit.q,
             depositors=_DEPOSITOR_CODES[deposit.depositors], bounded=bounds is not None,
@@ -418,8 +417,7 @@ class AntColony:
             climb_weight=float(problem.cost.climb_weight),
             climb_abs=problem.cost.climb == "abs",
             shape=np.asarray(problem.grid.shape, np.int64), max_steps=int(max_steps),
-            cap_floor=int(min(max_steps, 1000 + 100 * math.ceil(straight)))
-            if self.guidance is None else 0,
+            cap_floor=0,  # was 1000 + 100 x octile: the walks of the wandering tail
             cap_factor=float(factor) if factor is not None else 0.0,
             parallel=self.local_update is None and deposit.depositors != "all")
 

@@ -272,10 +272,10 @@ class Construction(_Rule):
         Moves (forward and back) an ant may make; ``None`` picks
         ``min(2 * free cells, max(20000, 1000 + 100 * octile(start, goal)))``.
     cap_factor : float or None
-        Once a tour has arrived, an ant stops after
-        ``max(1000 + 100 * octile(start, goal), cap_factor * moves of the best tour)`` steps
-        (never more than ``max_steps``): a walk that long cannot come back cheap, and this
-        bounds the wandering of tours on large open maps.  ``None`` keeps ``max_steps``.
+        Once a tour has arrived, an ant stops after ``cap_factor * moves of the best tour``
+        steps (never more than ``max_steps``): with ``cap_factor`` >= sqrt(3) a tour that long
+        cannot be cheaper than the best without climbing, and it bounds the walks of the ants
+        that do not arrive -- the wandering tail of large maps.  ``None`` keeps ``max_steps``.
     """
 
     owner = "construction"
@@ -283,8 +283,8 @@ class Construction(_Rule):
                            choices=DEAD_END_POLICIES)
     max_steps: int | None = _param(None, "step cap of one ant", kind="int", optional=True)
     cap_factor: float | None = _param(
-        2.0, "once a tour arrived, cap an ant at max(1000 + 100 x octile, N x the best "
-             "tour's moves) steps", lo=0, lo_open=True, optional=True)
+        2.0, "once a tour arrived, cap an ant at N x the best tour's moves",
+        lo=0, lo_open=True, optional=True)
 
 
 @dataclass(frozen=True)
