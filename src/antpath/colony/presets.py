@@ -82,7 +82,7 @@ def _paper_ls() -> AntColony:
 
 def _guided() -> AntColony:
     return _paper().with_params(name="guided", local_search=True, local_search_radius=2,
-                                guidance=True, guide_block=8, patience=10)
+                                guidance=True, guide_block=8, patience=5)
 
 
 PRESETS = {
