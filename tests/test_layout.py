@@ -142,6 +142,15 @@ def test_import_antpath_stays_light():
     assert out.strip() == "[]"
 
 
+def test_the_command_line_loads_without_numba():
+    code = ("import sys; from antpath.cli import build_parser; build_parser(); "
+            "print(sorted(m for m in ('numba', 'scipy', 'matplotlib', 'plotly', 'pyoctomap') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=120).stdout
+    assert out.strip() == "[]"   # `antpath scenes` and `--help` need no compiled kernel
+
+
 PUBLIC = [
     "AStar", "AntColony", "AntpathError", "CostModel", "Dijkstra", "InvalidParameterError",
     "InvalidProblemError", "MapFormatError", "PathCost", "PathInvalid", "Problem", "Result",

@@ -12,7 +12,7 @@ import itertools
 
 import numpy as np
 
-from ._kernels import Tables
+from . import _kernels
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid, _as_index
@@ -114,12 +114,12 @@ class Problem:
         for table in (self.strides, self.move_offsets, self.check_offsets,
                       self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
             table.setflags(write=False)
-        self._tables = Tables(self.blocked, px, px * py, self.start_flat, self.goal_flat,
+        self._tables = _kernels.Tables(self.blocked, px, px * py, self.start_flat, self.goal_flat,
                               self.move_offsets, self.check_offsets, self.check_counts,
                               self.move_costs)
 
     @property
-    def tables(self) -> Tables:
+    def tables(self) -> _kernels.Tables:
         """The flat tables every kernel of :mod:`antpath._kernels` takes, as one named tuple:
         ``blocked``, the flat strides ``px`` (of y) and ``pxy`` (of z), ``start`` and ``goal``
         as flat cells, ``move_offsets``, ``check_offsets``, ``check_counts`` and

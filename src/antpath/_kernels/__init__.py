@@ -16,48 +16,34 @@ touches Python objects; the colony's randomness arrives as 64-bit seeds and is e
 the small splitmix64 stream below, so each ant's stream is fixed by its seed alone.
 """
 
-from .colony import (
-    Pheromone,
-    TourRule,
-    Tours,
-    Workspace,
-    candidate_weights,
-    choose,
-    clamp,
-    construct,
-    deposit,
-    ensure_row,
-    evaporate,
-    global_update,
-    new_pheromone,
-    reset_pheromone,
-    row_of,
-    tabu_size,
-    walk_ant,
-)
-from .corridor import corridor_search
-from .grid import Tables
-from .guide import bounded_cost_to_go, seed_pheromone
-from .run import (
-    HISTORY,
-    Crew,
-    Progress,
-    RunRule,
-    launch_threads,
-    new_progress,
-    run_colony,
-    worker_count,
-)
-from .search import best_first_search, cost_to_go, dijkstra_to_targets
-from .tour import (
-    construct_tour,
-    deposit_tour,
-    held_karp,
-    local_search,
-    nearest_neighbour_tour,
-    run_ants,
-    tour_cost,
-)
+import importlib
+
+#: public name -> the submodule that defines it.  Loaded on first use, so importing the
+#: package (as every planner module does) does not load numba until a kernel is needed.
+_HOME = {
+    "Pheromone": "colony", "TourRule": "colony", "Tours": "colony", "Workspace": "colony",
+    "candidate_weights": "colony", "choose": "colony", "clamp": "colony", "construct": "colony",
+    "deposit": "colony", "ensure_row": "colony", "evaporate": "colony", "global_update": "colony",
+    "new_pheromone": "colony", "reset_pheromone": "colony", "row_of": "colony",
+    "tabu_size": "colony", "walk_ant": "colony",
+    "corridor_search": "corridor",
+    "Tables": "grid",
+    "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
+    "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
+    "new_progress": "run", "run_colony": "run", "worker_count": "run",
+    "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
+    "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
+    "nearest_neighbour_tour": "tour", "run_ants": "tour", "tour_cost": "tour",
+}
+
+
+def __getattr__(name: str):
+    if name in _HOME:
+        value = getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "Pheromone", "Tables", "TourRule", "Tours", "Workspace", "best_first_search",

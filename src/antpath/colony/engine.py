@@ -62,11 +62,11 @@ import math
 import time
 import weakref
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import _kernels
-from .._kernels import Crew, Pheromone, RunRule, TourRule, Tours
 from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
@@ -86,6 +86,9 @@ from .rules import (
     flat_params,
 )
 from .visibility import visibility_table
+
+if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
+    from .._kernels import Crew, Pheromone, RunRule, TourRule, Tours
 
 __all__ = ["AntColony", "resolve_seed"]
 
@@ -385,7 +388,7 @@ class AntColony:
         local_tau0 = 0.0
         if local is not None:
             local_tau0 = local.tau0 if local.tau0 is not None else initial_pheromone
-        rule = TourRule(alpha=transition.alpha, eta_pow_by_d2=eta_pow,
+        rule = _kernels.TourRule(alpha=transition.alpha, eta_pow_by_d2=eta_pow,
                         log_weights=log_weights, q0=transition.q0, max_steps=max_steps,
                         backtrack=self.construction.dead_end == "backtrack",
                         local_xi=local.xi if local is not None else 0.0,
@@ -404,7 +407,7 @@ class AntColony:
         rule, local search and the step cap once a tour has arrived."""
         deposit, bounds, stop = self.global_update, self.bounds, self.stop
         factor = self.construction.cap_factor
-        return RunRule(
+        return _kernels.RunRule(
             persistence=deposit.rho, model=_MODEL_CODES[deposit.model], q=deposit.q,
             depositors=_DEPOSITOR_CODES[deposit.depositors], bounded=bounds is not None,
             p_best=bounds.p_best if bounds else 0.5,
@@ -498,7 +501,7 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Cr
     if mask is None:
         mask = _MOVE_MASKS[problem] = np.zeros(problem.blocked.shape[0], np.uint32)
     size = _kernels.tabu_size(stack)
-    crew = Crew(tabu_cells=np.empty((workers, size), np.int64),
+    crew = _kernels.Crew(tabu_cells=np.empty((workers, size), np.int64),
                 tabu_stamps=np.zeros((workers, size), np.int64), move_mask=mask,
                 cells=np.empty((workers, stack), np.int64),
                 dirs=np.empty((workers, stack), np.int64),
@@ -508,7 +511,7 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Cr
                 best_dirs=np.empty((workers, stack), np.int64),
                 best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
                 steps=np.zeros(ants, np.int64))
-    tours = Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
+    tours = _kernels.Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
                   offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
                   costs=np.empty(ants, np.float64))
     return crew, tours
