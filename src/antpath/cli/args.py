@@ -13,6 +13,7 @@ from pathlib import Path
 from ..colony.rules import COLONY_PARAMS, OPTIONAL_RULES, Param, flat_params
 from ..cost import CLIMB_MODES
 from ..errors import AntpathError, InvalidParameterError
+from ..export import check_export_target
 from ..io.atomic import check_writable_folder, is_stream
 from ..problem import CORNER_RULES
 from ..viz.style import FIGURE_FORMATS
@@ -334,6 +335,22 @@ def check_output_path(path) -> None:
     if p.is_dir():
         raise InvalidParameterError(f"{p}: is a folder, not a file")
     _check_creatable(p)
+
+
+def check_mission_targets(args, inputs: dict) -> None:
+    """The ``--out``/``--export``/``--plot``/``--html`` of a command that flies a path (plan,
+    tour): each can be written, no two name one file, none is one of ``inputs``."""
+    check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
+                            "--html": args.html}, inputs)
+    if args.out and args.out != "-":
+        check_output_path(args.out)
+    if args.export:
+        check_export_target(args.export, args.home)
+        check_output_path(args.export)
+    if args.plot:
+        check_output_folder(args.plot)
+    if args.html:
+        check_output_path(args.html)
 
 
 def check_output_folder(path) -> None:

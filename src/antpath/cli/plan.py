@@ -21,7 +21,6 @@ from ..export import (
     EXPORT_SUFFIXES,
     FIRMWARE_TYPES,
     GeoReference,
-    check_export_target,
     export_waypoints,
 )
 from ..inflate import MEASURES, blocks_no_cell, check_endpoints_clear, inflate
@@ -41,10 +40,8 @@ from .args import (
     add_colony_arguments,
     add_problem_arguments,
     any_float,
-    check_distinct_targets,
+    check_mission_targets,
     check_modifiers,
-    check_output_folder,
-    check_output_path,
     colony_params,
     figure_formats,
     nonneg_float,
@@ -152,20 +149,10 @@ def _modifier_rules(args) -> dict:
 def _check_targets(args) -> None:
     """Step 1: every output target can be written, no two name one file, none is the map."""
     check_modifiers(args, _modifier_rules(args))
-    if args.out and args.out != "-":
-        check_output_path(args.out)
-    if args.export:
-        check_export_target(args.export, args.home)
-        check_output_path(args.export)
-    if args.plot:
-        check_output_folder(args.plot)
-    if args.html:
-        check_output_path(args.html)
     inputs = {"MAP": args.map}
     if getattr(args, "scen", None):
         inputs["--scen"] = args.scen
-    check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
-                            "--html": args.html}, inputs)
+    check_mission_targets(args, inputs)
 
 
 def _check_cost_range(grid, climb_weight: float) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..cost import CLIMB_MODES, CostModel
 from ..errors import InvalidParameterError
-from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, check_export_target, export_waypoints
+from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
 from ..inflate import MEASURES, check_endpoints_clear, inflate
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
@@ -30,7 +30,7 @@ from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     any_float,
     check_distinct_targets,
-    check_output_folder,
+    check_mission_targets,
     check_output_path,
     figure_formats,
     nonneg_float,
@@ -127,18 +127,7 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
 
 def _check_outputs(args) -> None:
     """Every output target can be written, no two name one file, none is an input."""
-    check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
-                            "--html": args.html},
-                           {"MAP": args.map, "--waypoints": args.waypoints})
-    if args.out:
-        check_output_path(args.out)
-    if args.export:
-        check_export_target(args.export, args.home)
-        check_output_path(args.export)
-    if args.plot:
-        check_output_folder(args.plot)
-    if args.html:
-        check_output_path(args.html)
+    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints})
 
 
 def run(args) -> bool:
