@@ -117,7 +117,15 @@ def cost_to_go(tables):
     when climbing is weighted, so the edge relaxed for a predecessor ``u`` of ``v`` is the
     forward move ``u -> v``.
     """
-    blocked, _, _, _, goal, move_offsets, check_offsets, check_counts, move_costs = tables
+    return reverse_dijkstra(tables, False, 0.0, 0.0)
+
+
+@njit(cache=True, nogil=True)
+def reverse_dijkstra(tables, bounded, slack_factor, slack_add):
+    """The reverse Dijkstra of :func:`cost_to_go`; with ``bounded`` it stops once the costs
+    it settles pass ``slack_factor * W(start) + slack_add`` (cells beyond keep their
+    tentative cost, an upper bound, or ``inf``)."""
+    blocked, _, _, start, goal, move_offsets, check_offsets, check_counts, move_costs = tables
     n = blocked.shape[0]
     dist = np.full(n, _INF)
     closed = np.zeros(n, np.uint8)
@@ -128,14 +136,19 @@ def cost_to_go(tables):
     dist[goal] = 0.0
     hf[0], hg[0], hn[0] = 0.0, 0.0, goal
     size = 1
+    limit = _INF
     while size > 0:
         v, dv = hn[0], hg[0]
+        if dv > limit:
+            break
         size -= 1
         hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
         _sift_down(hf, hg, hn, size)
         if closed[v]:
             continue
         closed[v] = 1
+        if bounded and v == start:
+            limit = slack_factor * dv + slack_add
         for d in range(26):
             # u = v - offset[d] reaches v by move d
             u = v - move_offsets[d]
