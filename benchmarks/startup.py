@@ -6,7 +6,8 @@ same run (e.g. a worktree of an older commit), so before and after are measured 
 
     python benchmarks/startup.py --src /tmp/antpath-old/src --src src
 
-Prints the median of ``--repeat`` runs per command and checkout, in seconds.
+Prints the median of ``--repeat`` runs per command and checkout, in seconds, and the time of
+one first ``plan lab`` with an empty numba cache (what compiling the kernels costs).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,8 +32,8 @@ COMMANDS = {
 }
 
 
-def time_once(code: str, src: str) -> float:
-    env = dict(os.environ, PYTHONPATH=src)
+def time_once(code: str, src: str, **extra_env) -> float:
+    env = dict(os.environ, PYTHONPATH=src, **extra_env)
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], env=env, check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -59,6 +61,12 @@ def main() -> None:
             time_once(code, src)  # warm numba's cache and the OS file cache
             cells.append(statistics.median(time_once(code, src) for _ in range(args.repeat)))
         print(f"| {name} | " + " | ".join(f"{c:.3f} s" for c in cells) + " |")
+    plan = ("from antpath.cli import main; "
+            "main(['plan', 'lab', '--pair', 'case1', '-q'])")
+    for src in srcs:  # the first run on a machine: numba compiles the colony's kernels
+        with tempfile.TemporaryDirectory() as cache:
+            first = time_once(plan, src, NUMBA_CACHE_DIR=cache)
+        print(f"first `plan lab` with an empty numba cache ({src}): {first:.1f} s")
     print(f"load after: {load()}")
 
 
