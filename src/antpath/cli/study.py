@@ -7,8 +7,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..study.engine import Inline, make_executor
-from ..study.run import run_study
 from .args import check_output_folder, figure_formats, positive_int
 
 __all__ = ["add_engine_arguments", "add_parser", "executor_from_args", "run"]
@@ -28,7 +26,9 @@ def executor_from_args(args, *, in_process: bool = False):
     """The executor that ``--workers``/``--scheduler`` ask for; with neither given, this
     process when ``in_process`` (``compare``), else a pool over every core."""
     if in_process and args.workers is None and args.scheduler is None:
+        from ..study.engine import Inline
         return Inline()
+    from ..study.engine import make_executor
     return make_executor(args.workers, args.scheduler)
 
 
@@ -50,6 +50,7 @@ def run(args) -> bool:
     """Run ``antpath study``; returns False when some task ended in status ``error``."""
     executor = executor_from_args(args)  # a bad --scheduler fails before any work
     check_output_folder(args.out)
+    from ..study.run import run_study  # pyarrow and the store load only for a study
     outcome = run_study(args.spec, args.out, executor, quiet=args.quiet,
                         formats=args.formats)
     out = Path(args.out)
