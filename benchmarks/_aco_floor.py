@@ -22,12 +22,12 @@ def weighing_floor(problem, reps: int = 200_000) -> float:
     from antpath.colony.visibility import visibility_table
 
     @njit(cache=False)
-    def loop(tables, pheromone, rule, ws, u, reps):
+    def loop(tables, pheromone, rule, ws, u, at, goal_at, reps):
         acc = 0
         state = np.uint64(1)
         for k in range(reps):
-            n = _kernels.candidate_weights(tables, pheromone, rule, ws, u, k + 1, ws.moves,
-                                           ws.weights)
+            n = _kernels.candidate_weights(tables, pheromone, rule, ws, u, at, goal_at, k + 1,
+                                           ws.moves, ws.weights)
             i, state = _kernels.choose(ws.weights, n, rule.q0, state)
             acc += i
         return acc
@@ -41,8 +41,9 @@ def weighing_floor(problem, reps: int = 200_000) -> float:
                             np.zeros(open_map.blocked.shape[0], np.uint32),
                             np.empty(1, np.int64), np.empty(1, np.int64),
                             np.empty(26, np.int64), np.empty(26))
+    # padded coordinates, as an ant carries them (the grid has a border of one cell)
     args = (open_map.tables, _kernels.new_pheromone(1.0), rule, ws,
-            open_map.to_flat((4, 4, 4)))
+            open_map.to_flat((4, 4, 4)), (5, 5, 5), (9, 9, 9))
     loop(*args, 10)
     best = math.inf
     for _ in range(5):

@@ -45,7 +45,10 @@ def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
         dirs=np.empty(1, np.int64), moves=np.empty(26, np.int64), weights=np.empty(26))
     for c in tabu_cells:
         _make_tabu(workspace, problem.to_flat(c), 1)
-    count = _kernels.candidate_weights(problem.tables, pheromone, rule, workspace, u, 1, dirs,
+    t = problem.tables
+    at = (u % t.px, (u // t.px) % (t.pxy // t.px), u // t.pxy)
+    goal_at = (t.goal % t.px, (t.goal // t.px) % (t.pxy // t.px), t.goal // t.pxy)
+    count = _kernels.candidate_weights(t, pheromone, rule, workspace, u, at, goal_at, 1, dirs,
                                        w)
     return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
                    for i, d in enumerate(dirs[:max(count, 0)])}

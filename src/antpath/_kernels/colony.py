@@ -33,10 +33,12 @@ TourRule = namedtuple("TourRule", "alpha eta_pow_by_d2 log_weights q0 max_steps 
 #: One ant's scratch arrays: its tabu list as an open-addressing hash set of cells
 #: (``tabu_cells`` / ``tabu_stamps``, a power of two long; an entry counts only when it holds
 #: the ant's stamp, so the set is never cleared), the shared cache of each cell's legal moves
-#: (:func:`candidate_weights`), the stack of the tour being built, ``cells`` and ``dirs``, and
-#: room for the candidates of one move (``moves`` / ``weights``, 26 each).
+#: (:func:`candidate_weights`), the stack of the tour being built, ``cells`` and ``dirs``,
+#: room for the candidates of one move (``moves`` / ``weights``, 26 each) and, for the local
+#: update, the edges the ant crossed in order (``crossed``, ``32 * cell + move``; as many as
+#: the step cap, empty without a local update).
 Workspace = namedtuple("Workspace", "tabu_cells tabu_stamps move_mask cells dirs moves "
-                                    "weights")
+                                    "weights crossed", defaults=(np.zeros(0, np.int64),))
 
 #: Tours end to end: tour ``k`` is ``cells[offsets[k]:offsets[k + 1]]`` with moves
 #: ``dirs[offsets[k]:offsets[k + 1] - 1]`` and cost ``costs[k]``; an ant that did not reach
@@ -160,8 +162,114 @@ def tabu_size(stack: int) -> int:
     return 1 << max(6, int(2 * stack - 1).bit_length())
 
 
+@njit(cache=True)
+def _legal_moves(tables, move_mask, u):
+    """Fill ``move_mask[u]``: bit d set when move d out of ``u`` is legal (free target,
+    corner rule), bit 26 marking the entry as filled.  Called once per cell, out of line."""
+    blocked, move_offsets = tables.blocked, tables.move_offsets
+    mask = np.uint32(1 << 26)
+    for d in range(26):
+        if not blocked[u + move_offsets[d]] and \
+                _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
+            mask |= np.uint32(1 << d)
+    move_mask[u] = mask
+    return mask
+
+
 @njit(cache=True, inline="always")
-def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, out_weights):
+def _allowed_moves(tables, workspace, u, stamp, out_dirs):
+    """The moves out of ``u`` to free, legal, non-tabu cells into ``out_dirs``; their number,
+    or ``-1 - d`` when move ``d`` reaches the goal."""
+    move_offsets, goal = tables.move_offsets, tables.goal
+    mask = workspace.move_mask[u]
+    if mask == 0:
+        mask = _legal_moves(tables, workspace.move_mask, u)
+    n = 0
+    for d in range(26):
+        if not (mask >> d) & 1:
+            continue
+        v = u + move_offsets[d]
+        if _is_tabu(workspace, v, stamp):
+            continue
+        if v == goal:
+            return -1 - d
+        out_dirs[n] = d
+        n += 1
+    return n
+
+
+@njit(cache=True, inline="always")
+def _visibility(rule, at, goal_at, out_dirs, n, out_eta):
+    """eta**beta (or its log) of the ``n`` moves ``out_dirs`` from the cell at ``at``."""
+    ux, uy, uz = at
+    guide = rule.guide
+    if guide.shape[0] == 0:
+        table = rule.eta_pow_by_d2
+        ex, ey, ez = ux - goal_at[0], uy - goal_at[1], uz - goal_at[2]
+        for i in range(n):
+            d = out_dirs[i]
+            ax = ex + _MOVES[d, 0]
+            ay = ey + _MOVES[d, 1]
+            az = ez + _MOVES[d, 2]
+            out_eta[i] = table[ax * ax + ay * ay + az * az]
+        return
+    gb, gnx, gnxy, beta, log_weights = rule.guide_b, rule.guide_nx, rule.guide_nxy, \
+        rule.beta, rule.log_weights
+    for i in range(n):
+        d = out_dirs[i]
+        vx = ux + _MOVES[d, 0] - 1
+        vy = uy + _MOVES[d, 1] - 1
+        vz = uz + _MOVES[d, 2] - 1
+        blk = vx // gb + (vy // gb) * gnx + (vz // gb) * gnxy
+        hx = vx - guide[blk, 1]
+        hy = vy - guide[blk, 2]
+        hz = vz - guide[blk, 3]
+        togo = guide[blk, 0] + np.sqrt(hx * hx + hy * hy + hz * hz)
+        if log_weights:
+            out_eta[i] = -beta * np.log(togo)
+        elif beta == 5.0:  # Table 1's beta: no pow per candidate
+            inv = 1.0 / togo
+            inv2 = inv * inv
+            out_eta[i] = inv2 * inv2 * inv
+        else:
+            out_eta[i] = togo ** -beta
+
+
+@njit(cache=True, inline="always")
+def _times_pheromone(pheromone, rule, u, out_dirs, n, out_weights):
+    """``out_weights`` (eta**beta of each move) times tau**alpha of the move, or in log space
+    plus alpha log tau and then scaled by the largest and exponentiated."""
+    alpha = rule.alpha
+    r = row_of(pheromone, u)
+    rows = pheromone.rows
+    if rule.log_weights:
+        if n == 0:
+            return
+        for i in range(n):
+            t = rows[r, out_dirs[i]] if r >= 0 else pheromone.background
+            out_weights[i] += alpha * np.log(t)
+        top = out_weights[0]
+        for i in range(1, n):
+            if out_weights[i] > top:
+                top = out_weights[i]
+        for i in range(n):
+            out_weights[i] = np.exp(out_weights[i] - top)
+    elif r < 0:
+        t = pheromone.background
+        f = t if alpha == 1.0 else t ** alpha
+        for i in range(n):
+            out_weights[i] *= f
+    elif alpha == 1.0:
+        for i in range(n):
+            out_weights[i] *= rows[r, out_dirs[i]]
+    else:
+        for i in range(n):
+            out_weights[i] *= rows[r, out_dirs[i]] ** alpha
+
+
+@njit(cache=True, inline="always")
+def candidate_weights(tables, pheromone, rule, workspace, u, at, goal_at, stamp, out_dirs,
+                      out_weights):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
     A move is allowed when its target is free, not tabu (in the ant's tabu set under
@@ -176,75 +284,24 @@ def candidate_weights(tables, pheromone, rule, workspace, u, stamp, out_dirs, ou
     formed in log space and scaled by the largest before ``exp`` -- the same probabilities,
     without overflow or underflow when beta (or alpha) is large.
 
+    ``at`` and ``goal_at`` are the padded coordinates (x, y, z) of ``u`` and of the goal: an
+    ant carries its coordinates as it moves (:func:`walk_ant`), because recovering them from
+    the flat index takes six integer divisions, which cost more than weighing the 26 moves.
+
     ``workspace.move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d),
     bit 26 marking the entry as filled; it is filled the first time an ant stands on ``u``,
     so the corner-rule checks are made once per cell, not once per visit.  Ants running in
     parallel may fill the same entry at once: they write the same value.
+
+    The weights are formed in three passes over the allowed moves -- which moves, their
+    visibility, their pheromone -- so that each compiled loop holds one case only (table or
+    guide, linear or log space): one loop covering every case costs twice as much per
+    candidate.
     """
-    blocked, move_offsets, goal = tables.blocked, tables.move_offsets, tables.goal
-    rows, background = pheromone.rows, pheromone.background
-    alpha, eta_pow_by_d2, log_weights = rule.alpha, rule.eta_pow_by_d2, rule.log_weights
-    guide, gb, gnx, gnxy, beta = rule.guide, rule.guide_b, rule.guide_nx, rule.guide_nxy, \
-        rule.beta
-    guided = guide.shape[0] > 0
-    move_mask = workspace.move_mask
-    mask = move_mask[u]
-    if mask == 0:
-        mask = np.uint32(1 << 26)
-        for d in range(26):
-            if not blocked[u + move_offsets[d]] and \
-                    _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
-                mask |= np.uint32(1 << d)
-        move_mask[u] = mask
-    ux, uy, uz = _coords(u, tables.px, tables.pxy)
-    gx, gy, gz = _coords(goal, tables.px, tables.pxy)
-    ex, ey, ez = ux - gx, uy - gy, uz - gz
-    r = row_of(pheromone, u)
-    n = 0
-    for d in range(26):
-        if not (mask >> d) & 1:
-            continue
-        v = u + move_offsets[d]
-        if _is_tabu(workspace, v, stamp):
-            continue
-        if v == goal:
-            return -1 - d
-        t = rows[r, d] if r >= 0 else background
-        if guided:
-            vx = ux + _MOVES[d, 0] - 1
-            vy = uy + _MOVES[d, 1] - 1
-            vz = uz + _MOVES[d, 2] - 1
-            blk = vx // gb + (vy // gb) * gnx + (vz // gb) * gnxy
-            hx = vx - guide[blk, 1]
-            hy = vy - guide[blk, 2]
-            hz = vz - guide[blk, 3]
-            togo = guide[blk, 0] + np.sqrt(hx * hx + hy * hy + hz * hz)
-            if log_weights:
-                eta = -beta * np.log(togo)
-            elif beta == 5.0:  # Table 1's beta: no pow per candidate
-                inv = 1.0 / togo
-                inv2 = inv * inv
-                eta = inv2 * inv2 * inv
-            else:
-                eta = togo ** -beta
-        else:
-            ax = ex + _MOVES[d, 0]
-            ay = ey + _MOVES[d, 1]
-            az = ez + _MOVES[d, 2]
-            eta = eta_pow_by_d2[ax * ax + ay * ay + az * az]
-        out_dirs[n] = d
-        if log_weights:
-            out_weights[n] = alpha * np.log(t) + eta
-        else:
-            out_weights[n] = (t if alpha == 1.0 else t ** alpha) * eta
-        n += 1
-    if log_weights and n > 0:
-        top = out_weights[0]
-        for i in range(1, n):
-            if out_weights[i] > top:
-                top = out_weights[i]
-        for i in range(n):
-            out_weights[i] = np.exp(out_weights[i] - top)
+    n = _allowed_moves(tables, workspace, u, stamp, out_dirs)
+    if n > 0:
+        _visibility(rule, at, goal_at, out_dirs, n, out_weights)
+        _times_pheromone(pheromone, rule, u, out_dirs, n, out_weights)
     return n
 
 
@@ -278,57 +335,70 @@ def choose(out_weights, n, q0, state):
     return n - 1, state
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     """One ant's tour from ``tables.start`` (paper sec. 3.2), within ``max_steps`` moves.
 
     The tour is a stack in ``workspace.cells`` / ``dirs``; a dead end either pops it
     (``rule.backtrack``; the dead cell stays tabu) or ends the ant (discard), within
     ``max_steps`` moves forward or back.  A cell is tabu when the ant's tabu set holds it
-    under this ant's ``stamp`` (unique per ant of a run).  With ``rule.local_xi > 0`` the ACS
-    local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) is applied to each edge as it is
-    crossed; without it the ant only reads ``pheromone``, so ants may walk in parallel.
+    under this ant's ``stamp`` (unique per ant of a run).  The ant only reads ``pheromone``,
+    so ants may walk in parallel.  With ``rule.local_xi > 0`` it records the edges it crosses
+    in ``workspace.crossed`` for :func:`local_update`: an ant never weighs an edge it has
+    crossed (its target is tabu), so applying eq. 6 after the walk gives the numbers of
+    applying it on the way.
 
-    Returns ``(length_of_stack, reached, cost, pheromone, steps)``, ``steps`` the moves
+    Compiled without numba's reference counting (``_nrt=False``; it allocates nothing): the
+    counts it would keep on every array it touches, at each step, cost more than the step.
+
+    Returns ``(length_of_stack, reached, cost, steps, n_crossed)``, ``steps`` the moves
     made (forward and back).
     """
     start, goal, move_offsets, move_costs = (tables.start, tables.goal, tables.move_offsets,
                                              tables.move_costs)
     path_cells, path_dirs = workspace.cells, workspace.dirs
-    local_xi, local_tau0 = rule.local_xi, rule.local_tau0
+    record, crossed = rule.local_xi > 0.0, workspace.crossed
     backtrack, q0 = rule.backtrack, rule.q0
     dirs, weights = workspace.moves, workspace.weights
+    px, pxy = tables.px, tables.pxy
+    goal_at = _coords(goal, px, pxy)
     state = seed
     top = 0
     path_cells[0] = start
     _make_tabu(workspace, start, stamp)
     u = start
+    ux, uy, uz = _coords(u, px, pxy)
     steps = 0
+    n_crossed = 0
     reached = False
     while steps < max_steps:
         steps += 1
-        n = candidate_weights(tables, pheromone, rule, workspace, u, stamp, dirs, weights)
+        n = candidate_weights(tables, pheromone, rule, workspace, u, (ux, uy, uz), goal_at,
+                              stamp, dirs, weights)
         if n == 0:
             if not backtrack or top == 0:
                 break
             top -= 1
             u = path_cells[top]
+            ux, uy, uz = _coords(u, px, pxy)
             continue
         if n < 0:
             d = -1 - n
         else:
             i, state = choose(weights, n, q0, state)
             d = dirs[i]
-        if local_xi > 0.0:
-            pheromone, r = ensure_row(pheromone, u)
-            rows = pheromone.rows
-            rows[r, d] = (1.0 - local_xi) * rows[r, d] + local_xi * local_tau0
+        if record:
+            crossed[n_crossed] = 32 * u + d
+            n_crossed += 1
         v = u + move_offsets[d]
         path_dirs[top] = d
         top += 1
         path_cells[top] = v
         _make_tabu(workspace, v, stamp)
         u = v
+        ux += _MOVES[d, 0]
+        uy += _MOVES[d, 1]
+        uz += _MOVES[d, 2]
         if v == goal:
             reached = True
             break
@@ -336,7 +406,20 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     if reached:
         for i in range(top):
             cost += move_costs[path_dirs[i]]
-    return top + 1, reached, cost, pheromone, steps
+    return top + 1, reached, cost, steps, n_crossed
+
+
+@njit(cache=True)
+def local_update(pheromone, rule, crossed, n):
+    """The ACS local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) on the first ``n``
+    edges of ``crossed`` (``32 * cell + move``), in order.  Returns the pheromone store."""
+    xi, tau0 = rule.local_xi, rule.local_tau0
+    for i in range(n):
+        pheromone, r = ensure_row(pheromone, crossed[i] >> 5)
+        d = crossed[i] & 31
+        rows = pheromone.rows
+        rows[r, d] = (1.0 - xi) * rows[r, d] + xi * tau0
+    return pheromone
 
 
 @njit(cache=True, inline="always")
@@ -371,8 +454,10 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
     cheapest = -1
     steps = 0
     for k in range(seeds.shape[0]):
-        n, ok, c, pheromone, s = walk_ant(tables, pheromone, rule, workspace, max_steps,
+        n, ok, c, s, n_crossed = walk_ant(tables, pheromone, rule, workspace, max_steps,
                                           first_stamp + k, seeds[k])
+        if n_crossed:
+            pheromone = local_update(pheromone, rule, workspace.crossed, n_crossed)
         steps += s
         tours.reached[k] = ok
         tours.costs[k] = c

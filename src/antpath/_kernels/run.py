@@ -38,10 +38,11 @@ RunRule = namedtuple("RunRule", "persistence model q depositors bounded p_best b
 
 #: The ants' scratch space, one row per worker thread (see :class:`~.colony.Workspace`), the
 #: cheapest tour each worker saw in an iteration (``best_cells`` / ``best_dirs``, its ant in
-#: ``best_ant``, -1: none) and, per ant, its tour's ``lengths`` and the moves it made
-#: (``steps``, forward and back).
+#: ``best_ant``, -1: none), per ant, its tour's ``lengths`` and the moves it made
+#: (``steps``, forward and back), and the edges an ant crossed for the local update
+#: (``crossed``, sequential runs only).
 Crew = namedtuple("Crew", "tabu_cells tabu_stamps move_mask cells dirs moves weights "
-                          "best_cells best_dirs best_ant lengths steps")
+                          "best_cells best_dirs best_ant lengths steps crossed")
 
 #: What a run carries from one call to the next: the best tour so far (``cells[:length]``)
 #: and the counters ``ints`` = (length, best iteration, iterations since improvement, since
@@ -58,14 +59,17 @@ HISTORY = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_mi
 def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
                 moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached, costs,
                 cap, stamp, seeds):
-    """Worker ``w``'s share of an iteration's ants: ``w, w + W, ...`` (W workers), keeping
-    the cheapest of their tours (the first of equal costs)."""
-    workers = cells.shape[0]
+    """Worker ``w``'s share of an iteration's ants, keeping the cheapest of their tours (the
+    first of equal costs).  The share is a block of consecutive ants (ceil(m / W) of them, W
+    workers), so that the per-ant results each thread writes share no cache line with the
+    other threads' but at the block's ends."""
+    workers, ants = cells.shape[0], seeds.shape[0]
+    share = (ants + workers - 1) // workers
     ws = Workspace(tabu_cells[w], tabu_stamps[w], move_mask, cells[w], dirs[w], moves[w],
-                   weights[w])
+                   weights[w], steps[:0])  # no local update here: nothing to record
     mine = -1
-    for k in range(w, seeds.shape[0], workers):
-        n, ok, c, _, s = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
+    for k in range(w * share, min(ants, (w + 1) * share)):
+        n, ok, c, s, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
         steps[k] = s
         reached[k] = ok
         costs[k] = c
@@ -191,21 +195,22 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
                               tours.reached, tours.costs, cap, stamp, seeds[i])
             for k in range(ants):
                 ints[8] += crew.steps[k]
-            cheapest = -1
+            cheapest, worker = -1, -1
             for w in range(crew.best_ant.shape[0]):
                 k = crew.best_ant[w]
                 if k >= 0 and (cheapest < 0 or tours.costs[k] < tours.costs[cheapest]
                                or (tours.costs[k] == tours.costs[cheapest] and k < cheapest)):
-                    cheapest = k
+                    cheapest, worker = k, w
             it_cells, it_dirs, it_len = best_cells[:0].copy(), best_dirs[:0].copy(), 0
             if cheapest >= 0:
-                w = cheapest % crew.best_cells.shape[0]
+                w = worker
                 it_len = crew.lengths[cheapest]
                 it_cells = crew.best_cells[w, :it_len].copy()
                 it_dirs = crew.best_dirs[w, :it_len].copy()
         else:
             ws = Workspace(crew.tabu_cells[0], crew.tabu_stamps[0], crew.move_mask,
-                           crew.cells[0], crew.dirs[0], crew.moves[0], crew.weights[0])
+                           crew.cells[0], crew.dirs[0], crew.moves[0], crew.weights[0],
+                           crew.crossed)
             pheromone, tours, cheapest, steps = construct(tables, pheromone, rule, ws, tours,
                                                           cap, stamp, seeds[i])
             ints[8] += steps

@@ -287,7 +287,8 @@ class AntColony:
         workers = _kernels.worker_count(self.ants) if run.parallel else 1
         if workers == 1:  # one thread: the same tours, walked without a parallel loop
             run = run._replace(parallel=False)
-        crew, tours = _new_crew(problem, min(max_steps, free_cells) + 1, self.ants, workers)
+        crew, tours = _new_crew(problem, min(max_steps, free_cells) + 1, self.ants, workers,
+                                max_steps if self.local_update is not None else 0)
         progress = _kernels.new_progress()
         if self.guidance is not None:
             pheromone, progress = self._seeded(problem, pheromone, progress)
@@ -494,9 +495,11 @@ def _check_solve_arguments(problem, callback) -> None:
 _MOVE_MASKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Crew, Tours]:
-    """The ants' scratch space for ``workers`` threads (a tour stack of ``stack`` cells each)
-    and the store of an iteration's tours."""
+def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
+              crossed: int) -> tuple[Crew, Tours]:
+    """The ants' scratch space for ``workers`` threads (a tour stack of ``stack`` cells each,
+    room for ``crossed`` edges for the local update) and the store of an iteration's
+    tours."""
     mask = _MOVE_MASKS.get(problem)
     if mask is None:
         mask = _MOVE_MASKS[problem] = np.zeros(problem.blocked.shape[0], np.uint32)
@@ -510,7 +513,7 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int) -> tuple[Cr
                 best_cells=np.empty((workers, stack), np.int64),
                 best_dirs=np.empty((workers, stack), np.int64),
                 best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
-                steps=np.zeros(ants, np.int64))
+                steps=np.zeros(ants, np.int64), crossed=np.empty(crossed, np.int64))
     tours = _kernels.Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
                   offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
                   costs=np.empty(ants, np.float64))
@@ -531,10 +534,10 @@ def _traced(before, pheromone: Pheromone, tours: Tours, crew: Crew, parallel: bo
     reached, costs = tours.reached.copy(), tours.costs.copy()
     arrived = []
     if parallel:
-        ks = [int(k) for k in crew.best_ant if k >= 0]
+        ks = [(int(k), w) for w, k in enumerate(crew.best_ant) if k >= 0]
         if ks:
-            k = min(ks, key=lambda k: (costs[k], k))
-            w, n = k % crew.best_cells.shape[0], int(crew.lengths[k])
+            k, w = min(ks, key=lambda kw: (costs[kw[0]], kw[0]))
+            n = int(crew.lengths[k])
             arrived.append((crew.best_cells[w, :n].copy(), crew.best_dirs[w, :n - 1].copy(),
                             float(costs[k])))
     else:
