@@ -170,16 +170,20 @@ def _one_tour(cells, dirs, n, cost):
 
 
 @njit(cache=True)
-def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, history, first):
+def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, history, first,
+               budget):
     """Iterations ``first .. first + len(seeds) - 1`` of a colony run (0-based), ant ``k`` of
     the ``i``-th of them walking with seed ``seeds[i, k]``.
 
     Fills ``history[first + i]`` (columns :data:`HISTORY`) and stops early when the stop
-    rule's target cost or patience is met (``progress.ints[6]``).  Returns
-    ``(pheromone, tours, progress)``, the state the next call continues from.
+    rule's target cost or patience is met (``progress.ints[6]``), or, with ``budget > 0``,
+    at the end of the iteration in which the ants of this call have made ``budget`` moves
+    (the caller's measure of a call's length; ``progress.ints[7]`` says how far it got).
+    Returns ``(pheromone, tours, progress)``, the state the next call continues from.
     """
     ints, floats = progress.ints, progress.floats
     best_cells, best_dirs = progress.cells, progress.dirs
+    moves_before = ints[8]
     for i in range(seeds.shape[0]):
         iteration = first + i
         cap = run.max_steps
@@ -290,6 +294,8 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
             break
         if run.patience > 0 and ints[2] >= run.patience:
             ints[6] = 2
+            break
+        if budget > 0 and ints[8] - moves_before >= budget:
             break
     return pheromone, tours, Progress(best_cells, best_dirs, ints, floats)
 

@@ -297,7 +297,10 @@ class AntColony:
         history = np.empty((min(iterations, _SEED_BLOCK), len(_kernels.HISTORY)))
         rng = np.random.default_rng(seed)
         one_by_one = callback is not None or trace is not None
-        chunk = 1 if one_by_one or self.stop.time_limit is not None else 2
+        # moves per compiled call (0: no limit): calls of about 20 ms, so that a time limit
+        # or Ctrl-C is heard; the first guesses 100 ns a move, or is one iteration under a
+        # time limit
+        budget = 0 if one_by_one else 1 if self.stop.time_limit is not None else _FIRST_BUDGET
         done, stop_reason = 0, None
         while stop_reason is None and done < iterations:
             block = rng.integers(0, 2**63 - 1, dtype=np.int64,
@@ -309,19 +312,19 @@ class AntColony:
                                                              history.shape[1]))])
             first = done
             while stop_reason is None and done - first < block.shape[0]:
-                seeds = block[done - first:done - first + chunk]
-                t0 = time.perf_counter()
+                seeds = block[done - first:done - first + 1 if one_by_one else None]
+                t0, moves = time.perf_counter(), int(progress.ints[8])
                 before = _snapshot(pheromone) if trace is not None else None
                 pheromone, tours, progress = _kernels.run_colony(
                     problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
-                    history, done)
-                ran, done = int(progress.ints[7]) - done, int(progress.ints[7])
+                    history, done, budget)
+                done = int(progress.ints[7])
                 if trace is not None:
                     trace.append(_traced(before, pheromone, tours, crew, run.parallel))
                 stop_reason = self._stop_reason(done, progress, started, callback)
-                if not one_by_one:  # chunks of about 20 ms: a time limit or Ctrl-C is heard
-                    per_iteration = (time.perf_counter() - t0) / max(ran, 1)
-                    chunk = int(min(_SEED_BLOCK, max(1, 0.02 / max(per_iteration, 1e-9))))
+                if budget:
+                    per_move = (time.perf_counter() - t0) / max(int(progress.ints[8]) - moves, 1)
+                    budget = max(1, int(0.02 / max(per_move, 1e-10)))
         stats = {"iterations": done, "best_iteration": int(progress.ints[1]),
                  "stop_reason": stop_reason or "iterations", "max_steps": max_steps,
                  "pheromone_rows": int(pheromone.nrows)}
@@ -460,6 +463,7 @@ class AntColony:
 
 MAX_ANTS = 1_000_000
 _SEED_BLOCK = 64  # iterations whose ant seeds are drawn at once
+_FIRST_BUDGET = 200_000  # moves in the first compiled call of a run (about 20 ms)
 _MODEL_CODES = {"ant_cycle": 0, "ant_quantity": 1, "ant_density": 2}
 _DEPOSITOR_CODES = {"all": 0, "iteration_best": 1, "best_so_far": 2}
 
