@@ -133,10 +133,17 @@ def reset_pheromone(pheromone, background):
 
 
 @njit(cache=True, inline="always")
+def _tabu_slot(v, mask):
+    """Home slot of cell ``v`` in a tabu set of ``mask + 1`` slots: the cell itself when the
+    set has room for every cell of the map (no collisions, no hashing), else its hash."""
+    return v if v <= mask else _hash(v, mask)
+
+
+@njit(cache=True, inline="always")
 def _is_tabu(workspace, v, stamp):
     keys, stamps = workspace.tabu_cells, workspace.tabu_stamps
     mask = keys.shape[0] - 1
-    h = _hash(v, mask)
+    h = _tabu_slot(v, mask)
     while stamps[h] == stamp:
         if keys[h] == v:
             return True
@@ -149,17 +156,26 @@ def _make_tabu(workspace, v, stamp):
     # the caller sizes the set to at least twice the cells one ant can visit
     keys, stamps = workspace.tabu_cells, workspace.tabu_stamps
     mask = keys.shape[0] - 1
-    h = _hash(v, mask)
+    h = _tabu_slot(v, mask)
     while stamps[h] == stamp:
         h = (h + 1) & mask
     keys[h] = v
     stamps[h] = stamp
 
 
-def tabu_size(stack: int) -> int:
-    """Length of a tabu set for an ant whose stack holds ``stack`` cells: a power of two at
-    least twice as many cells as it can visit."""
-    return 1 << max(6, int(2 * stack - 1).bit_length())
+#: maps of up to this many padded cells get a tabu set with a slot per cell
+DIRECT_TABU_CELLS = 1 << 18
+
+
+def tabu_size(stack: int, cells: int = 0) -> int:
+    """Length of a tabu set for an ant whose stack holds ``stack`` cells on a map of
+    ``cells`` padded cells: a power of two at least twice as many cells as it can visit, or
+    -- on a map of at most :data:`DIRECT_TABU_CELLS` -- at least the map, so that each cell
+    has its own slot (:func:`_tabu_slot`)."""
+    size = 1 << max(6, int(2 * stack - 1).bit_length())
+    if cells <= DIRECT_TABU_CELLS:
+        size = max(size, 1 << int(cells - 1).bit_length())
+    return size
 
 
 @njit(cache=True)
@@ -335,7 +351,7 @@ def choose(out_weights, n, q0, state):
     return n - 1, state
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, inline="always")
 def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     """One ant's tour from ``tables.start`` (paper sec. 3.2), within ``max_steps`` moves.
 
@@ -348,8 +364,9 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     crossed (its target is tabu), so applying eq. 6 after the walk gives the numbers of
     applying it on the way.
 
-    Compiled without numba's reference counting (``_nrt=False``; it allocates nothing): the
-    counts it would keep on every array it touches, at each step, cost more than the step.
+    It allocates nothing, so it can be compiled without numba's reference counting
+    (``_nrt=False``, as :func:`walk_one` and ``run._walk_share`` are): the counts numba
+    would keep on every array it touches, at each step, cost more than the step itself.
 
     Returns ``(length_of_stack, reached, cost, steps, n_crossed)``, ``steps`` the moves
     made (forward and back).
@@ -409,6 +426,12 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     return top + 1, reached, cost, steps, n_crossed
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def walk_one(tables, pheromone, rule, workspace, max_steps, stamp, seed):
+    """:func:`walk_ant` as a call of its own, compiled without reference counting."""
+    return walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed)
+
+
 @njit(cache=True)
 def local_update(pheromone, rule, crossed, n):
     """The ACS local update tau <- (1 - xi) tau + xi tau0 (paper eq. 6) on the first ``n``
@@ -454,7 +477,7 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
     cheapest = -1
     steps = 0
     for k in range(seeds.shape[0]):
-        n, ok, c, s, n_crossed = walk_ant(tables, pheromone, rule, workspace, max_steps,
+        n, ok, c, s, n_crossed = walk_one(tables, pheromone, rule, workspace, max_steps,
                                           first_stamp + k, seeds[k])
         if n_crossed:
             pheromone = local_update(pheromone, rule, workspace.crossed, n_crossed)

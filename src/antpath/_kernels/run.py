@@ -55,7 +55,7 @@ Progress = namedtuple("Progress", "cells dirs ints floats")
 HISTORY = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_min", "tau_max")
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
                 moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached, costs,
                 cap, stamp, seeds):
@@ -63,7 +63,7 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
     first of equal costs).  The share is a block of consecutive ants (ceil(m / W) of them, W
     workers), so that the per-ant results each thread writes share no cache line with the
     other threads' but at the block's ends."""
-    workers, ants = cells.shape[0], seeds.shape[0]
+    workers, ants = cells.shape[0], seeds.shape[0]  # compiled as walk_ant is: no counts
     share = (ants + workers - 1) // workers
     ws = Workspace(tabu_cells[w], tabu_stamps[w], move_mask, cells[w], dirs[w], moves[w],
                    weights[w], steps[:0])  # no local update here: nothing to record
@@ -76,8 +76,9 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
         lengths[k] = n
         if ok and (mine < 0 or c < costs[mine]):
             mine = k
-            best_cells[w, :n] = cells[w, :n]
-            best_dirs[w, :n] = dirs[w, :n]
+            for i in range(n):  # no slice copies: they may allocate
+                best_cells[w, i] = cells[w, i]
+                best_dirs[w, i] = dirs[w, i]
     best_ant[w] = mine
 
 

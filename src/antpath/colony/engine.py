@@ -507,13 +507,14 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
     mask = _MOVE_MASKS.get(problem)
     if mask is None:
         mask = _MOVE_MASKS[problem] = np.zeros(problem.blocked.shape[0], np.uint32)
-    size = _kernels.tabu_size(stack)
+    size = _kernels.tabu_size(stack, problem.blocked.shape[0])
     crew = _kernels.Crew(tabu_cells=np.empty((workers, size), np.int64),
                 tabu_stamps=np.zeros((workers, size), np.int64), move_mask=mask,
                 cells=np.empty((workers, stack), np.int64),
                 dirs=np.empty((workers, stack), np.int64),
-                moves=np.empty((workers, 26), np.int64),
-                weights=np.empty((workers, 26), np.float64),
+                # rows padded past a cache line: each thread writes its own row at every step
+                moves=np.empty((workers, 26 + 8), np.int64),
+                weights=np.empty((workers, 26 + 8), np.float64),
                 best_cells=np.empty((workers, stack), np.int64),
                 best_dirs=np.empty((workers, stack), np.int64),
                 best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
