@@ -21,7 +21,7 @@ def weighing_floor(problem, reps: int = 200_000) -> float:
     from antpath import _kernels
     from antpath.colony.visibility import visibility_table
 
-    @njit(cache=False)
+    @njit(cache=False, _nrt=False)  # as the colony's walk is compiled
     def loop(tables, pheromone, rule, ws, u, at, goal_at, reps):
         acc = 0
         state = np.uint64(1)

@@ -119,12 +119,26 @@ def table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(out)
 
 
+def timed(fn, *args):
+    """``(fn(*args), seconds)``, timed as :mod:`timeit` does: Python's garbage collector is
+    off during the call (so no collection of earlier runs' garbage lands in it) and on
+    between calls.  Earlier versions ran a full ``gc.collect()`` before every call, which
+    also evicted the CPU caches and so timed every run from cold caches -- a cost no loop
+    of runs pays."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        t = time.perf_counter()
+        out = fn(*args)
+        return out, time.perf_counter() - t
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def timed_solve(planner, problem, seed):
-    """One colony run, timed from outside (Result building included)."""
-    gc.collect()
-    t = time.perf_counter()
-    r = planner.solve(problem, seed=seed)
-    return r, time.perf_counter() - t
+    """One colony run, timed from outside (Result building included; see :func:`timed`)."""
+    return timed(lambda: planner.solve(problem, seed=seed))
 
 
 def check(problem, path, cost) -> tuple[bool, float, str]:
@@ -386,10 +400,8 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
         pmp_run(problem, WARMUP_SEED)
         p_runs, p_times = [], []
         for seed in range(pmp_reps):
-            gc.collect()
-            t = time.perf_counter()
-            path, cost = pmp_run(problem, seed)
-            p_times.append(time.perf_counter() - t)
+            (path, cost), dt = timed(pmp_run, problem, seed)
+            p_times.append(dt)
             p_runs.append(check(problem, path, cost) if path is not None
                           else (False, math.nan, "no path"))
         ref = med(p_times)
@@ -427,10 +439,9 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
         for defaults in (False, True):
             runs, times = [], []
             for seed in range(routing_reps):
-                gc.collect()
-                t = time.perf_counter()
-                path, cost = aco_routing_run(problem, graph, seed, max_steps, defaults)
-                times.append(time.perf_counter() - t)
+                (path, cost), dt = timed(aco_routing_run, problem, graph, seed, max_steps,
+                                         defaults)
+                times.append(dt)
                 runs.append(check(problem, path, cost) if path is not None
                             else (False, math.nan, "solution ant stuck"))
             config = ("its defaults: α 0.7, β 0.3, evap 0.1" if defaults
