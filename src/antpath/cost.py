@@ -85,17 +85,15 @@ class CostModel:
         accumulate them, so a reported cost can be compared to this one tightly.
         """
         c = np.asarray(cells, dtype=float).reshape(-1, 3)
-        length = 0.0
-        climb = 0.0
-        cost = 0.0
-        for a, b in zip(c[:-1], c[1:], strict=True):
-            d = b - a
-            step_len = math.sqrt(float(d @ d)) * cell_size
-            step_climb = float(self.step_climb(d[2])) * cell_size
-            length += step_len
-            climb += step_climb
-            cost += step_len + self.climb_weight * step_climb
-        return PathCost(cost=cost, length=length, climb=climb)
+        if c.shape[0] < 2:
+            return PathCost(cost=0.0, length=0.0, climb=0.0)
+        d = np.diff(c, axis=0)
+        step_len = np.sqrt((d * d).sum(axis=1)) * cell_size
+        step_climb = self.step_climb(d[:, 2]) * cell_size
+        # cumulative sums add one step after another, as a loop over the path would
+        return PathCost(cost=float(np.cumsum(step_len + self.climb_weight * step_climb)[-1]),
+                        length=float(np.cumsum(step_len)[-1]),
+                        climb=float(np.cumsum(step_climb)[-1]))
 
     def lower_bound(self, a, b, cell_size: float = 1.0) -> float:
         """A consistent lower bound on W between cells ``a`` and ``b``.
