@@ -33,10 +33,11 @@ Three sections, each printing Markdown tables:
     median time / ours.  Peers are slow, so they run fewer repetitions (printed).
 ``movingai``
     50 scenarios each of Moving AI 3D ``Simple`` and ``Complex``, spread evenly over the
-    scenario file (short to long), strict corners and k = 0 as the benchmark's optima
-    assume, presets ``paper``, ``paper_ls`` and ``guided``, one seed per scenario: runs with a valid
-    path, median / 95th-percentile gap to the listed optimum, time per problem, and what
-    limits the colony (how late the best path was found, how many ants arrive).
+    scenario file (short to long), strict corners, k = 0 (the benchmark's listed optima)
+    and k = 1 (optima from A*), presets ``paper``, ``paper_ls`` and ``guided``, one seed per
+    scenario: runs with a valid path, median / 95th-percentile gap to the optimum, time per
+    problem, what limits the colony (how late the best path was found, how many ants
+    arrive), the slowest ``paper`` runs at k = 0 and the set-up of a run.
 
 Run from the repository root; the peers live in their own venv::
 
@@ -180,9 +181,11 @@ def first_call() -> dict:
             "second_solve_s": second}
 
 
-def time_split(colony, problem, seeds: int) -> tuple[float, float, float]:
+def time_split(colony, problem, seeds: int, with_setup: bool = False) -> tuple:
     """Median time per run, the part of it inside the compiled run (``run_colony``) and the
-    ant steps of a run (moves forward and back, counted by the kernel in its progress).
+    ant steps of a run (moves forward and back, counted by the kernel in its progress); with
+    ``with_setup`` also the set-up, the time from calling ``solve`` to the first compiled
+    iteration (rules, pheromone store, the ants' scratch space).
 
     Wraps the private ``antpath._kernels.run_colony`` and ``new_progress`` for the
     measurement only.
@@ -190,10 +193,12 @@ def time_split(colony, problem, seeds: int) -> tuple[float, float, float]:
     from antpath import _kernels
 
     original, original_progress = _kernels.run_colony, _kernels.new_progress
-    spent, made = [0.0], []
+    spent, made, first = [0.0], [], [None]
 
     def timed(*args):
         t = time.perf_counter()
+        if first[0] is None:
+            first[0] = t
         out = original(*args)
         spent[0] += time.perf_counter() - t
         return out
@@ -204,15 +209,19 @@ def time_split(colony, problem, seeds: int) -> tuple[float, float, float]:
 
     _kernels.run_colony, _kernels.new_progress = timed, progress
     try:
-        totals, kernel, steps = [], [], []
+        totals, kernel, steps, setup = [], [], [], []
         for seed in range(seeds):
-            spent[0] = 0.0
+            spent[0], first[0] = 0.0, None
+            start = time.perf_counter()
             _, dt = timed_solve(colony, problem, seed)
             totals.append(dt)
             kernel.append(spent[0])
             steps.append(int(made[-1].ints[8]))
+            setup.append(first[0] - start)
     finally:
         _kernels.run_colony, _kernels.new_progress = original, original_progress
+    if with_setup:
+        return med(totals), med(kernel), med(steps), med(setup)
     return med(totals), med(kernel), med(steps)
 
 
@@ -469,21 +478,29 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
 
 
 # ============================================================ section 3: Moving AI
-def section_movingai(shared: Path, n_scen: int) -> dict:
+def section_movingai(shared: Path, n_scen: int, climb_weights=(0.0, 1.0)) -> dict:
     mai = shared / "benchmarks" / "movingai3d"
-    print(f"\n## Ant colony on Moving AI 3D ({n_scen} scenarios per map, strict, k = 0, "
-          f"one seed each)\n\nload before: {load()}")
-    rows, diag, slow, out = [], [], [], {}
-    for map_name in ("Simple", "Complex"):
-        grid = ap.io.load_map(mai / f"{map_name}.3dmap")
-        scen = ap.io.load_scenarios(mai / f"{map_name}.3dmap.3dscen")
+    print(f"\n## Ant colony on Moving AI 3D ({n_scen} scenarios per map, strict, k = "
+          f"{', '.join(f'{k:g}' for k in climb_weights)}, one seed each)\n\n"
+          f"load before: {load()}")
+    rows, diag, slow, setups, out = [], [], [], [], {}
+    maps = {}
+    for map_name, k in [(m, k) for m in ("Simple", "Complex") for k in climb_weights]:
+        if map_name not in maps:
+            maps[map_name] = (ap.io.load_map(mai / f"{map_name}.3dmap"),
+                              ap.io.load_scenarios(mai / f"{map_name}.3dmap.3dscen"))
+        grid, scen = maps[map_name]
         idx = np.unique(np.linspace(0, len(scen) - 1, n_scen).round().astype(int))
         problems, build = [], []
         for i in idx:
             t = time.perf_counter()
             problems.append(ap.Problem(grid, scen[i].start, scen[i].goal,
-                                       cost=ap.CostModel(climb_weight=0.0)))
+                                       cost=ap.CostModel(climb_weight=k)))
             build.append(time.perf_counter() - t)
+        # the listed optima are for k = 0; for other climb weights A* gives them (untimed)
+        optimum = {int(i): (scen[i].optimal if k == 0 else ap.AStar().solve(problem).cost)
+                   for i, problem in zip(idx, problems, strict=True)}
+        label = f"{map_name}, k = {k:g}"
         runs = [(name, preset(name)) for name in MAI_PRESETS]
         for name, colony in runs:
             t = time.perf_counter()
@@ -499,39 +516,48 @@ def section_movingai(shared: Path, n_scen: int) -> dict:
                     else (False, math.nan, r.status)
                 valid += ok
                 if ok:
-                    gap = w / scen[i].optimal - 1
+                    gap = w / optimum[int(i)] - 1
                     below += gap < -MAI_RTOL
                     hit += abs(gap) <= MAI_RTOL
                     gaps.append(0.0 if abs(gap) <= MAI_RTOL else gap)
-                    first_gaps.append(r.history["iteration_best_cost"][0] / scen[i].optimal - 1)
+                    first_gaps.append(r.history["iteration_best_cost"][0] / optimum[int(i)]
+                                      - 1)
                 late += r.stats.get("best_iteration", 0) > 0.8 * r.stats.get("iterations", 1)
                 reach.append(float(np.mean(r.history["n_reached"])) / colony.ants)
             n = len(idx)
-            rows.append([map_name, name, f"{valid}/{n}", fmt_pct(hit / n, 0),
+            rows.append([map_name, f"{k:g}", name, f"{valid}/{n}", fmt_pct(hit / n, 0),
                          fmt_pct(med(gaps)), fmt_pct(pct(gaps, 95)),
                          fmt_pct(max(gaps) if gaps else math.nan), fmt_t(med(times)),
                          fmt_t(pct(times, 95)), fmt_t(first_s)])
-            diag.append([map_name, name, fmt_pct(med(first_gaps)), f"{late}/{n}",
+            diag.append([map_name, f"{k:g}", name, fmt_pct(med(first_gaps)), f"{late}/{n}",
                          fmt_pct(float(np.mean(reach)), 0),
-                         f"{fmt_num(min(scen[i].optimal for i in idx), 1)}-"
-                         f"{fmt_num(max(scen[i].optimal for i in idx), 1)}",
+                         f"{fmt_num(min(optimum.values()), 1)}-"
+                         f"{fmt_num(max(optimum.values()), 1)}",
                          fmt_t(med(build))])
             if below:
-                print(f"BUG: {name} on {map_name}: {below} paths below the listed optimum")
-            if name == "paper":
+                print(f"BUG: {name} on {label}: {below} paths below the optimum")
+            if name == "paper" and k == 0:
                 slow.extend(slowest_runs(map_name, colony, scen, detail))
-            out[f"{map_name} {name}"] = {"scenarios": idx.tolist(), "gaps": gaps,
-                                         "first_iteration_gaps": first_gaps,
-                                         "times_s": times, "valid": valid, "first_s": first_s}
+            if name == "paper":
+                setup = [time_split(colony, problem, 1, with_setup=True)[3]
+                         for problem in problems[:10]]
+                setups.append([map_name, f"{k:g}", name, fmt_t(med(setup)),
+                               fmt_t(max(setup))])
+            out[f"{label} {name}"] = {"scenarios": idx.tolist(), "gaps": gaps,
+                                      "first_iteration_gaps": first_gaps,
+                                      "times_s": times, "valid": valid, "first_s": first_s}
     print()
-    print(table(["map", "preset", "valid path", "optimum reached", "median gap", "p95 gap",
-                 "max gap", "time/problem (median)", "time/problem (p95)",
+    print(table(["map", "k", "preset", "valid path", "optimum reached", "median gap",
+                 "p95 gap", "max gap", "time/problem (median)", "time/problem (p95)",
                  "first run (warm-up, untimed)"], rows))
     print("\nWhat limits it:\n")
-    print(table(["map", "preset", "median gap of iteration 1's best",
+    print(table(["map", "k", "preset", "median gap of iteration 1's best",
                  "best found in the last 20 % of iterations",
-                 "ants reaching the goal (mean)", "listed optima W", "Problem build (median)"],
+                 "ants reaching the goal (mean)", "optima W", "Problem build (median)"],
                 diag))
+    print("\nSet-up of a run (from `solve` to its first compiled iteration: rules, "
+          "pheromone store, the ants' scratch space), `paper`, first 10 scenarios:\n")
+    print(table(["map", "k", "preset", "set-up (median)", "set-up (max)"], setups))
     print("\nThe three slowest `paper` runs per map; their time split is measured again over "
           "3 seeds.\n")
     print(table(["map", "scenario", "time", "gap", "listed optimum W",
