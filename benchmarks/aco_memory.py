@@ -53,7 +53,8 @@ def main(argv=None) -> int:
     parser.add_argument("--index", type=int, nargs="*", help="these scenarios instead")
     args = parser.parse_args(argv)
     path = str(args.shared / "benchmarks" / "movingai3d" / "DA1.3dmap")
-    n = sum(1 for line in open(path + ".3dscen") if line.strip()) - 1  # "version 1" first
+    import antpath as ap  # only to count the scenarios the children will read
+    n = len(ap.io.load_scenarios(path + ".3dscen"))
     idx = args.index or np.linspace(n // 10, n - 1, args.scenarios).round().astype(int)
     print(f"load before: {load()}\n")
     print("| scenario | optimum W | planner | time | peak memory added | process peak | gap |")
