@@ -321,3 +321,63 @@ def test_the_result_is_the_same_for_any_number_of_threads(name):
     finally:
         numba.set_num_threads(before)
     assert runs[0] == runs[1] == runs[2]
+
+
+# ------------------------------------------------------------------ eq. 6 after the walk
+def test_local_update_after_the_walk_covers_every_crossed_edge_once_in_order():
+    """The walk records the edges it crosses, backtracked ones included, and the local update
+    (eq. 6) is applied to them after the walk: each edge once, so it gives the numbers of
+    updating on the way (an ant never weighs an edge whose target it has visited)."""
+    occ = np.zeros((7, 5, 1), bool)
+    occ[1:6, 1, 0] = True          # a wall with a dead-end pocket below it
+    occ[5, 2:5, 0] = True
+    problem = ap.Problem(ap.VoxelGrid(occ), (0, 2, 0), (6, 2, 0), corner="strict")
+    t = problem.tables
+    rule = _kernels.TourRule(
+        alpha=1.0, eta_pow_by_d2=eta_pow_table(problem.grid.shape, 1.0, 5.0),
+        log_weights=False, q0=0.0, max_steps=500, backtrack=True, local_xi=0.2,
+        local_tau0=7.0)
+    size = _kernels.tabu_size(64, problem.blocked.shape[0])
+    backtracked = 0
+    for seed in range(200):
+        ws = _kernels.Workspace(
+            tabu_cells=np.empty(size, np.int64), tabu_stamps=np.zeros(size, np.int64),
+            move_mask=np.zeros(problem.blocked.shape[0], np.uint32),
+            cells=np.empty(64, np.int64), dirs=np.empty(64, np.int64),
+            moves=np.empty(26, np.int64), weights=np.empty(26),
+            crossed=np.empty(500, np.int64))
+        n, ok, _, steps, n_crossed = _kernels.walk_one(
+            t, _kernels.new_pheromone(3.0), rule, ws, 500, 1, np.uint64(seed + 1))
+        assert ok
+        crossed = ws.crossed[:n_crossed]
+        edges = [(int(c) >> 5, int(c) & 31) for c in crossed]
+        assert len(set(edges)) == len(edges)              # each edge at most once
+        assert 2 * n_crossed - steps == n - 1             # forward moves minus pops
+        path = list(zip(ws.cells[:n - 1].tolist(), ws.dirs[:n - 1].tolist(), strict=True))
+        it = iter(edges)
+        assert all(e in it for e in path)                 # the path, in order, among them
+        backtracked += n_crossed > n - 1
+        store = _kernels.local_update(_kernels.new_pheromone(3.0), rule, crossed, n_crossed)
+        for u, d in edges:
+            r = _kernels.row_of(store, u)
+            assert store.rows[r, d] == (1 - 0.2) * 3.0 + 0.2 * 7.0
+        assert store.nrows == len({u for u, _ in edges})
+    assert backtracked > 0  # the pocket made some ants step back
+
+
+def test_a_tabu_set_with_a_slot_per_cell_gives_the_hash_sets_runs(monkeypatch):
+    """Small maps get a tabu set with a slot per cell; it is the same set as the hashed one,
+    so the runs are the same bit for bit."""
+    from antpath._kernels import colony as kernels
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case2"], cost=ap.CostModel(climb_weight=1.0))
+    assert kernels.tabu_size(64, problem.blocked.shape[0]) >= problem.blocked.shape[0]
+    colonies = [preset("paper", iterations=8), preset("ant_colony_system", iterations=8)]
+    direct = [c.solve(problem, seed=s) for c in colonies for s in range(4)]
+    monkeypatch.setattr(kernels, "DIRECT_TABU_CELLS", 0)
+    assert kernels.tabu_size(64, problem.blocked.shape[0]) < problem.blocked.shape[0]
+    hashed = [c.solve(problem, seed=s) for c in colonies for s in range(4)]
+    for a, b in zip(direct, hashed, strict=True):
+        assert a.cost == b.cost and np.array_equal(a.path, b.path)
+        for key in a.history:
+            np.testing.assert_array_equal(a.history[key], b.history[key])

@@ -25,7 +25,7 @@ _HOME = {
     "candidate_weights": "colony", "choose": "colony", "clamp": "colony", "construct": "colony",
     "deposit": "colony", "ensure_row": "colony", "evaporate": "colony", "global_update": "colony",
     "local_update": "colony", "new_pheromone": "colony", "reset_pheromone": "colony",
-    "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony",
+    "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
     "corridor_search": "corridor",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
@@ -48,7 +48,7 @@ def __getattr__(name: str):
 __all__ = [
     "Pheromone", "Tables", "TourRule", "Tours", "Workspace", "best_first_search",
     "candidate_weights", "choose", "clamp", "construct", "cost_to_go", "deposit", "ensure_row",
-    "evaporate", "global_update", "local_update", "walk_ant",
+    "evaporate", "global_update", "local_update", "walk_ant", "walk_one",
 ]
 __all__ += [
     "construct_tour", "deposit_tour", "dijkstra_to_targets", "held_karp", "local_search",
