@@ -11,6 +11,68 @@ from .heap import _grow, _sift_down, _sift_up
 _INF = np.inf
 
 
+# The search loops run in functions compiled without numba's reference counting
+# (``_nrt=False``): numba counts references on every array an inlined helper (the heap's
+# sifts, the corner rule) receives, at every expansion, and those counts took most of a
+# search's time (a leg matrix on Moving AI Complex: 70 s -> 17 s).  Such a function cannot
+# allocate, so it stops when the heap (or the list of touched cells) might overflow in the
+# next expansion; its caller grows the arrays and calls it again.  The searches are the same,
+# step for step.
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
+                      parent, hf, hg, hn, touched, counters):
+    """The loop of :func:`best_first_search`; ``counters`` = (heap size, cells touched,
+    expanded, found), read and written back."""
+    (blocked, px, pxy, _, goal, move_offsets, check_offsets, check_counts,
+     move_costs) = tables
+    size, n_touched, expanded = counters[0], counters[1], counters[2]
+    gx, gy, gz = _coords(goal, px, pxy)
+    ux = uy = uz = 0
+    while size > 0:
+        if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0]:
+            break
+        u, gu = hn[0], hg[0]
+        size -= 1
+        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
+        _sift_down(hf, hg, hn, size)
+        if state[u] == 2:
+            continue
+        state[u] = 2
+        expanded += 1
+        if u == goal:
+            counters[3] = 1
+            break
+        if use_heuristic:
+            ux, uy, uz = _coords(u, px, pxy)
+        for d in range(26):
+            v = u + move_offsets[d]
+            sv = state[v]
+            if blocked[v] or sv == 2:
+                continue
+            if not _legal(blocked, u, d, check_offsets, check_counts):
+                continue
+            gv = gu + move_costs[d]
+            if sv == 0 or gv < g[v]:
+                if sv == 0:
+                    touched[n_touched] = v
+                    n_touched += 1
+                state[v] = 1
+                g[v] = gv
+                parent[v] = u
+                f = gv
+                if use_heuristic:
+                    vx = ux + _MOVES[d, 0]
+                    vy = uy + _MOVES[d, 1]
+                    vz = uz + _MOVES[d, 2]
+                    f += _lower_bound(vx - gx, vy - gy, vz - gz, gz - vz, cell_size,
+                                      climb_weight, climb_abs)
+                hf[size], hg[size], hn[size] = f, gv, v
+                _sift_up(hf, hg, hn, size)
+                size += 1
+    counters[0], counters[1], counters[2] = size, n_touched, expanded
+
+
 @njit(cache=True, nogil=True)  # nogil: Ctrl-C is honoured while it runs (cli main thread)
 def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
                       parent):
@@ -25,75 +87,37 @@ def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
     goal is unreachable), its cost W accumulated edge by edge along the path, and the
     number of expanded nodes.
     """
-    (blocked, px, pxy, start, goal, move_offsets, check_offsets, check_counts,
-     move_costs) = tables
+    px, pxy, start, goal = tables.px, tables.pxy, tables.start, tables.goal
     touched = np.empty(1024, np.int64)
-    cap = 1024
-    hf = np.empty(cap, np.float64)
-    hg = np.empty(cap, np.float64)
-    hn = np.empty(cap, np.int64)
+    hf = np.empty(1024, np.float64)
+    hg = np.empty(1024, np.float64)
+    hn = np.empty(1024, np.int64)
     g[start] = 0.0
     parent[start] = -1
     state[start] = 1
     touched[0] = start
-    n_touched = 1
-    gx, gy, gz = _coords(goal, px, pxy)
-    ux = uy = uz = 0
     h0 = 0.0
     if use_heuristic:
+        gx, gy, gz = _coords(goal, px, pxy)
         sx, sy, sz = _coords(start, px, pxy)
         h0 = _lower_bound(sx - gx, sy - gy, sz - gz, gz - sz, cell_size, climb_weight,
                           climb_abs)
     hf[0], hg[0], hn[0] = h0, 0.0, start
-    size = 1
-    expanded = 0
-    found = False
-    while size > 0:
-        u, gu = hn[0], hg[0]
-        size -= 1
-        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
-        _sift_down(hf, hg, hn, size)
-        if state[u] == 2:
-            continue
-        state[u] = 2
-        expanded += 1
-        if u == goal:
-            found = True
+    counters = np.array([1, 1, 0, 0], np.int64)
+    while True:
+        _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
+                          parent, hf, hg, hn, touched, counters)
+        size, n_touched = counters[0], counters[1]
+        if size == 0 or counters[3]:
             break
-        if use_heuristic:
-            ux, uy, uz = _coords(u, px, pxy)
-        for d in range(26):
-            v = u + move_offsets[d]
-            sv = state[v]
-            if blocked[v] or sv == 2:
-                continue
-            if not _legal(blocked, u, d, check_offsets, check_counts):
-                continue
-            gv = gu + move_costs[d]
-            if sv == 0 or gv < g[v]:
-                if sv == 0:
-                    if n_touched == touched.shape[0]:
-                        touched = _grow(touched, n_touched)
-                    touched[n_touched] = v
-                    n_touched += 1
-                state[v] = 1
-                g[v] = gv
-                parent[v] = u
-                f = gv
-                if use_heuristic:
-                    vx = ux + _MOVES[d, 0]
-                    vy = uy + _MOVES[d, 1]
-                    vz = uz + _MOVES[d, 2]
-                    f += _lower_bound(vx - gx, vy - gy, vz - gz, gz - vz, cell_size,
-                                      climb_weight, climb_abs)
-                if size == hf.shape[0]:
-                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
-                hf[size], hg[size], hn[size] = f, gv, v
-                _sift_up(hf, hg, hn, size)
-                size += 1
-    for i in range(n_touched):
+        if size + 26 > hf.shape[0]:
+            hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+        if n_touched + 26 > touched.shape[0]:
+            touched = _grow(touched, n_touched)
+    for i in range(counters[1]):
         state[touched[i]] = 0
-    if not found:
+    expanded = counters[2]
+    if not counters[3]:
         return np.empty(0, np.int64), _INF, expanded
     length = 0
     v = goal
@@ -120,26 +144,19 @@ def cost_to_go(tables):
     return reverse_dijkstra(tables, False, 0.0, 0.0)
 
 
-@njit(cache=True, nogil=True)
-def reverse_dijkstra(tables, bounded, slack_factor, slack_add):
-    """The reverse Dijkstra of :func:`cost_to_go`; with ``bounded`` it stops once the costs
-    it settles pass ``slack_factor * W(start) + slack_add`` (cells beyond keep their
-    tentative cost, an upper bound, or ``inf``)."""
-    blocked, _, _, start, goal, move_offsets, check_offsets, check_counts, move_costs = tables
-    n = blocked.shape[0]
-    dist = np.full(n, _INF)
-    closed = np.zeros(n, np.uint8)
-    cap = 1024
-    hf = np.empty(cap, np.float64)
-    hg = np.empty(cap, np.float64)
-    hn = np.empty(cap, np.int64)
-    dist[goal] = 0.0
-    hf[0], hg[0], hn[0] = 0.0, 0.0, goal
-    size = 1
-    limit = _INF
+@njit(cache=True, nogil=True, _nrt=False)
+def _reverse_steps(tables, bounded, slack_factor, slack_add, dist, closed, hf, hg, hn,
+                   counters, limits):
+    """The loop of :func:`reverse_dijkstra`; ``counters`` = (heap size, done) and
+    ``limits`` = (the bound on settled costs,), read and written back."""
+    blocked, _, _, start, _, move_offsets, check_offsets, check_counts, move_costs = tables
+    size, limit = counters[0], limits[0]
     while size > 0:
+        if size + 26 > hf.shape[0]:
+            break
         v, dv = hn[0], hg[0]
         if dv > limit:
+            counters[1] = 1
             break
         size -= 1
         hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
@@ -159,41 +176,63 @@ def reverse_dijkstra(tables, bounded, slack_factor, slack_add):
             du = dv + move_costs[d]
             if du < dist[u]:
                 dist[u] = du
-                if size == hf.shape[0]:
-                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
                 hf[size], hg[size], hn[size] = du, du, u
                 _sift_up(hf, hg, hn, size)
                 size += 1
-    return dist
+    counters[0], limits[0] = size, limit
 
 
 @njit(cache=True, nogil=True)
-def dijkstra_to_targets(tables, targets, state, g):
-    """Exact cost W from ``tables.start`` to each flat cell of ``targets`` (sorted, unique);
-    ``inf`` for a target that cannot be reached.
+def reverse_dijkstra(tables, bounded, slack_factor, slack_add):
+    """The reverse Dijkstra of :func:`cost_to_go`; with ``bounded`` it stops once the costs
+    it settles pass ``slack_factor * W(start) + slack_add`` (cells beyond keep their
+    tentative cost, an upper bound, or ``inf``)."""
+    n = tables.blocked.shape[0]
+    goal = tables.goal
+    dist = np.full(n, _INF)
+    closed = np.zeros(n, np.uint8)
+    hf = np.empty(1024, np.float64)
+    hg = np.empty(1024, np.float64)
+    hn = np.empty(1024, np.int64)
+    dist[goal] = 0.0
+    hf[0], hg[0], hn[0] = 0.0, 0.0, goal
+    counters = np.array([1, 0], np.int64)
+    limits = np.array([_INF])
+    while True:
+        _reverse_steps(tables, bounded, slack_factor, slack_add, dist, closed, hf, hg, hn,
+                       counters, limits)
+        size = counters[0]
+        if size == 0 or counters[1]:
+            break
+        hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+    return dist
 
-    Dijkstra that stops once every target is settled, so one call per waypoint gives a row
-    of the tour's leg matrix.  ``state`` (all zero, left all zero) and ``g`` are the caller's
-    workspace as long as ``blocked``; the kernel releases the GIL, so threads each with their
-    own workspace run rows side by side.  Returns ``(costs, expanded)``.
-    """
-    blocked, _, _, start, _, move_offsets, check_offsets, check_counts, move_costs = tables
-    n_targets = targets.shape[0]
-    out = np.full(n_targets, _INF)
-    touched = np.empty(1024, np.int64)
-    cap = 1024
-    hf = np.empty(cap, np.float64)
-    hg = np.empty(cap, np.float64)
-    hn = np.empty(cap, np.int64)
-    g[start] = 0.0
-    state[start] = 1
-    touched[0] = start
-    n_touched = 1
-    hf[0], hg[0], hn[0] = 0.0, 0.0, start
-    size = 1
-    expanded = 0
-    remaining = n_targets
+
+@njit(cache=True, inline="always")
+def _index_of(sorted_cells, u):
+    """The index of ``u`` in the sorted array ``sorted_cells``, or -1 (a binary search)."""
+    lo, hi = 0, sorted_cells.shape[0]
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if sorted_cells[mid] < u:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo if lo < sorted_cells.shape[0] and sorted_cells[lo] == u else -1
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _targets_steps(tables, targets, state, g, out, hf, hg, hn, touched, counters):
+    """The loop of :func:`dijkstra_to_targets`, until every target is settled, the heap is
+    empty, or the heap or ``touched`` may overflow in the next expansion (the caller grows
+    them and calls again).  ``counters`` = (heap size, cells touched, targets remaining,
+    expanded), read and written back.  Compiled without reference counting: counting the
+    arrays each inlined helper receives took most of a search's time."""
+    blocked, _, _, _, _, move_offsets, check_offsets, check_counts, move_costs = tables
+    size, n_touched, remaining, expanded = counters[0], counters[1], counters[2], counters[3]
     while size > 0 and remaining > 0:
+        if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0]:
+            break
         u, gu = hn[0], hg[0]
         size -= 1
         hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
@@ -202,8 +241,8 @@ def dijkstra_to_targets(tables, targets, state, g):
             continue
         state[u] = 2
         expanded += 1
-        t = np.searchsorted(targets, u)
-        if t < n_targets and targets[t] == u:
+        t = _index_of(targets, u)
+        if t >= 0:
             out[t] = gu
             remaining -= 1
         for d in range(26):
@@ -216,17 +255,47 @@ def dijkstra_to_targets(tables, targets, state, g):
             gv = gu + move_costs[d]
             if sv == 0 or gv < g[v]:
                 if sv == 0:
-                    if n_touched == touched.shape[0]:
-                        touched = _grow(touched, n_touched)
                     touched[n_touched] = v
                     n_touched += 1
                 state[v] = 1
                 g[v] = gv
-                if size == hf.shape[0]:
-                    hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
                 hf[size], hg[size], hn[size] = gv, gv, v
                 _sift_up(hf, hg, hn, size)
                 size += 1
-    for i in range(n_touched):
+    counters[0], counters[1], counters[2], counters[3] = size, n_touched, remaining, expanded
+
+
+@njit(cache=True, nogil=True)
+def dijkstra_to_targets(tables, targets, state, g):
+    """Exact cost W from ``tables.start`` to each flat cell of ``targets`` (sorted, unique);
+    ``inf`` for a target that cannot be reached.
+
+    Dijkstra that stops once every target is settled, so one call per waypoint gives a row
+    of the tour's leg matrix.  ``state`` (all zero, left all zero) and ``g`` are the caller's
+    workspace as long as ``blocked``; the kernel releases the GIL, so threads each with their
+    own workspace run rows side by side.  Returns ``(costs, expanded)``.
+    """
+    start = tables.start
+    n_targets = targets.shape[0]
+    out = np.full(n_targets, _INF)
+    touched = np.empty(1024, np.int64)
+    hf = np.empty(1024, np.float64)
+    hg = np.empty(1024, np.float64)
+    hn = np.empty(1024, np.int64)
+    g[start] = 0.0
+    state[start] = 1
+    touched[0] = start
+    hf[0], hg[0], hn[0] = 0.0, 0.0, start
+    counters = np.array([1, 1, n_targets, 0], np.int64)
+    while True:
+        _targets_steps(tables, targets, state, g, out, hf, hg, hn, touched, counters)
+        size, n_touched = counters[0], counters[1]
+        if size == 0 or counters[2] == 0:
+            break
+        if size + 26 > hf.shape[0]:
+            hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+        if n_touched + 26 > touched.shape[0]:
+            touched = _grow(touched, n_touched)
+    for i in range(counters[1]):
         state[touched[i]] = 0
-    return out, expanded
+    return out, counters[3]
