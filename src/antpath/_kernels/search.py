@@ -19,6 +19,25 @@ _INF = np.inf
 # next expansion; its caller grows the arrays and calls it again.  The searches are the same,
 # step for step.
 
+@njit(cache=True, inline="always")
+def _room(hf, hg, hn, touched, size, n_touched):
+    """The heap (``size`` entries) and the list of touched cells (``n_touched``) grown, if
+    need be, to hold one more expansion's 26 pushes: what a search loop compiled without
+    reference counting stops for (see above)."""
+    if size + 26 > hf.shape[0]:
+        hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
+    if n_touched + 26 > touched.shape[0]:
+        touched = _grow(touched, n_touched)
+    return hf, hg, hn, touched
+
+
+@njit(cache=True, inline="always")
+def _untouch(state, touched, n_touched):
+    """Leave the caller's ``state`` all zero again: reset the cells a search touched."""
+    for i in range(n_touched):
+        state[touched[i]] = 0
+
+
 @njit(cache=True, nogil=True, _nrt=False)
 def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
                       parent, hf, hg, hn, touched, counters):
@@ -107,15 +126,10 @@ def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
     while True:
         _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
                           parent, hf, hg, hn, touched, counters)
-        size, n_touched = counters[0], counters[1]
-        if size == 0 or counters[3]:
+        if counters[0] == 0 or counters[3]:
             break
-        if size + 26 > hf.shape[0]:
-            hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
-        if n_touched + 26 > touched.shape[0]:
-            touched = _grow(touched, n_touched)
-    for i in range(counters[1]):
-        state[touched[i]] = 0
+        hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
+    _untouch(state, touched, counters[1])
     expanded = counters[2]
     if not counters[3]:
         return np.empty(0, np.int64), _INF, expanded
@@ -289,13 +303,8 @@ def dijkstra_to_targets(tables, targets, state, g):
     counters = np.array([1, 1, n_targets, 0], np.int64)
     while True:
         _targets_steps(tables, targets, state, g, out, hf, hg, hn, touched, counters)
-        size, n_touched = counters[0], counters[1]
-        if size == 0 or counters[2] == 0:
+        if counters[0] == 0 or counters[2] == 0:
             break
-        if size + 26 > hf.shape[0]:
-            hf, hg, hn = _grow(hf, size), _grow(hg, size), _grow(hn, size)
-        if n_touched + 26 > touched.shape[0]:
-            touched = _grow(touched, n_touched)
-    for i in range(counters[1]):
-        state[touched[i]] = 0
+        hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
+    _untouch(state, touched, counters[1])
     return out, counters[3]
