@@ -282,6 +282,35 @@ def test_error_rows_reach_the_table_and_the_exit_code(tmp_path, monkeypatch, cap
     assert "4 tasks ended in status `error`" in (out / "summary.md").read_text()
 
 
+def test_error_rows_are_kept_on_a_rerun_and_run_again_with_retry_errors(tmp_path,
+                                                                        monkeypatch):
+    import antpath.study.tasks as tasks_module
+
+    real = tasks_module.make_planner
+
+    def flaky(name, **params):
+        if params.get("ants") == 5:
+            raise RuntimeError("no ants today")
+        return real(name, **params)
+    monkeypatch.setattr(tasks_module, "make_planner", flaky)
+    tasks_module.clear_worker()
+    out, spec = tmp_path / "out", spec_file(tmp_path, LAB.format(seeds=2))
+    first = run_study(spec, out, Inline())
+    assert first.errors == 4
+    again = run_study(spec, out, Inline())
+    assert again.ran == 0 and again.errors == 4          # kept as they are by default
+    monkeypatch.setattr(tasks_module, "make_planner", real)   # the bug is fixed
+    tasks_module.clear_worker()
+    retried = run_study(spec, out, Inline(), retry_errors=True)
+    assert retried.ran == 4 and retried.errors == 0
+    assert retried.reused == first.tasks - 4
+    rows = rows_of(out)
+    assert all(r["status"] == "solved" for r in rows) and len(rows) == first.tasks
+    # the retried rows win over the error rows still in parts/, on every later load
+    later = run_study(spec, out, Inline())
+    assert later.ran == 0 and later.errors == 0
+
+
 # ------------------------------------------------------------------ Moving AI
 @needs_mai
 def test_listed_optimum_comes_from_the_scenario_file(tmp_path):

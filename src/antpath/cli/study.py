@@ -43,6 +43,9 @@ def add_parser(sub) -> None:
     add_engine_arguments(p)
     p.add_argument("--formats", type=figure_formats, default=("png",), metavar="F,...",
                    help="figure formats (default png)")
+    p.add_argument("--retry-errors", action="store_true",
+                   help="run again the tasks whose stored row is an error (e.g. after the "
+                        "bug behind it was fixed); without it they are kept as they are")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
 
 
@@ -52,7 +55,7 @@ def run(args) -> bool:
     check_output_folder(args.out)
     from ..study.run import run_study  # pyarrow and the store load only for a study
     outcome = run_study(args.spec, args.out, executor, quiet=args.quiet,
-                        formats=args.formats)
+                        formats=args.formats, retry_errors=args.retry_errors)
     out = Path(args.out)
     if not args.quiet:
         print(f"study: {outcome.tasks} tasks ({outcome.ran} run now, {outcome.reused} from "
@@ -60,6 +63,7 @@ def run(args) -> bool:
               f"{out / 'summary.md'} and {len(outcome.files) - 2} figure files")
     if outcome.errors:
         print(f"antpath study: {outcome.errors} task{'s' * (outcome.errors != 1)} ended in "
-              f"status 'error' (rows kept in the table), e.g. {outcome.first_errors[0]}",
+              f"status 'error' (rows kept in the table; --retry-errors runs them again), "
+              f"e.g. {outcome.first_errors[0]}",
               file=sys.stderr)
     return outcome.errors == 0

@@ -44,13 +44,15 @@ def _optimum(row: dict | None) -> float | None:
     return math.nan if row["status"] == "no_path" else None
 
 
-def run_study(spec, out, executor, *, quiet: bool = False,
-              formats=("png",), progress: bool | None = None) -> StudyOutcome:
+def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
+              progress: bool | None = None, retry_errors: bool = False) -> StudyOutcome:
     """Run the study ``spec`` (a path or a :class:`StudySpec`) into the folder ``out``.
 
     Tasks already in ``out`` (from an interrupted or earlier run, also of another spec)
-    are not run again.  ``executor`` is an unstarted executor of :mod:`.engine`; it is
-    started only when something is left to run, and closed at the end.
+    are not run again -- with ``retry_errors``, but those whose row is an ``error`` (say,
+    after the bug behind it was fixed; a retry that succeeds replaces the error row).
+    ``executor`` is an unstarted executor of :mod:`.engine`; it is started only when
+    something is left to run, and closed at the end.
     """
     from .summary import write_summary
 
@@ -59,6 +61,8 @@ def run_study(spec, out, executor, *, quiet: bool = False,
     tasks, refs = build_tasks(spec, {n: p.key for n, p in payloads.items()})
     with Store(out) as store:
         rows = store.load()
+        if retry_errors:
+            rows = {k: r for k, r in rows.items() if r["status"] != "error"}
         reused = sum(t.task_id in rows for t in tasks)
         todo_refs = [t for t in refs if t.task_id not in rows]
         todo = [t for t in tasks if t.task_id not in rows]

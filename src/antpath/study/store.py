@@ -85,14 +85,17 @@ class Store:
         return sorted(self.parts.glob("part-*.parquet"))
 
     def load(self) -> dict[str, dict]:
-        """Every stored row by task id (the first of any repeats), merging the parts into
-        one file first when there are many."""
+        """Every stored row by task id, merging the parts into one file first when there are
+        many.  Of repeats the first is kept, unless it is an ``error`` row and a later one
+        (a retry, ``run_study(retry_errors=True)``) is not."""
         files = self._part_files()
         tables = [pq.read_table(f) for f in files]
         rows: dict[str, dict] = {}
         for t in tables:
             for r in t.to_pylist():
-                rows.setdefault(r["task_id"], r)
+                kept = rows.get(r["task_id"])
+                if kept is None or (kept["status"] == "error" and r["status"] != "error"):
+                    rows[r["task_id"]] = r
         if len(files) > _COMPACT_AT:
             self._compact(list(rows.values()), files)
         return rows
