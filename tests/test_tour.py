@@ -245,6 +245,20 @@ def test_cli_tour_on_lab_writes_the_record(tmp_path, capsys):
                          rec["cost"]) == pytest.approx(rec["cost"])
 
 
+def test_cli_tour_out_dash_writes_the_record_to_stdout(tmp_path, capsys):
+    args = [a for w in LAB_WPS[:4] for a in ("--waypoint", w)]
+    code, stdout, err = run(capsys, "tour", "lab", *args, "--out", "-")
+    assert code == 0, err
+    rec = json.loads(stdout)                    # stdout is the record and nothing else
+    assert RECORD_KEYS <= set(rec) and sorted(rec["order"]) == list(range(4))
+    assert "order" in err                       # the summary went to stderr
+    f = tmp_path / "t.tsp"
+    f.write_text("NAME : t\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+                 "NODE_COORD_SECTION\n1 0 0\n2 0 1\n3 1 1\n4 1 0\nEOF\n")
+    code, stdout, err = run(capsys, "tour", f, "--out", "-")
+    assert code == 0 and json.loads(stdout)["length"] == 4 and "length" in err
+
+
 def test_cli_tour_open_with_a_start(tmp_path, capsys):
     out = tmp_path / "tour.json"
     args = [a for w in LAB_WPS for a in ("--waypoint", w)]

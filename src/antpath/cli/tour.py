@@ -10,6 +10,7 @@ The record's keys are listed in ``docs/tour.md``.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -73,7 +74,8 @@ def add_parser(sub) -> None:
                    help="ordering colony: mmas (MAX-MIN, default) or acs")
     p.add_argument("--workers", type=nonneg_int, default=0, metavar="N",
                    help="threads for legs and ants (default 0: every core)")
-    p.add_argument("--out", metavar="FILE", help="write the tour as JSON")
+    p.add_argument("--out", metavar="FILE",
+                   help="write the tour as JSON ('-': to stdout, the summary to stderr)")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
     g = p.add_argument_group("real maps, UAV size, smoothing and export")
     add_map_options(g)
@@ -164,8 +166,9 @@ def run(args) -> bool:
                      cost=CostModel(climb_weight=args.climb_weight, climb=args.climb),
                      corner=args.corner, seed=args.seed, time_limit=args.time_limit,
                      method=args.method, colony=colony, workers=args.workers or None)
+    human = _human(args)
     if not args.quiet:
-        print(summary(tour, grid))
+        print(summary(tour, grid), file=human)
     # 5. smoothing leg by leg, export
     points, smoothing = None, None
     if args.smooth != "none" or args.export:
@@ -174,7 +177,7 @@ def run(args) -> bool:
         geo = replace(args.home, heading_deg=args.heading) if args.home else None
         export_waypoints(points, args.export, geo=geo, firmware=args.firmware)
         if not args.quiet:
-            print(f"exported {len(points)} waypoints to {args.export}")
+            print(f"exported {len(points)} waypoints to {args.export}", file=human)
     # 6. figures
     written = []
     labels = _stop_labels(tour)
@@ -189,7 +192,7 @@ def run(args) -> bool:
         written.append(write_html(fig, args.html))
     if not args.quiet:
         for p in written:
-            print(f"wrote {p}")
+            print(f"wrote {p}", file=human)
     # 7. the record
     if args.out:
         record = tour.to_dict()
@@ -200,8 +203,22 @@ def run(args) -> bool:
         if smoothing is not None and args.smooth != "none":
             stats["smoothing"] = {**smoothing, "waypoints_m": points.tolist()}
         record["stats"] = stats
-        write_text_atomic(args.out, to_json(record))
+        _write_record(args.out, record)
     return True
+
+
+def _human(args):
+    """Where the human lines go: stdout, unless stdout carries the JSON record
+    (``--out -``)."""
+    return sys.stderr if args.out == "-" else sys.stdout
+
+
+def _write_record(out, record) -> None:
+    """The JSON record to ``out``: a file written whole or not at all, or stdout (``-``)."""
+    if out == "-":
+        sys.stdout.write(to_json(record).rstrip("\n") + "\n")
+    else:
+        write_text_atomic(out, to_json(record))
 
 
 def _stop_labels(tour) -> list[str]:
@@ -227,7 +244,7 @@ def summary(tour, grid) -> str:
 
 def _run_tsplib(args) -> bool:
     check_distinct_targets({"--out": args.out}, {"MAP": args.map})
-    if args.out:
+    if args.out and args.out != "-":
         check_output_path(args.out)
     given = [f for f, v in (("--waypoints", args.waypoints), ("--waypoint", args.waypoint),
                             ("--start", args.start), ("--export", args.export),
@@ -245,7 +262,8 @@ def _run_tsplib(args) -> bool:
     length = tour_length(inst.matrix, order, closed=not args.open)
     if not args.quiet:
         print(f"tour: {inst.name} ({inst.dimension} cities, {inst.edge_weight_type}): "
-              f"length {length} by {o.method} in {o.elapsed_s:.3f} s, seed {args.seed}")
+              f"length {length} by {o.method} in {o.elapsed_s:.3f} s, seed {args.seed}",
+              file=_human(args))
     if args.out:
         record = {"status": "solved", "name": inst.name, "dimension": inst.dimension,
                   "edge_weight_type": inst.edge_weight_type, "order": order,
@@ -256,5 +274,5 @@ def _run_tsplib(args) -> bool:
                              "colony": colony.get_params()},
                   "elapsed_s": o.elapsed_s, "stats": o.stats,
                   "history": {k: v for k, v in o.history.items()}}
-        write_text_atomic(args.out, to_json(record))
+        _write_record(args.out, record)
     return True
