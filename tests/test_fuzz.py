@@ -137,10 +137,57 @@ def flag_sets(draw):
     return argv
 
 
+TOUR_VALUES = {
+    "--waypoint": st.sampled_from(["7,1,0", "2,6,1", "0,0,0", "99,0,0", "a,b,c", "1,2"]),
+    "--waypoints": st.sampled_from(["w.csv", "nosuch.csv"]),
+    "--start": st.sampled_from(["6,0,0", "9,9,4", "-1,0,0"]),
+    "--open": None,
+    "--method": st.sampled_from(["auto", "exact", "colony", "greedy"]),
+    "--preset": st.sampled_from(["mmas", "acs", "as"]),
+    "--corner": st.sampled_from(["strict", "loose", "sideways"]),
+    "--climb-weight": st.sampled_from(["0", "1", "-1", "nan", "1e400"]),
+    "--seed": st.sampled_from(["0", "7", "-3"]),
+    "--time-limit": st.sampled_from(["1", "0", "-1", "inf"]),
+    "--workers": st.sampled_from(["0", "1", "2", "-1"]),
+    "--uav-radius": st.sampled_from(["0", "0.1", "5", "inf"]),
+    "--smooth": st.sampled_from(["none", "shortcut", "spline", "bogus"]),
+    "--export": st.sampled_from(["t.csv", "t.plan", "t.txt", "r.json"]),
+    "--home": st.sampled_from(["47.3,8.5,400", "91,0,0"]),
+    "--out": st.sampled_from(["r.json", "-", "sub/r.json", "t.csv"]),
+}
+TOUR_FLAGS = sorted(TOUR_VALUES)
+
+
+@st.composite
+def tour_flag_sets(draw):
+    argv = ["tour", draw(st.sampled_from(["lab", "nosuchscene"]))]
+    for flag in draw(st.lists(st.sampled_from(TOUR_FLAGS), max_size=6, unique=True)):
+        argv += [flag] if TOUR_VALUES[flag] is None else [flag, draw(TOUR_VALUES[flag])]
+    for _ in range(draw(st.integers(0, 3))):  # more waypoints, repeats allowed
+        argv += ["--waypoint", draw(TOUR_VALUES["--waypoint"])]
+    if draw(st.booleans()):
+        argv.append("--quiet")
+    return argv
+
+
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(flag_sets())
 def test_random_flag_sets_keep_the_contract(argv):
+    _keeps_the_contract(argv)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(tour_flag_sets())
+def test_random_tour_flag_sets_keep_the_contract(argv):
+    _keeps_the_contract(argv, inputs={"w.csv": "x,y,z\n7,1,0\n2,6,1\n1,9,0\n"})
+
+
+def _keeps_the_contract(argv, inputs=None):
+    """Exit 0, 1 or 2 within 30 s; on 2 exactly one ``antpath: error:`` line and no file
+    written.  ``inputs`` are files made in the temporary folder before the run."""
     with tempfile.TemporaryDirectory() as d:
+        for name, text in (inputs or {}).items():
+            (Path(d) / name).write_text(text)
         argv = [a if not a.endswith((".json", ".csv", ".plan", ".waypoints", ".txt"))
                 else str(Path(d) / a) for a in argv]
         out, err = io.StringIO(), io.StringIO()
@@ -152,4 +199,5 @@ def test_random_flag_sets_keep_the_contract(argv):
         assert code in (0, 1, 2), (argv, code, e)
         if code == 2:
             assert e.count("\n") == 1 and e.startswith("antpath: error: "), (argv, e)
-            assert not any(Path(d).rglob("*")), (argv, list(Path(d).rglob("*")))
+            made = [p for p in Path(d).rglob("*") if p.name not in (inputs or {})]
+            assert not made, (argv, made)
