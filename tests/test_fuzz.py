@@ -137,34 +137,41 @@ def flag_sets(draw):
     return argv
 
 
+def mostly(good, bad):
+    """Values of one flag: a good one three times in four."""
+    return st.one_of(st.sampled_from(good), st.sampled_from(good), st.sampled_from(good),
+                     st.sampled_from(bad))
+
+
+TOUR_WAYPOINT = mostly(["7,1,0", "2,6,1", "0,0,0", "1,9,0", "9,2,2"], ["99,0,0", "a,b,c", "1,2"])
 TOUR_VALUES = {
-    "--waypoint": st.sampled_from(["7,1,0", "2,6,1", "0,0,0", "99,0,0", "a,b,c", "1,2"]),
+    "--waypoint": TOUR_WAYPOINT,
     "--waypoints": st.sampled_from(["w.csv", "nosuch.csv"]),
-    "--start": st.sampled_from(["6,0,0", "9,9,4", "-1,0,0"]),
+    "--start": mostly(["6,0,0", "9,9,4"], ["-1,0,0"]),
     "--open": None,
-    "--method": st.sampled_from(["auto", "exact", "colony", "greedy"]),
-    "--preset": st.sampled_from(["mmas", "acs", "as"]),
-    "--corner": st.sampled_from(["strict", "loose", "sideways"]),
-    "--climb-weight": st.sampled_from(["0", "1", "-1", "nan", "1e400"]),
-    "--seed": st.sampled_from(["0", "7", "-3"]),
-    "--time-limit": st.sampled_from(["1", "0", "-1", "inf"]),
-    "--workers": st.sampled_from(["0", "1", "2", "-1"]),
-    "--uav-radius": st.sampled_from(["0", "0.1", "5", "inf"]),
-    "--smooth": st.sampled_from(["none", "shortcut", "spline", "bogus"]),
-    "--export": st.sampled_from(["t.csv", "t.plan", "t.txt", "r.json"]),
-    "--home": st.sampled_from(["47.3,8.5,400", "91,0,0"]),
-    "--out": st.sampled_from(["r.json", "-", "sub/r.json", "t.csv"]),
+    "--method": mostly(["auto", "exact", "colony"], ["greedy"]),
+    "--preset": mostly(["mmas", "acs"], ["as"]),
+    "--corner": mostly(["strict", "loose"], ["sideways"]),
+    "--climb-weight": mostly(["0", "1", "2.5"], ["-1", "nan", "1e400"]),
+    "--seed": mostly(["0", "7"], ["-3"]),
+    "--time-limit": mostly(["1", "5"], ["0", "-1", "inf"]),
+    "--workers": mostly(["0", "1", "2"], ["-1"]),
+    "--uav-radius": mostly(["0", "0.1", "0.4"], ["5", "inf"]),
+    "--smooth": mostly(["none", "shortcut", "spline"], ["bogus"]),
+    "--export": mostly(["t.csv", "t.plan"], ["t.txt", "r.json"]),
+    "--home": mostly(["47.3,8.5,400"], ["91,0,0"]),
+    "--out": mostly(["r.json", "-", "sub/r.json"], ["t.csv"]),
 }
 TOUR_FLAGS = sorted(TOUR_VALUES)
 
 
 @st.composite
 def tour_flag_sets(draw):
-    argv = ["tour", draw(st.sampled_from(["lab", "nosuchscene"]))]
+    argv = ["tour", draw(mostly(["lab"], ["nosuchscene"]))]
     for flag in draw(st.lists(st.sampled_from(TOUR_FLAGS), max_size=6, unique=True)):
         argv += [flag] if TOUR_VALUES[flag] is None else [flag, draw(TOUR_VALUES[flag])]
-    for _ in range(draw(st.integers(0, 3))):  # more waypoints, repeats allowed
-        argv += ["--waypoint", draw(TOUR_VALUES["--waypoint"])]
+    for _ in range(draw(st.integers(1, 4))):  # more waypoints, repeats allowed
+        argv += ["--waypoint", draw(TOUR_WAYPOINT)]
     if draw(st.booleans()):
         argv.append("--quiet")
     return argv
