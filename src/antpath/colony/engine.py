@@ -8,8 +8,8 @@ algorithm) are presets in :mod:`antpath.colony.presets`.
 
 A whole run -- every iteration's tours, local search, best-so-far, bounds, global update,
 history and stop rules -- runs in one compiled call, :func:`antpath._kernels.run_colony`,
-called in chunks of about 20 ms so that a time limit, a callback or Ctrl-C is heard between
-them.  The ants of an iteration walk in parallel threads unless a local update (eq. 6) or
+called in pieces of about 20 ms (a budget of ant moves per call) so that a time limit, a
+callback or Ctrl-C is heard between them.  The ants of an iteration walk in parallel threads unless a local update (eq. 6) or
 "every ant deposits" needs them one after another in ant order; either way each ant's
 choices depend only on its seed and the pheromone it sees, so results are the same for any
 number of threads.  All randomness comes from one ``numpy.random.Generator`` seeded per run:
@@ -21,8 +21,9 @@ Where each piece of the paper (sec. 3.2-3.3) is computed:
 ======================================  ===================================================
 paper                                   computed by
 ======================================  ===================================================
-tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a hash set of cells per
-                                        worker; an entry counts under the ant's stamp)
+tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a set of cells per worker,
+                                        a slot per cell on small maps, else hashed; an
+                                        entry counts under the ant's stamp)
 ``allowed`` (free, not tabu, legal)     ``_kernels.candidate_weights``
 dead end (no allowed cell)              ``_kernels.walk_ant``: backtrack or discard
                                         (``Construction.dead_end``), step cap
@@ -37,7 +38,8 @@ eq. 4  ``p_ij = tau^a eta^b / sum``     weights ``_kernels.candidate_weights``, 
                                         ``eta^b`` from :func:`.visibility.visibility_table`;
                                         the roulette draw ``_kernels.choose``
 eq. 5  greedy with probability q0       ``_kernels.choose``
-eq. 6  local update (ACS)               ``_kernels.walk_ant`` (``TourRule.local_xi``);
+eq. 6  local update (ACS)               ``_kernels.local_update``, after each ant's walk
+                                        over the edges it crossed (``TourRule.local_xi``);
                                         its ``tau0`` from :meth:`AntColony._tour_rule`
 eq. 7  ``tau <- rho tau + delta``       ``_kernels.global_update`` (``_kernels.evaporate``)
 eq. 8  ``delta = sum_k delta^k``        ``_kernels.global_update`` over the depositing
