@@ -9,12 +9,13 @@ algorithm) are presets in :mod:`antpath.colony.presets`.
 A whole run -- every iteration's tours, local search, best-so-far, bounds, global update,
 history and stop rules -- runs in one compiled call, :func:`antpath._kernels.run_colony`,
 called in pieces of about 20 ms (a budget of ant moves per call) so that a time limit, a
-callback or Ctrl-C is heard between them.  The ants of an iteration walk in parallel threads unless a local update (eq. 6) or
-"every ant deposits" needs them one after another in ant order; either way each ant's
-choices depend only on its seed and the pheromone it sees, so results are the same for any
-number of threads.  All randomness comes from one ``numpy.random.Generator`` seeded per run:
-each iteration draws one 64-bit seed per ant, which fixes that ant's whole random stream, so
-the same seed gives the same result bit for bit.
+callback or Ctrl-C is heard between them.  The ants of an iteration walk in parallel threads
+unless a local update (eq. 6) or "every ant deposits" needs them one after another in ant
+order; either way each ant's choices depend only on its seed and the pheromone it sees, so
+results are the same for any number of threads.  All randomness comes from one
+``numpy.random.Generator`` seeded per run: each iteration draws one 64-bit seed per ant,
+which fixes that ant's whole random stream, so the same seed gives the same result bit for
+bit.
 
 Where each piece of the paper (sec. 3.2-3.3) is computed:
 
