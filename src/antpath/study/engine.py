@@ -76,9 +76,10 @@ class Inline:
     abort = close
 
 
-def _init_process_worker(maps) -> None:
+def _init_process_worker(maps, threads) -> None:
     # Ctrl-C reaches the whole process group: the driver decides, workers carry on
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    worker.share_threads(threads)
     worker.install_maps(maps)
     parent = os.getppid()  # the driver, or the fork server that ends with it
 
@@ -116,7 +117,8 @@ class ProcessPool:
             ctx.set_forkserver_preload(["antpath.study.tasks"])
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx,
                                          initializer=_init_process_worker,
-                                         initargs=(self._maps,))
+                                         initargs=(self._maps,
+                                                   worker.threads_per_worker(self.workers)))
 
     def submit(self, map_key: str, batch: list[Task], keep: bool) -> Future:
         try:
@@ -168,6 +170,7 @@ class DaskExecutor:
         self.workers = workers or os.cpu_count() or 1
         self._cluster = self._client = None
         self._maps: dict = {}
+        self._threads = 1
 
     def start(self, maps: Sequence[MapPayload]) -> None:
         try:
@@ -189,13 +192,17 @@ class DaskExecutor:
                 raise InvalidParameterError(f"cannot reach the Dask scheduler at "
                                             f"{self.scheduler}: {exc}") from None
         self.workers = max(1, sum(self._client.nthreads().values()))
+        # a LocalCluster's workers share this machine; a remote worker is taken to have a
+        # core per Dask thread (docs/study.md: one worker process per core, --nthreads 1)
+        self._threads = worker.threads_per_worker(self.workers) \
+            if self.scheduler == "local" else 1
         # each map goes to every worker once; a batch refers to it by its future
         self._maps = {m.key: self._client.scatter(m, broadcast=True, hash=False)
                       for m in maps}
 
     def submit(self, map_key: str, batch: list[Task], keep: bool):
         return self._client.submit(worker.run_batch, [self._maps[map_key]], batch, keep,
-                                   pure=False)
+                                   self._threads, pure=False)
 
     def wait(self, futures, timeout: float):
         import distributed

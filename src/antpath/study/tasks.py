@@ -20,6 +20,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import os
 import threading
 from dataclasses import dataclass
 
@@ -266,9 +267,32 @@ def _measure(task: Task, result: Result, problem: Problem, row: dict) -> None:
     row.update(gap=max(gap, 0.0) if gap < 0 else gap, success=is_optimal(cost, optimum))
 
 
-def run_batch(payloads, tasks, keep_results: bool = False) -> list[TaskOutcome]:
-    """Run ``tasks`` in this worker, in order (``payloads``: maps it may not hold yet)."""
+def run_batch(payloads, tasks, keep_results: bool = False,
+              threads: int | None = None) -> list[TaskOutcome]:
+    """Run ``tasks`` in this worker, in order (``payloads``: maps it may not hold yet), the
+    colony's ants on ``threads`` threads (see :func:`share_threads`; None: as they are)."""
     with _LOCK:  # a Dask worker may run several threads; the caches are per process
+        if threads is not None:
+            share_threads(threads)
         if payloads:
             install_maps(payloads)
         return [run_task(t, keep_result=keep_results) for t in tasks]
+
+
+def share_threads(threads: int) -> None:
+    """Let this worker's colonies walk their ants on ``threads`` numba threads (at most
+    what numba was started with).
+
+    A worker shares the machine with the other workers: a colony's parallel loop meets its
+    threads at every iteration, and with more threads than cores it waits for a descheduled
+    one (Complex ``paper_ls`` tasks took 3x as long with 2 workers of 2 threads each on 2
+    cores).  Results do not depend on the thread count."""
+    import numba
+
+    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+
+
+def threads_per_worker(workers: int) -> int:
+    """The numba threads of each of ``workers`` worker processes on this machine: its cores
+    shared out, at least one."""
+    return max(1, (os.cpu_count() or 1) // max(1, int(workers)))
