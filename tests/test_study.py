@@ -506,3 +506,23 @@ name = "paper"
     tasks, _ = build_tasks(spec, {"DA1": payload.key})
     assert len(pickle.dumps(tasks)) < 8_000          # DA1 itself packs to 7.8 MB
     assert payload.bits.nbytes > 7_000_000
+
+
+def test_workers_share_the_cores_for_their_ants(monkeypatch):
+    """Each worker's colonies get its share of the cores (results do not depend on it)."""
+    import os
+
+    import numba
+
+    from antpath.study import tasks
+
+    monkeypatch.setattr(os, "cpu_count", lambda: 8)
+    assert [tasks.threads_per_worker(w) for w in (1, 2, 3, 8, 16)] == [8, 4, 2, 1, 1]
+    before = numba.get_num_threads()
+    try:
+        tasks.share_threads(1)
+        assert numba.get_num_threads() == 1
+        tasks.share_threads(10**6)
+        assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS
+    finally:
+        numba.set_num_threads(before)
