@@ -261,7 +261,8 @@ def test_a_cost_below_the_optimum_is_an_error_row_not_a_negative_gap(tmp_path):
     assert row["gap"] < 0 and row["valid"] is True
 
 
-def test_error_rows_reach_the_table_and_the_exit_code(tmp_path, monkeypatch, capsys):
+def _no_ants_today(monkeypatch):
+    """Make every task with 5 ants raise; returns the real ``make_planner``."""
     import antpath.study.tasks as tasks_module
 
     real = tasks_module.make_planner
@@ -272,6 +273,11 @@ def test_error_rows_reach_the_table_and_the_exit_code(tmp_path, monkeypatch, cap
         return real(name, **params)
     monkeypatch.setattr(tasks_module, "make_planner", flaky)
     tasks_module.clear_worker()
+    return real
+
+
+def test_error_rows_reach_the_table_and_the_exit_code(tmp_path, monkeypatch, capsys):
+    _no_ants_today(monkeypatch)
     out = tmp_path / "out"
     outcome = run_study(spec_file(tmp_path, LAB.format(seeds=2)), out, Inline())
     rows = rows_of(out)
@@ -286,14 +292,7 @@ def test_error_rows_are_kept_on_a_rerun_and_run_again_with_retry_errors(tmp_path
                                                                         monkeypatch):
     import antpath.study.tasks as tasks_module
 
-    real = tasks_module.make_planner
-
-    def flaky(name, **params):
-        if params.get("ants") == 5:
-            raise RuntimeError("no ants today")
-        return real(name, **params)
-    monkeypatch.setattr(tasks_module, "make_planner", flaky)
-    tasks_module.clear_worker()
+    real = _no_ants_today(monkeypatch)
     out, spec = tmp_path / "out", spec_file(tmp_path, LAB.format(seeds=2))
     first = run_study(spec, out, Inline())
     assert first.errors == 4
