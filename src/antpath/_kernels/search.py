@@ -12,12 +12,12 @@ _INF = np.inf
 
 
 # The search loops run in functions compiled without numba's reference counting
-# (``_nrt=False``): numba counts references on every array an inlined helper (the heap's
-# sifts, the corner rule) receives, at every expansion, and those counts took most of a
-# search's time (a leg matrix on Moving AI Complex: 70 s -> 17 s).  Such a function cannot
-# allocate, so it stops when the heap (or the list of touched cells) might overflow in the
-# next expansion; its caller grows the arrays and calls it again.  The searches are the same,
-# step for step.
+# (``_nrt=False``): numba counts references, atomically, on every array an inlined helper
+# (the heap's sifts, the corner rule) receives, at every expansion, and in this loop those
+# counts cost more than the search (docs/benchmarks.md: the exact planners and the tour's
+# leg matrix, before and after).  Such a function cannot allocate, so it stops when the heap
+# (or the list of touched cells) might overflow in the next expansion; its caller grows the
+# arrays and calls it again.  The searches are the same, step for step.
 
 @njit(cache=True, inline="always")
 def _room(hf, hg, hn, touched, size, n_touched):
@@ -38,17 +38,36 @@ def _untouch(state, touched, n_touched):
         state[touched[i]] = 0
 
 
+@njit(cache=True, inline="always")
+def _index_of(sorted_cells, u):
+    """The index of ``u`` in the sorted array ``sorted_cells``, or -1 (a binary search)."""
+    lo, hi = 0, sorted_cells.shape[0]
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if sorted_cells[mid] < u:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo if lo < sorted_cells.shape[0] and sorted_cells[lo] == u else -1
+
+
 @njit(cache=True, nogil=True, _nrt=False)
-def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
-                      parent, hf, hg, hn, touched, counters):
-    """The loop of :func:`best_first_search`; ``counters`` = (heap size, cells touched,
-    expanded, found), read and written back."""
+def _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets, state,
+                  g, parent, out, hf, hg, hn, touched, counters):
+    """The loop of :func:`_search`: settle cells in order of ``g`` (+ the lower bound to
+    ``tables.goal`` with ``use_heuristic``) until every cell of ``targets`` is settled, the
+    heap is empty, or the heap or ``touched`` may overflow in the next expansion.
+
+    A settled target's cost goes to ``out``; ``parent`` (when not empty) records each
+    cell's predecessor.  ``counters`` = (heap size, cells touched, targets remaining,
+    expanded), read and written back."""
     (blocked, px, pxy, _, goal, move_offsets, check_offsets, check_counts,
      move_costs) = tables
-    size, n_touched, expanded = counters[0], counters[1], counters[2]
+    size, n_touched, remaining, expanded = counters[0], counters[1], counters[2], counters[3]
+    record = parent.shape[0] > 0
     gx, gy, gz = _coords(goal, px, pxy)
     ux = uy = uz = 0
-    while size > 0:
+    while size > 0 and remaining > 0:
         if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0]:
             break
         u, gu = hn[0], hg[0]
@@ -59,9 +78,12 @@ def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic,
             continue
         state[u] = 2
         expanded += 1
-        if u == goal:
-            counters[3] = 1
-            break
+        t = _index_of(targets, u)
+        if t >= 0:
+            out[t] = gu
+            remaining -= 1
+            if remaining == 0:
+                break
         if use_heuristic:
             ux, uy, uz = _coords(u, px, pxy)
         for d in range(26):
@@ -78,7 +100,8 @@ def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic,
                     n_touched += 1
                 state[v] = 1
                 g[v] = gv
-                parent[v] = u
+                if record:
+                    parent[v] = u
                 f = gv
                 if use_heuristic:
                     vx = ux + _MOVES[d, 0]
@@ -89,7 +112,43 @@ def _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic,
                 hf[size], hg[size], hn[size] = f, gv, v
                 _sift_up(hf, hg, hn, size)
                 size += 1
-    counters[0], counters[1], counters[2] = size, n_touched, expanded
+    counters[0], counters[1], counters[2], counters[3] = size, n_touched, remaining, expanded
+
+
+@njit(cache=True, inline="always")
+def _search(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets, state, g,
+            parent):
+    """A best-first search from ``tables.start`` until every cell of ``targets`` (sorted,
+    unique) is settled: the shared body of A*/Dijkstra (one target, the goal) and of the
+    leg matrix's multi-target Dijkstra.  Returns ``(costs of the targets, expanded)``,
+    ``inf`` for a target not reached; ``state`` is left all zero."""
+    px, pxy, start, goal = tables.px, tables.pxy, tables.start, tables.goal
+    out = np.full(targets.shape[0], _INF)
+    touched = np.empty(1024, np.int64)
+    hf = np.empty(1024, np.float64)
+    hg = np.empty(1024, np.float64)
+    hn = np.empty(1024, np.int64)
+    g[start] = 0.0
+    if parent.shape[0] > 0:
+        parent[start] = -1
+    state[start] = 1
+    touched[0] = start
+    h0 = 0.0
+    if use_heuristic:
+        gx, gy, gz = _coords(goal, px, pxy)
+        sx, sy, sz = _coords(start, px, pxy)
+        h0 = _lower_bound(sx - gx, sy - gy, sz - gz, gz - sz, cell_size, climb_weight,
+                          climb_abs)
+    hf[0], hg[0], hn[0] = h0, 0.0, start
+    counters = np.array([1, 1, targets.shape[0], 0], np.int64)
+    while True:
+        _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets,
+                      state, g, parent, out, hf, hg, hn, touched, counters)
+        if counters[0] == 0 or counters[2] == 0:
+            break
+        hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
+    _untouch(state, touched, counters[1])
+    return out, counters[3]
 
 
 @njit(cache=True, nogil=True)  # nogil: Ctrl-C is honoured while it runs (cli main thread)
@@ -106,32 +165,10 @@ def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
     goal is unreachable), its cost W accumulated edge by edge along the path, and the
     number of expanded nodes.
     """
-    px, pxy, start, goal = tables.px, tables.pxy, tables.start, tables.goal
-    touched = np.empty(1024, np.int64)
-    hf = np.empty(1024, np.float64)
-    hg = np.empty(1024, np.float64)
-    hn = np.empty(1024, np.int64)
-    g[start] = 0.0
-    parent[start] = -1
-    state[start] = 1
-    touched[0] = start
-    h0 = 0.0
-    if use_heuristic:
-        gx, gy, gz = _coords(goal, px, pxy)
-        sx, sy, sz = _coords(start, px, pxy)
-        h0 = _lower_bound(sx - gx, sy - gy, sz - gz, gz - sz, cell_size, climb_weight,
-                          climb_abs)
-    hf[0], hg[0], hn[0] = h0, 0.0, start
-    counters = np.array([1, 1, 0, 0], np.int64)
-    while True:
-        _best_first_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, state, g,
-                          parent, hf, hg, hn, touched, counters)
-        if counters[0] == 0 or counters[3]:
-            break
-        hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
-    _untouch(state, touched, counters[1])
-    expanded = counters[2]
-    if not counters[3]:
+    goal = tables.goal
+    out, expanded = _search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
+                            np.array([goal], np.int64), state, g, parent)
+    if out[0] == _INF:
         return np.empty(0, np.int64), _INF, expanded
     length = 0
     v = goal
@@ -143,7 +180,7 @@ def best_first_search(tables, cell_size, climb_weight, climb_abs, use_heuristic,
     for i in range(length - 1, -1, -1):
         path[i] = v
         v = parent[v]
-    return path, g[goal], expanded
+    return path, out[0], expanded
 
 
 @njit(cache=True, nogil=True)
@@ -222,63 +259,6 @@ def reverse_dijkstra(tables, bounded, slack_factor, slack_add):
     return dist
 
 
-@njit(cache=True, inline="always")
-def _index_of(sorted_cells, u):
-    """The index of ``u`` in the sorted array ``sorted_cells``, or -1 (a binary search)."""
-    lo, hi = 0, sorted_cells.shape[0]
-    while lo < hi:
-        mid = (lo + hi) >> 1
-        if sorted_cells[mid] < u:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo if lo < sorted_cells.shape[0] and sorted_cells[lo] == u else -1
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def _targets_steps(tables, targets, state, g, out, hf, hg, hn, touched, counters):
-    """The loop of :func:`dijkstra_to_targets`, until every target is settled, the heap is
-    empty, or the heap or ``touched`` may overflow in the next expansion (the caller grows
-    them and calls again).  ``counters`` = (heap size, cells touched, targets remaining,
-    expanded), read and written back.  Compiled without reference counting: counting the
-    arrays each inlined helper receives took most of a search's time."""
-    blocked, _, _, _, _, move_offsets, check_offsets, check_counts, move_costs = tables
-    size, n_touched, remaining, expanded = counters[0], counters[1], counters[2], counters[3]
-    while size > 0 and remaining > 0:
-        if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0]:
-            break
-        u, gu = hn[0], hg[0]
-        size -= 1
-        hf[0], hg[0], hn[0] = hf[size], hg[size], hn[size]
-        _sift_down(hf, hg, hn, size)
-        if state[u] == 2:
-            continue
-        state[u] = 2
-        expanded += 1
-        t = _index_of(targets, u)
-        if t >= 0:
-            out[t] = gu
-            remaining -= 1
-        for d in range(26):
-            v = u + move_offsets[d]
-            sv = state[v]
-            if blocked[v] or sv == 2:
-                continue
-            if not _legal(blocked, u, d, check_offsets, check_counts):
-                continue
-            gv = gu + move_costs[d]
-            if sv == 0 or gv < g[v]:
-                if sv == 0:
-                    touched[n_touched] = v
-                    n_touched += 1
-                state[v] = 1
-                g[v] = gv
-                hf[size], hg[size], hn[size] = gv, gv, v
-                _sift_up(hf, hg, hn, size)
-                size += 1
-    counters[0], counters[1], counters[2], counters[3] = size, n_touched, remaining, expanded
-
-
 @njit(cache=True, nogil=True)
 def dijkstra_to_targets(tables, targets, state, g):
     """Exact cost W from ``tables.start`` to each flat cell of ``targets`` (sorted, unique);
@@ -289,22 +269,5 @@ def dijkstra_to_targets(tables, targets, state, g):
     workspace as long as ``blocked``; the kernel releases the GIL, so threads each with their
     own workspace run rows side by side.  Returns ``(costs, expanded)``.
     """
-    start = tables.start
-    n_targets = targets.shape[0]
-    out = np.full(n_targets, _INF)
-    touched = np.empty(1024, np.int64)
-    hf = np.empty(1024, np.float64)
-    hg = np.empty(1024, np.float64)
-    hn = np.empty(1024, np.int64)
-    g[start] = 0.0
-    state[start] = 1
-    touched[0] = start
-    hf[0], hg[0], hn[0] = 0.0, 0.0, start
-    counters = np.array([1, 1, n_targets, 0], np.int64)
-    while True:
-        _targets_steps(tables, targets, state, g, out, hf, hg, hn, touched, counters)
-        if counters[0] == 0 or counters[2] == 0:
-            break
-        hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
-    _untouch(state, touched, counters[1])
-    return out, counters[3]
+    return _search(tables, 0.0, 0.0, False, False, targets, state, g,
+                   np.empty(0, np.int64))
