@@ -174,12 +174,10 @@ def _cli(*argv, **kw):
                             stderr=subprocess.PIPE, text=True, **kw)
 
 
-@needs_movingai
-def test_sigint_during_a_compiled_search_exits_130_within_a_second(tmp_path):
-    out = tmp_path / "r.json"
-    p = _cli("plan", SHARED / "DA1.3dmap", "--start", "0,0,0", "--goal", "388,312,0",
-             "--planner", "dijkstra", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
-    time.sleep(4.0)  # imports, map read, into the search
+def _interrupted_after_4_s(p, out, tmp_path):
+    """Four seconds into its work (imports, map, kernels), SIGINT ends ``p`` within a second:
+    exit 130, one line, no output file left behind."""
+    time.sleep(4.0)
     assert p.poll() is None, p.stderr.read()
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
@@ -187,6 +185,14 @@ def test_sigint_during_a_compiled_search_exits_130_within_a_second(tmp_path):
     assert time.monotonic() - sent < 1.0 + 0.5  # 0.5 s of slack for a loaded machine
     assert p.returncode == 130 and err == "antpath: interrupted\n"
     assert not out.exists() and not list(tmp_path.iterdir())
+
+
+@needs_movingai
+def test_sigint_during_a_compiled_search_exits_130_within_a_second(tmp_path):
+    out = tmp_path / "r.json"
+    p = _cli("plan", SHARED / "DA1.3dmap", "--start", "0,0,0", "--goal", "388,312,0",
+             "--planner", "dijkstra", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
+    _interrupted_after_4_s(p, out, tmp_path)
 
 
 def test_a_closed_stdout_never_costs_the_files(tmp_path):
@@ -216,14 +222,7 @@ def test_sigint_during_a_colony_run_exits_130_within_a_second(tmp_path):
     out = tmp_path / "r.json"
     p = _cli("plan", "lab", "--pair", "case2", "--planner", "paper", "--iterations",
              "100000000", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
-    time.sleep(4.0)  # imports, kernels loaded, well into the run
-    assert p.poll() is None, p.stderr.read()
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=10)
-    assert time.monotonic() - sent < 1.0 + 0.5  # 0.5 s of slack for a loaded machine
-    assert p.returncode == 130 and err == "antpath: interrupted\n"
-    assert not out.exists() and not list(tmp_path.iterdir())
+    _interrupted_after_4_s(p, out, tmp_path)
 
 
 def test_sigint_while_the_command_line_loads_is_one_line_and_130():
