@@ -154,8 +154,8 @@ class VoxelGrid:
 
     @property
     def n_occupied(self) -> int:
-        # counted once: the occupancy is frozen (on Moving AI Complex a count takes 0.3 ms,
-        # half of a colony run's set-up)
+        # counted once: the occupancy is frozen, and a colony run's set-up asks for it
+        # (benchmarks/aco.py's set-up column)
         if self._n_occupied is None:
             self._n_occupied = int(np.count_nonzero(self._occ))
         return self._n_occupied

@@ -301,8 +301,8 @@ def candidate_weights(tables, pheromone, rule, workspace, u, at, goal_at, stamp,
     without overflow or underflow when beta (or alpha) is large.
 
     ``at`` and ``goal_at`` are the padded coordinates (x, y, z) of ``u`` and of the goal: an
-    ant carries its coordinates as it moves (:func:`walk_ant`), because recovering them from
-    the flat index takes six integer divisions, which cost more than weighing the 26 moves.
+    ant carries its coordinates as it moves (:func:`walk_ant`) rather than recovering them
+    from the flat index (six integer divisions) at every step.
 
     ``workspace.move_mask[u]`` caches which of the 26 moves out of ``u`` are legal (bit d),
     bit 26 marking the entry as filled; it is filled the first time an ant stands on ``u``,
@@ -310,9 +310,8 @@ def candidate_weights(tables, pheromone, rule, workspace, u, at, goal_at, stamp,
     parallel may fill the same entry at once: they write the same value.
 
     The weights are formed in three passes over the allowed moves -- which moves, their
-    visibility, their pheromone -- so that each compiled loop holds one case only (table or
-    guide, linear or log space): one loop covering every case costs twice as much per
-    candidate.
+    visibility, their pheromone -- so that each loop holds one case only (table or guide,
+    linear or log space).
     """
     n = _allowed_moves(tables, workspace, u, stamp, out_dirs)
     if n > 0:
@@ -365,8 +364,9 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     applying it on the way.
 
     It allocates nothing, so it can be compiled without numba's reference counting
-    (``_nrt=False``, as :func:`walk_one` and ``run._walk_share`` are): the counts numba
-    would keep on every array it touches, at each step, cost more than the step itself.
+    (``_nrt=False``, as :func:`walk_one` and ``run._walk_share`` are): numba would otherwise
+    count references, atomically, on every array it touches at every step
+    (docs/benchmarks.md: the lab runs before and after).
 
     Returns ``(length_of_stack, reached, cost, steps, n_crossed)``, ``steps`` the moves
     made (forward and back).

@@ -309,9 +309,9 @@ def _read_ply(data: bytes, path):
 
 
 def _ascii_table(lines: list[str], width: int, cols: list[int]) -> np.ndarray | None:
-    """Columns ``cols`` of ``lines`` of exactly ``width`` numbers each, parsed at numpy
-    speed (3-4x the line loop); None when any line differs, and the caller's line loop then
-    reads the file with its own rules and names the bad line."""
+    """Columns ``cols`` of ``lines`` of exactly ``width`` numbers each, parsed by numpy at
+    once rather than line by line in Python; None when any line differs, and the caller's
+    line loop then reads the file with its own rules and names the bad line."""
     if not lines:
         return np.empty((0, 3))
     try:
