@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -79,14 +80,53 @@ def make_planner(name: str, **params):
     return PLANNERS[name](**params)
 
 
-def warm_up(planner, problem: Problem) -> float:
+def warm_up(planner, problem: Problem, *, on_compile: Callable[[], None] | None = None
+            ) -> float:
     """Solve a 3-cell problem under ``problem``'s rules with ``planner``, so that compiling
     (or loading from numba's disk cache) the kernels is not timed as part of the real run.
+    A colony that may walk its ants on several threads on ``problem`` warms up that kernel
+    too (:meth:`AntColony.may_share_ants`).
+
+    ``on_compile()`` is called once, as soon as numba starts compiling a kernel (none is in
+    its disk cache yet): before the wait, so that a caller can say why it waits.  Loading
+    from the cache calls nothing, however long it takes.
 
     Returns the seconds it took.
     """
     t0 = time.perf_counter()
     tiny = Problem(VoxelGrid(np.zeros((3, 1, 1), bool)), (0, 0, 0), (2, 0, 0),
                    cost=problem.cost, corner=problem.corner)
-    planner.solve(tiny, seed=0)
+    with _on_first_compile(on_compile):
+        planner.solve(tiny, seed=0)
+        if isinstance(planner, AntColony) and planner.may_share_ants(problem):
+            planner.solve(tiny, seed=0, threads=2)
     return time.perf_counter() - t0
+
+
+@contextmanager
+def _on_first_compile(callback: Callable[[], None] | None):
+    """Call ``callback`` at the first compilation that numba starts inside the block
+    (numba's event API: ``numba:compile`` is emitted only when a kernel is compiled, not
+    when it is loaded from the cache)."""
+    if callback is None:
+        yield
+        return
+    from numba.core import event
+
+    class _First(event.Listener):
+        fired = False
+
+        def on_start(self, ev):
+            if not self.fired:
+                self.fired = True
+                callback()
+
+        def on_end(self, ev):
+            pass
+
+    listener = _First()
+    event.register("numba:compile", listener)
+    try:
+        yield
+    finally:
+        event.unregister("numba:compile", listener)

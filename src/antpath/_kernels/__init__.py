@@ -17,6 +17,16 @@ the small splitmix64 stream below, so each ant's stream is fixed by its seed alo
 """
 
 import importlib
+import os
+
+# How numba's threads wait, chosen on measurement (docs/architecture.md, "Threads"): with
+# OpenMP's default active wait a thread that finished its ants spins on a core, which on a
+# busy machine is the core the thread it waits for needs (lab runs 100x slower with one
+# other program running).  A passive wait sleeps instead.  Both settings must be in place
+# before numba starts its thread pool, so they are made here, on the way to any kernel; a
+# value the user set wins.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 
 #: public name -> the submodule that defines it.  Loaded on first use, so importing the
 #: package (as every planner module does) does not load numba until a kernel is needed.
@@ -30,7 +40,7 @@ _HOME = {
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
     "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
-    "new_progress": "run", "run_colony": "run", "worker_count": "run",
+    "new_progress": "run", "on_threads": "run", "run_colony": "run", "worker_count": "run",
     "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
     "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
     "nearest_neighbour_tour": "tour", "run_ants": "tour", "tour_cost": "tour",
@@ -56,6 +66,6 @@ __all__ += [
 ]
 __all__ += [
     "Crew", "HISTORY", "Progress", "RunRule", "bounded_cost_to_go", "corridor_search",
-    "launch_threads", "new_pheromone", "new_progress", "reset_pheromone", "row_of",
+    "launch_threads", "new_pheromone", "new_progress", "on_threads", "reset_pheromone", "row_of",
     "run_colony", "seed_pheromone", "tabu_size", "worker_count",
 ]

@@ -104,12 +104,15 @@ def ensure_row(pheromone, u):
         return pheromone, r
     index, row_cells, rows, nrows, background = pheromone
     if nrows == rows.shape[0]:
+        # copied by loops: a slice assignment brings numba's broadcasting checks and their
+        # error messages, seconds of compile time for nothing
         grown = np.empty((rows.shape[0] * 2, 26), np.float64)
-        grown[:nrows] = rows[:nrows]
-        rows = grown
-        grown_cells = np.empty(rows.shape[0], np.int64)
-        grown_cells[:nrows] = row_cells[:nrows]
-        row_cells = grown_cells
+        grown_cells = np.empty(rows.shape[0] * 2, np.int64)
+        for r in range(nrows):
+            grown_cells[r] = row_cells[r]
+            for d in range(26):
+                grown[r, d] = rows[r, d]
+        rows, row_cells = grown, grown_cells
     for d in range(26):
         rows[nrows, d] = background
     row_cells[nrows] = u
@@ -128,7 +131,8 @@ def ensure_row(pheromone, u):
 def reset_pheromone(pheromone, background):
     """Every edge back to ``background`` (MAX-MIN reinitialisation); rows are dropped."""
     index = pheromone.index
-    index[:] = -1
+    for h in range(index.shape[0]):  # a loop, not index[:] = -1: see ensure_row
+        index[h] = -1
     return Pheromone(index, pheromone.row_cells, pheromone.rows, 0, background)
 
 
@@ -453,8 +457,9 @@ def _stored(tours, pos, n):
         cap = max(2 * store_cells.shape[0], pos + n)
         grown_c = np.empty(cap, np.int64)
         grown_d = np.empty(cap, np.int64)
-        grown_c[:pos] = store_cells[:pos]
-        grown_d[:pos] = store_dirs[:pos]
+        for i in range(pos):  # loops, not slices: see ensure_row
+            grown_c[i] = store_cells[i]
+            grown_d[i] = store_dirs[i]
         return Tours(grown_c, grown_d, offsets, reached, costs)
     return tours
 
@@ -489,8 +494,10 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
             if cheapest < 0 or c < tours.costs[cheapest]:
                 cheapest = k
             tours = _stored(tours, pos, n)
-            tours.cells[pos:pos + n] = work_cells[:n]
-            tours.dirs[pos:pos + n - 1] = work_dirs[:n - 1]
+            for i in range(n):  # loops, not slices: see ensure_row
+                tours.cells[pos + i] = work_cells[i]
+            for i in range(n - 1):
+                tours.dirs[pos + i] = work_dirs[i]
             pos += n
     tours.offsets[seeds.shape[0]] = pos
     return pheromone, tours, cheapest, steps

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections import namedtuple
+from contextlib import contextmanager
 
 import numba
 import numpy as np
@@ -19,6 +20,7 @@ from .colony import (
     reset_pheromone,
     walk_ant,
 )
+from .atomic import fetch_add
 from .corridor import corridor_search
 
 #: The run's rules beside the ants' :class:`~.colony.TourRule`: persistence ρ, deposit
@@ -40,9 +42,10 @@ RunRule = namedtuple("RunRule", "persistence model q depositors bounded p_best b
 #: cheapest tour each worker saw in an iteration (``best_cells`` / ``best_dirs``, its ant in
 #: ``best_ant``, -1: none), per ant, its tour's ``lengths`` and the moves it made
 #: (``steps``, forward and back), and the edges an ant crossed for the local update
-#: (``crossed``, sequential runs only).
+#: (``crossed``, sequential runs only), and the ticket the workers claim ants from
+#: (``ticket[0]``; the array is a cache line long, so no other data shares it).
 Crew = namedtuple("Crew", "tabu_cells tabu_stamps move_mask cells dirs moves weights "
-                          "best_cells best_dirs best_ant lengths steps crossed")
+                          "best_cells best_dirs best_ant lengths steps crossed ticket")
 
 #: What a run carries from one call to the next: the best tour so far (``cells[:length]``)
 #: and the counters ``ints`` = (length, best iteration, iterations since improvement, since
@@ -58,17 +61,23 @@ HISTORY = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_mi
 @njit(cache=True, nogil=True, _nrt=False)
 def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
                 moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached, costs,
-                cap, stamp, seeds):
-    """Worker ``w``'s share of an iteration's ants, keeping the cheapest of their tours (the
-    first of equal costs).  The share is a block of consecutive ants (ceil(m / W) of them, W
-    workers), so that the per-ant results each thread writes share no cache line with the
-    other threads' but at the block's ends."""
-    workers, ants = cells.shape[0], seeds.shape[0]  # compiled as walk_ant is: no counts
-    share = (ants + workers - 1) // workers
+                cap, stamp, seeds, ticket):
+    """Worker ``w``'s ants of an iteration: it claims the next unwalked ant from the shared
+    ``ticket[0]`` until none is left, keeping the cheapest of its tours (the first of equal
+    costs: a worker's claims come in ant order).
+
+    Ants are claimed one at a time rather than handed out in fixed shares, so a thread that
+    another program keeps waiting for a core holds up at most the ant it is walking, and
+    the others take the rest.  Each tour depends on its ant's seed alone, so which worker
+    walks it changes nothing."""
+    ants = seeds.shape[0]  # compiled as walk_ant is: no counts
     ws = Workspace(tabu_cells[w], tabu_stamps[w], move_mask, cells[w], dirs[w], moves[w],
                    weights[w], steps[:0])  # no local update here: nothing to record
     mine = -1
-    for k in range(w * share, min(ants, (w + 1) * share)):
+    while True:
+        k = fetch_add(ticket, 0, 1)
+        if k >= ants:
+            break
         n, ok, c, s, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
         steps[k] = s
         reached[k] = ok
@@ -83,10 +92,10 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
 
 
 @njit(cache=True, parallel=True)
-def _walk_in_parallel(tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
-                      moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached,
-                      costs, cap, stamp, seeds):
-    """The ants of one iteration in parallel threads, one :func:`_walk_share` per worker.
+def _walk_in_parallel(threads, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask,
+                      cells, dirs, moves, weights, best_cells, best_dirs, best_ant, lengths,
+                      steps, reached, costs, cap, stamp, seeds, ticket):
+    """The ants of one iteration on ``threads`` threads, one :func:`_walk_share` each.
 
     No ant writes pheromone here (no local update), so each tour depends on its ant's seed
     alone: the same result for any number of threads.  The crew's and tours' arrays arrive
@@ -94,26 +103,36 @@ def _walk_in_parallel(tables, pheromone, rule, tabu_cells, tabu_stamps, move_mas
     and a worker's walk is a call of its own (numba would hoist the ant's scratch arrays
     out of the loop and share them between threads).
     """
-    for w in prange(cells.shape[0]):
+    for w in prange(threads):
         _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells,
                     dirs, moves, weights, best_cells, best_dirs, best_ant, lengths, steps,
-                    reached, costs, cap, stamp, seeds)
+                    reached, costs, cap, stamp, seeds, ticket)
 
 
 @njit(cache=True)
 def _block_sum(a, lo, n):
+    """numpy's sum of a block of at most 128 values: sequential below 8, else 8 lanes
+    added pairwise (the lanes are scalars: an array of them costs compile time)."""
     if n < 8:
         res = 0.0
         for i in range(n):
             res += a[lo + i]
         return res
-    r = a[lo:lo + 8].copy()
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
     i = 8
     while i < n - (n % 8):
-        for j in range(8):
-            r[j] += a[lo + i + j]
+        j = lo + i
+        r0 += a[j]
+        r1 += a[j + 1]
+        r2 += a[j + 2]
+        r3 += a[j + 3]
+        r4 += a[j + 4]
+        r5 += a[j + 5]
+        r6 += a[j + 6]
+        r7 += a[j + 7]
         i += 8
-    res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
     while i < n:
         res += a[lo + i]
         i += 1
@@ -172,9 +191,21 @@ def _one_tour(cells, dirs, n, cost):
 
 @njit(cache=True)
 def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, history, first,
-               budget):
+               budget, threads, crossed, corridor):
     """Iterations ``first .. first + len(seeds) - 1`` of a colony run (0-based), ant ``k`` of
     the ``i``-th of them walking with seed ``seeds[i, k]``.
+
+    How the ants walk is chosen by the types of the last three arguments, so that numba
+    compiles only what a run uses (a ``None`` argument prunes its branch before compiling,
+    and with it every kernel that only that branch calls):
+
+    - ``crossed`` an array: ants one after another in ant order, every tour kept
+      (:func:`~.colony.construct`; for the local update, eq. 6, and "every ant deposits");
+      ``None``: ants walk in shares, only each worker's cheapest tour kept.
+    - ``threads`` an int: the shares on that many threads (:func:`_walk_in_parallel`);
+      ``None``: in this thread, no parallel loop compiled or started.
+    - ``corridor`` an int: the corridor local search of that radius on the iteration-best
+      (:func:`~.corridor.corridor_search`); ``None``: none.
 
     Fills ``history[first + i]`` (columns :data:`HISTORY`) and stops early when the stop
     rule's target cost or patience is met (``progress.ints[6]``), or, with ``budget > 0``,
@@ -192,16 +223,26 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
             cap = min(cap, max(run.cap_floor, int(math.ceil(run.cap_factor * (ints[0] - 1)))))
         stamp = ints[4]
         ants = seeds.shape[1]
-        if run.parallel:
-            _walk_in_parallel(tables, pheromone, rule, crew.tabu_cells, crew.tabu_stamps,
-                              crew.move_mask, crew.cells, crew.dirs, crew.moves,
-                              crew.weights, crew.best_cells,
-                              crew.best_dirs, crew.best_ant, crew.lengths, crew.steps,
-                              tours.reached, tours.costs, cap, stamp, seeds[i])
+        if crossed is None:
+            crew.ticket[0] = 0
+            workers = 1
+            if threads is None:
+                _walk_share(0, tables, pheromone, rule, crew.tabu_cells, crew.tabu_stamps,
+                            crew.move_mask, crew.cells, crew.dirs, crew.moves, crew.weights,
+                            crew.best_cells, crew.best_dirs, crew.best_ant, crew.lengths,
+                            crew.steps, tours.reached, tours.costs, cap, stamp, seeds[i],
+                            crew.ticket)
+            else:
+                workers = threads
+                _walk_in_parallel(threads, tables, pheromone, rule, crew.tabu_cells,
+                                  crew.tabu_stamps, crew.move_mask, crew.cells, crew.dirs,
+                                  crew.moves, crew.weights, crew.best_cells, crew.best_dirs,
+                                  crew.best_ant, crew.lengths, crew.steps, tours.reached,
+                                  tours.costs, cap, stamp, seeds[i], crew.ticket)
             for k in range(ants):
                 ints[8] += crew.steps[k]
             cheapest, worker = -1, -1
-            for w in range(crew.best_ant.shape[0]):
+            for w in range(workers):
                 k = crew.best_ant[w]
                 if k >= 0 and (cheapest < 0 or tours.costs[k] < tours.costs[cheapest]
                                or (tours.costs[k] == tours.costs[cheapest] and k < cheapest)):
@@ -215,7 +256,7 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
         else:
             ws = Workspace(crew.tabu_cells[0], crew.tabu_stamps[0], crew.move_mask,
                            crew.cells[0], crew.dirs[0], crew.moves[0], crew.weights[0],
-                           crew.crossed)
+                           crossed)
             pheromone, tours, cheapest, steps = construct(tables, pheromone, rule, ws, tours,
                                                           cap, stamp, seeds[i])
             ints[8] += steps
@@ -226,8 +267,8 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
                 it_len = b - a
         ints[4] = stamp + ants
         it_cost = tours.costs[cheapest] if cheapest >= 0 else np.inf
-        if cheapest >= 0 and run.ls_radius >= 0:
-            found, cost = corridor_search(tables, run.shape, it_cells[:it_len], run.ls_radius,
+        if corridor is not None and cheapest >= 0:
+            found, cost = corridor_search(tables, run.shape, it_cells[:it_len], corridor,
                                           run.cell_size, run.climb_weight, run.climb_abs)
             if found.shape[0] > 0 and cost < it_cost:
                 it_cells, it_dirs, it_len, it_cost = found, _moves_of(tables, found), \
@@ -237,8 +278,10 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
             if it_len > best_cells.shape[0]:
                 best_cells = np.empty(2 * it_len, np.int64)
                 best_dirs = np.empty(2 * it_len, np.int64)
-            best_cells[:it_len] = it_cells[:it_len]
-            best_dirs[:it_len - 1] = it_dirs[:it_len - 1]
+            for j in range(it_len):  # loops, not slices: see colony.ensure_row
+                best_cells[j] = it_cells[j]
+            for j in range(it_len - 1):
+                best_dirs[j] = it_dirs[j]
             ints[0], ints[1], ints[2], ints[3] = it_len, iteration + 1, 0, 0
             floats[0] = it_cost
             if run.bounded:
@@ -310,14 +353,29 @@ def new_progress() -> Progress:
 
 
 def worker_count(ants: int) -> int:
-    """How many workers walk an iteration's ants: one per thread numba runs, at most one
-    per ant."""
+    """How many workers may walk an iteration's ants: one per thread numba runs in this
+    thread (``numba.get_num_threads``), at most one per ant."""
     return max(1, min(int(ants), numba.get_num_threads()))
 
 
+@contextmanager
+def on_threads(threads: int):
+    """Run the block with numba's parallel loops on ``threads`` threads (in this thread
+    only; as before afterwards), the pool started first.  One thread: nothing changes."""
+    if threads <= 1:
+        yield
+        return
+    launch_threads()
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
 def launch_threads() -> None:
-    """Start numba's thread pool.  :func:`run_colony` loaded from numba's cache calls into
-    its parallel loop's library, which needs the pool started, even on a path that never
-    runs the loop."""
+    """Start numba's thread pool (before a parallel :func:`run_colony` is first called).
+    A run on one thread never starts it."""
     from numba.np.ufunc.parallel import _launch_threads
     _launch_threads()

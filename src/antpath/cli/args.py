@@ -8,6 +8,7 @@ import argparse
 import math
 import os
 import re
+import sys
 from pathlib import Path
 
 from ..colony.rules import COLONY_PARAMS, OPTIONAL_RULES, Param, flat_params
@@ -77,6 +78,16 @@ _NOTES: list[str] = []
 def note(message: str) -> None:
     """Queue a warning or note for stderr (printed by ``main`` unless the run fails)."""
     _NOTES.append(" ".join(str(message).split()))
+
+
+def compiling_note() -> None:
+    """Say at once, on stderr, why the first run waits: numba is compiling the kernels
+    (:func:`antpath.planners.warm_up` calls this when a compilation starts)."""
+    try:
+        print("antpath: compiling the planner's kernels for their first run here (once; "
+              "later runs load them from numba's disk cache)", file=sys.stderr, flush=True)
+    except (OSError, ValueError):  # stderr closed or full: the note is not worth failing
+        pass
 
 
 def take_notes() -> list[str]:

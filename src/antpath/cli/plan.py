@@ -43,6 +43,7 @@ from .args import (
     check_mission_targets,
     check_modifiers,
     colony_params,
+    compiling_note,
     figure_formats,
     nonneg_float,
     nonneg_int,
@@ -204,7 +205,7 @@ def run(args) -> bool:
         args, args.planner, is_colony=is_colony(args.planner)))
 
     # 5. solve (compiling the kernels is not timed), and never hand out a broken path
-    compile_s = warm_up(planner, problem)
+    warm_up(planner, problem, on_compile=None if args.quiet else compiling_note)
     with Progress(1, f"plan {args.planner}", quiet=args.quiet) as bar:
         result = planner.solve(problem, seed=args.seed, callback=bar.colony_callback())
         bar.advance()
@@ -214,10 +215,6 @@ def run(args) -> bool:
         print(summary(result), file=human)
         if benchmark is not None:
             print(benchmark_line(result, benchmark), file=human)
-    if compile_s > 1.0:
-        note(f"antpath: note: the first run of these kernels here took {compile_s:.1f} s "
-             f"to compile them (not counted above); later runs load them from numba's "
-             f"disk cache")
 
     # 6. the flyable path: smoothed, then exported
     smoothing = None

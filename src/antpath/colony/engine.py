@@ -70,6 +70,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _kernels
+from ..cores import free_cores
 from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
@@ -246,7 +247,8 @@ class AntColony:
         return f"AntColony(name={self.name!r}, ants={self.ants})"
 
     # ------------------------------------------------------------ solving
-    def solve(self, problem: Problem, *, seed: int | None = None, callback=None) -> Result:
+    def solve(self, problem: Problem, *, seed: int | None = None, callback=None,
+              threads: int | None = None) -> Result:
         """Run the colony on ``problem``.
 
         Parameters
@@ -258,6 +260,12 @@ class AntColony:
         callback : callable, optional
             ``callback(info)`` after each iteration with ``info`` a dict of ``iteration``,
             ``iterations`` and ``best_cost``; a true return value stops the run.
+        threads : int, optional
+            Walk the ants on this many threads (at most numba's threads and one per ant;
+            colonies with a local update or where every ant deposits walk them one by
+            one).  ``None``: as many as pay -- one unless an iteration is long enough to
+            share and other cores are free (see docs/architecture.md, "Threads").  The
+            result is the same for any number of threads.
 
         Returns
         -------
@@ -265,13 +273,23 @@ class AntColony:
             ``"solved"`` with the best path found, or ``"not_found"`` when no ant reached the
             goal (which proves nothing about reachability).
         """
-        return self._solve(problem, seed=seed, callback=callback)
+        return self._solve(problem, seed=seed, callback=callback, threads=threads)
 
-    def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None) -> Result:
+    def may_share_ants(self, problem: Problem) -> bool:
+        """Whether a run on ``problem`` may walk its ants on several threads (so that a
+        warm-up compiles that kernel too): the colony lets ants walk in shares, numba has
+        more than one thread here, and the first guess of an iteration's work is within a
+        factor 4 of :data:`PARALLEL_MIN_S`."""
+        work = _prior_moves(problem, self.ants) * _PRIOR_S_PER_MOVE
+        return (self.local_update is None and self.global_update.depositors != "all"
+                and 4 * work >= PARALLEL_MIN_S and _kernels.worker_count(self.ants) > 1)
+
+    def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None,
+               threads=None) -> Result:
         """:meth:`solve`; with ``trace`` a list, one iteration per compiled call and a record
         of each (:func:`_traced`) appended to it -- for tests of the fused loop."""
         started = time.perf_counter()
-        _check_solve_arguments(problem, callback)
+        _check_solve_arguments(problem, callback, threads)
         seed = resolve_seed(seed)
         params = self.get_params()
         if problem.start == problem.goal:
@@ -287,15 +305,13 @@ class AntColony:
         run = self._run_rule(problem, max_steps)
         pheromone = _kernels.new_pheromone(initial_pheromone)
         # a tour is a simple path, so its stack never holds more than the free cells
-        workers = _kernels.worker_count(self.ants) if run.parallel else 1
-        if workers == 1:  # one thread: the same tours, walked without a parallel loop
-            run = run._replace(parallel=False)
-        crew, tours = _new_crew(problem, min(max_steps, free_cells) + 1, self.ants, workers,
-                                max_steps if self.local_update is not None else 0)
+        stack = min(max_steps, free_cells) + 1
+        crossed = max_steps if self.local_update is not None else 0
+        pace = _Threads(run.parallel, self.ants, _prior_moves(problem, self.ants), threads)
+        crew, tours = _new_crew(problem, stack, self.ants, 1, crossed)
         progress = _kernels.new_progress()
         if self.guidance is not None:
             pheromone, progress = self._seeded(problem, pheromone, progress)
-        _kernels.launch_threads()
         iterations = self.stop.iterations
         history = np.empty((min(iterations, _SEED_BLOCK), len(_kernels.HISTORY)))
         rng = np.random.default_rng(seed)
@@ -304,6 +320,7 @@ class AntColony:
         # or Ctrl-C is heard; the first guesses 100 ns a move, or is one iteration under a
         # time limit
         budget = 0 if one_by_one else 1 if self.stop.time_limit is not None else _FIRST_BUDGET
+        corridor = run.ls_radius if run.ls_radius >= 0 else None
         done, stop_reason = 0, None
         while stop_reason is None and done < iterations:
             block = rng.integers(0, 2**63 - 1, dtype=np.int64,
@@ -316,17 +333,25 @@ class AntColony:
             first = done
             while stop_reason is None and done - first < block.shape[0]:
                 seeds = block[done - first:done - first + 1 if one_by_one else None]
-                t0, moves = time.perf_counter(), int(progress.ints[8])
+                threads = pace.next()
+                if threads > crew.best_ant.shape[0]:
+                    crew = _new_crew(problem, stack, self.ants, threads, crossed)[0]
+                t0, moves, before_it = time.perf_counter(), int(progress.ints[8]), done
                 before = _snapshot(pheromone) if trace is not None else None
-                pheromone, tours, progress = _kernels.run_colony(
-                    problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
-                    history, done, budget)
+                with _kernels.on_threads(threads):
+                    pheromone, tours, progress = _kernels.run_colony(
+                        problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
+                        history, done, budget, threads if threads > 1 else None,
+                        None if run.parallel else crew.crossed, corridor)
                 done = int(progress.ints[7])
+                elapsed = time.perf_counter() - t0
                 if trace is not None:
-                    trace.append(_traced(before, pheromone, tours, crew, run.parallel))
+                    trace.append(_traced(before, pheromone, tours, crew, run.parallel,
+                                         threads))
                 stop_reason = self._stop_reason(done, progress, started, callback)
+                pace.measured(elapsed, done - before_it, threads)
                 if budget:
-                    per_move = (time.perf_counter() - t0) / max(int(progress.ints[8]) - moves, 1)
+                    per_move = elapsed / max(int(progress.ints[8]) - moves, 1)
                     budget = max(1, int(0.02 / max(per_move, 1e-10)))
         stats = {"iterations": done, "best_iteration": int(progress.ints[1]),
                  "stop_reason": stop_reason or "iterations", "max_steps": max_steps,
@@ -481,6 +506,52 @@ def default_max_steps(n_free: int, octile: float) -> int:
     return int(min(2 * n_free, max(20_000, 1000 + 100 * math.ceil(octile))))
 
 
+#: An iteration's ants walk on several threads only when walking them on one takes at least
+#: this long: waking the sleeping threads and meeting them again costs tens of microseconds
+#: (benchmarks/busy.py measures where the threads start to pay), and on lab an iteration is
+#: about that much work.
+PARALLEL_MIN_S = 4e-4
+#: one thread's time per ant move before a run has measured its own (Moving AI Complex)
+_PRIOR_S_PER_MOVE = 2.5e-7
+
+
+def _prior_moves(problem: Problem, ants: int) -> float:
+    """A first guess at an iteration's moves: every ant walks the straight-line distance."""
+    a, b = np.asarray(problem.start), np.asarray(problem.goal)
+    return ants * max(1, int(np.abs(a - b).max()))
+
+
+class _Threads:
+    """How many threads each compiled call of a run walks its ants on.
+
+    One, unless the colony lets ants walk in shares (no local update, not every ant
+    depositing), an iteration is worth it (:data:`PARALLEL_MIN_S` of one thread's time,
+    guessed from the straight-line distance and then measured call by call) and other
+    cores are free right now (:func:`antpath.cores.free_cores`, at most numba's threads in
+    this thread and one per ant).  The choice changes no result: each tour depends on its
+    ant's seed alone.
+    """
+
+    def __init__(self, shares: bool, ants: int, prior_moves: float, fixed: int | None):
+        self.shares, self.ants, self.fixed = shares, ants, fixed
+        self.iteration_s = prior_moves * _PRIOR_S_PER_MOVE
+
+    def next(self) -> int:
+        if not self.shares:
+            return 1
+        if self.fixed is not None:
+            return min(self.fixed, _kernels.worker_count(self.ants))
+        if self.iteration_s < PARALLEL_MIN_S:
+            return 1
+        return free_cores(limit=_kernels.worker_count(self.ants))
+
+    def measured(self, seconds: float, iterations: int, threads: int) -> None:
+        """A call's wall time for ``iterations`` on ``threads`` threads (the threads'
+        time, one thread's estimate: an upper bound when they were not all busy)."""
+        if iterations > 0:
+            self.iteration_s = seconds * threads / iterations
+
+
 def _history_arrays(rows: np.ndarray) -> dict[str, np.ndarray]:
     """The Result's per-iteration arrays from the fused run's history rows."""
     arrays = {key: rows[:, i].copy() for i, key in enumerate(_kernels.HISTORY)}
@@ -490,11 +561,14 @@ def _history_arrays(rows: np.ndarray) -> dict[str, np.ndarray]:
     return arrays
 
 
-def _check_solve_arguments(problem, callback) -> None:
+def _check_solve_arguments(problem, callback, threads) -> None:
     if not isinstance(problem, Problem):
         raise InvalidParameterError(f"solve() needs a Problem, got {type(problem).__name__}")
     if callback is not None and not callable(callback):
         raise InvalidParameterError(f"callback must be callable, got {callback!r}")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(
+            threads, int | np.integer) or threads < 1):
+        raise InvalidParameterError(f"threads must be a whole number >= 1, got {threads!r}")
 
 
 #: the legal-move cache of each problem (:func:`antpath._kernels.candidate_weights`), kept
@@ -521,7 +595,8 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
                 best_cells=np.empty((workers, stack), np.int64),
                 best_dirs=np.empty((workers, stack), np.int64),
                 best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
-                steps=np.zeros(ants, np.int64), crossed=np.empty(crossed, np.int64))
+                steps=np.zeros(ants, np.int64), crossed=np.empty(crossed, np.int64),
+                ticket=np.zeros(8, np.int64))
     tours = _kernels.Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
                   offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
                   costs=np.empty(ants, np.float64))
@@ -535,14 +610,15 @@ def _snapshot(pheromone: Pheromone) -> tuple[dict, float]:
             float(pheromone.background))
 
 
-def _traced(before, pheromone: Pheromone, tours: Tours, crew: Crew, parallel: bool) -> dict:
+def _traced(before, pheromone: Pheromone, tours: Tours, crew: Crew, parallel: bool,
+            threads: int) -> dict:
     """One iteration's record for tests: the pheromone before and after, every ant's cost
     and arrival, and the tours that arrived (the cheapest only when ants walked in
     parallel)."""
     reached, costs = tours.reached.copy(), tours.costs.copy()
     arrived = []
     if parallel:
-        ks = [(int(k), w) for w, k in enumerate(crew.best_ant) if k >= 0]
+        ks = [(int(k), w) for w, k in enumerate(crew.best_ant[:threads]) if k >= 0]
         if ks:
             k, w = min(ks, key=lambda kw: (costs[kw[0]], kw[0]))
             n = int(crew.lengths[k])

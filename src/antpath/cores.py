@@ -1,0 +1,88 @@
+"""How many cores antpath may use, and how many of them are free right now.
+
+Every threaded part of antpath (the colony's ants, a tour's legs and its ants, a study's
+workers) asks here instead of counting cores itself.  Two numbers matter:
+
+- :func:`usable_cores`: the cores this process may run on -- its CPU affinity (``taskset``,
+  a container's cpuset) and a cgroup CPU quota (``docker --cpus``), not just the machine's
+  count.
+- :func:`free_cores`: the usable cores that no other program is using at this moment.  A
+  parallel loop that meets its threads at every iteration stalls for a whole time slice
+  whenever one of them waits behind another program (a simulator, SLAM, a browser, another
+  study), so antpath uses only the cores that are free: on a busy machine one thread is the
+  fastest choice (docs/benchmarks.md, ``benchmarks/busy.py``).
+
+"Free now" is read from the kernel's count of runnable tasks (``/proc/loadavg``, field 4:
+tasks running or waiting for a core at the moment of reading), less the thread that asks.
+It is one cheap sample (a few microseconds), taken where a choice is made; where there is no
+``/proc`` the one-minute load average stands in.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+__all__ = ["free_cores", "others_running", "usable_cores"]
+
+
+def _quota_cores() -> float:
+    """The cgroup v2 (``cpu.max``) or v1 (``cpu.cfs_quota_us``) CPU quota in cores, or inf."""
+    try:
+        quota, period = Path("/sys/fs/cgroup/cpu.max").read_text().split()[:2]
+        if quota != "max":
+            return int(quota) / int(period)
+    except (OSError, ValueError):
+        pass
+    try:
+        quota = int(Path("/sys/fs/cgroup/cpu/cpu.cfs_quota_us").read_text())
+        period = int(Path("/sys/fs/cgroup/cpu/cpu.cfs_period_us").read_text())
+        if quota > 0 and period > 0:
+            return quota / period
+    except (OSError, ValueError):
+        pass
+    return math.inf
+
+
+def usable_cores() -> int:
+    """The cores this process may run on: its affinity, capped by a cgroup CPU quota; at
+    least 1."""
+    try:
+        n = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        n = os.cpu_count() or 1
+    quota = _quota_cores()
+    if quota < n:
+        n = max(1, math.ceil(quota))
+    return max(1, n)
+
+
+def others_running() -> float:
+    """How many tasks besides the caller are running or waiting for a core now.
+
+    Linux: the runnable count of ``/proc/loadavg`` less the calling thread; elsewhere the
+    one-minute load average (which lags by tens of seconds); 0 when neither is known.
+    """
+    try:
+        with open("/proc/loadavg", "rb") as f:
+            field = f.read().split()[3]
+        return max(0.0, float(field.split(b"/")[0]) - 1.0)
+    except (OSError, IndexError, ValueError):
+        pass
+    try:
+        return max(0.0, os.getloadavg()[0] - 1.0)
+    except (AttributeError, OSError):
+        return 0.0
+
+
+def free_cores(limit: int | None = None) -> int:
+    """The usable cores not taken by other programs now, counting the caller's own; at least
+    1 and at most ``limit`` (when given).
+
+    With 2 usable cores: 2 on an idle machine, 1 with one other busy program, 1 with two.
+    """
+    n = usable_cores() - math.floor(others_running())
+    if limit is not None:
+        n = min(n, int(limit))
+    return max(1, n)
