@@ -304,23 +304,64 @@ def test_paper_reaches_the_optimum_in_95_percent_of_100_seeds(case):
     assert hits >= 95, f"{hits}/100 seeds reached the optimum"
 
 
-@pytest.mark.parametrize("name", ["paper", "paper_ls", "ant_colony_system"])
+def _run_record(r):
+    return (r.path.tolist(), r.cost, {k: v.tolist() for k, v in r.history.items()}, r.stats)
+
+
+@pytest.mark.parametrize("name", ["paper", "paper_ls", "guided", "ant_colony_system"])
 def test_the_result_is_the_same_for_any_number_of_threads(name):
-    numba = pytest.importorskip("numba")
+    """Forced thread counts (1, 2, 3 -- more threads than cores included) and the automatic
+    choice give the same run bit for bit: each tour depends on its ant's seed alone."""
     scene = ap.io.load_scene("lab")
     problem = ap.Problem(scene.grid, *scene.pairs["case2"])
-    before = numba.get_num_threads()
-    runs = []
-    try:
-        for threads in (1, before if before > 1 else 1, 2 if numba.config.NUMBA_NUM_THREADS >= 2
-                        else 1):
-            numba.set_num_threads(threads)
-            r = preset(name, iterations=12).solve(problem, seed=3)
-            runs.append((r.path.tolist(), r.cost, {k: v.tolist() for k, v in
-                                                   r.history.items()}))
-    finally:
-        numba.set_num_threads(before)
-    assert runs[0] == runs[1] == runs[2]
+    colony = preset(name, iterations=12)
+    runs = [_run_record(colony.solve(problem, seed=3, threads=t)) for t in (None, 1, 2, 3)]
+    assert runs[0] == runs[1] == runs[2] == runs[3]
+
+
+def test_threads_change_nothing_on_a_large_map_with_long_iterations():
+    """On a 40 x 40 x 10 map of random pillars the iterations are long enough to be shared
+    out automatically when cores are free; forced counts give the same run."""
+    rng = np.random.default_rng(7)
+    occ = np.zeros((40, 40, 10), bool)
+    for x, y in rng.integers(0, 40, size=(120, 2)):
+        occ[x, y, : rng.integers(3, 10)] = True
+    occ[0, 0, :] = occ[39, 39, :] = False
+    problem = ap.Problem(ap.VoxelGrid(occ), (0, 0, 0), (39, 39, 0))
+    colony = preset("paper", iterations=6)
+    runs = [_run_record(colony.solve(problem, seed=11, threads=t)) for t in (None, 1, 2, 4)]
+    assert runs[0] == runs[1] == runs[2] == runs[3]
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, True, "2"])
+def test_a_thread_count_that_is_not_a_positive_whole_number_is_refused(bad):
+    scene = ap.io.load_scene("lab")
+    problem = ap.Problem(scene.grid, *scene.pairs["case1"])
+    with pytest.raises(ap.InvalidParameterError, match="threads"):
+        preset("paper", iterations=2).solve(problem, seed=0, threads=bad)
+
+
+def test_lab_walks_on_one_thread_and_a_long_iteration_on_the_free_cores(monkeypatch):
+    """The automatic choice: lab's iterations are too short to share; a long one goes to the
+    cores that are free, and to one thread when other programs hold them."""
+    from antpath import _kernels, cores
+    from antpath.colony import engine
+
+    monkeypatch.setattr(_kernels, "worker_count", lambda ants: min(ants, 8))
+    monkeypatch.setattr(cores, "usable_cores", lambda: 4)
+    scene = ap.io.load_scene("lab")
+    lab = ap.Problem(scene.grid, *scene.pairs["case1"])
+    short = engine._Threads(True, 31, engine._prior_moves(lab, 31), None)
+    assert short.next() == 1
+    long = engine._Threads(True, 31, 1.0, None)
+    long.measured(seconds=0.02, iterations=10, threads=1)   # 2 ms an iteration
+    for others, threads in [(0, 4), (1, 3), (2.5, 2), (3, 1), (7, 1)]:
+        monkeypatch.setattr(cores, "others_running", lambda o=others: o)
+        assert long.next() == threads
+    monkeypatch.setattr(cores, "others_running", lambda: 0)
+    assert engine._Threads(False, 31, 1e9, None).next() == 1    # eq. 6: one by one
+    assert engine._Threads(True, 31, 0.0, 3).next() == 3        # forced
+    assert engine._Threads(True, 2, 0.0, 3).next() == 2         # at most one per ant
 
 
 # ------------------------------------------------------------------ eq. 6 after the walk

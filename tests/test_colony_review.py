@@ -425,8 +425,12 @@ def test_default_step_cap_lets_an_ant_through_a_long_corridor():
 
 # ================================================================== CLI
 def run(capsys, *argv):
+    """``main(argv)``'s exit code, stdout and stderr -- less the line that says kernels are
+    being compiled, which only a cold numba cache prints (whatever the machine's load)."""
     code = cli.main([str(a) for a in argv])
     out, err = capsys.readouterr()
+    err = "".join(line for line in err.splitlines(True)
+                  if not line.startswith("antpath: compiling"))
     return code, out, err
 
 

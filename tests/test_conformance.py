@@ -137,3 +137,26 @@ def test_result_records_seed_params_and_serialises(name):
         assert data["params"]["ants"] == SMALL["ants"]
         assert data["params"]["iterations"] == SMALL["iterations"]
         assert len(data["history"]["best_cost"]) == data["stats"]["iterations"]
+
+
+def test_warm_up_says_when_numba_compiles_and_stays_silent_when_it_does_not():
+    """``on_compile`` is called once, when a compilation starts (before the wait), and not
+    at all when every kernel is ready -- however long the warm-up takes."""
+    import numba
+
+    from antpath.planners import warm_up
+
+    @numba.njit  # never cached: its first call compiles
+    def fresh(x):
+        return x + 1
+
+    class Planner:
+        def solve(self, problem, *, seed=None):
+            fresh(1)
+            fresh(2.5)   # a second compilation in the same warm-up: still one call
+
+    said = []
+    warm_up(Planner(), lab("case1"), on_compile=lambda: said.append("first"))
+    assert said == ["first"]
+    warm_up(Planner(), lab("case1"), on_compile=lambda: said.append("again"))
+    assert said == ["first"]

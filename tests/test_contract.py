@@ -214,6 +214,9 @@ def test_a_full_stdout_never_costs_the_files(tmp_path):
         p = _cli(*ASTAR, "--out", out, stdout=full)
         _, err = p.communicate(timeout=60)
     assert p.returncode == 0
+    # a cold numba cache adds the line that says kernels are compiling; nothing else may
+    err = "".join(line for line in err.splitlines(True)
+                  if not line.startswith("antpath: compiling"))
     assert err.count("\n") == 1 and "stdout could not be written" in err
     assert json.loads(out.read_text())["status"] == "solved"
 
