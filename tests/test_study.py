@@ -525,3 +525,30 @@ def test_workers_share_the_cores_for_their_ants(monkeypatch):
         assert numba.get_num_threads() == numba.config.NUMBA_NUM_THREADS
     finally:
         numba.set_num_threads(before)
+
+
+def test_a_dask_worker_with_several_threads_runs_its_colonies_on_one():
+    """`dask worker --nthreads 2`: each Dask thread is taken to own a core, so the colony in
+    a task walks its ants on one thread; a single-threaded worker keeps its share."""
+    distributed = pytest.importorskip("distributed")
+    from antpath.study import tasks
+
+    assert not tasks._threaded_dask_worker()          # not on a worker at all
+    for nthreads, expected in ((2, True), (1, False)):
+        with distributed.LocalCluster(n_workers=1, threads_per_worker=nthreads,
+                                      processes=False, dashboard_address=":0",
+                                      silence_logs=logging.ERROR) as cluster, \
+                distributed.Client(cluster) as client:
+            assert client.submit(tasks._threaded_dask_worker, pure=False).result() \
+                is expected
+
+
+def test_run_batch_on_a_threaded_dask_worker_shares_one_thread(monkeypatch):
+    from antpath.study import tasks
+
+    shared = []
+    monkeypatch.setattr(tasks, "_threaded_dask_worker", lambda: True)
+    monkeypatch.setattr(tasks, "share_threads", shared.append)
+    assert tasks.run_batch([], [], threads=None) == []
+    assert tasks.run_batch([], [], threads=4) == []
+    assert shared == [1, 1]

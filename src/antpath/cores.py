@@ -24,7 +24,7 @@ import math
 import os
 from pathlib import Path
 
-__all__ = ["free_cores", "others_running", "usable_cores"]
+__all__ = ["Pace", "free_cores", "others_running", "usable_cores"]
 
 
 def _quota_cores() -> float:
@@ -86,3 +86,35 @@ def free_cores(limit: int | None = None) -> int:
     if limit is not None:
         n = min(n, int(limit))
     return max(1, n)
+
+
+class Pace:
+    """How many threads each round of a repeated parallel step uses (a colony's iterations).
+
+    Threads meet at the end of every round, and waking and meeting them costs tens of
+    microseconds (more for a Python thread pool), so a round is shared out only when one
+    thread would take at least ``min_round_s`` on it -- guessed up front (``round_s``), then
+    measured round by round -- and then only over the cores that are free now, at most
+    ``limit()`` (a callable, so that a limit that starts a thread pool is asked only when
+    threads may pay).  ``fixed`` forces a count instead (capped by ``limit()``).
+    """
+
+    def __init__(self, min_round_s: float, limit, *, round_s: float = 0.0,
+                 fixed: int | None = None):
+        self.min_round_s, self.limit, self.fixed = min_round_s, limit, fixed
+        self.round_s = round_s
+
+    def next(self) -> int:
+        """The threads for the next rounds."""
+        if self.fixed is not None:
+            return max(1, min(self.fixed, self.limit()))
+        if self.round_s < self.min_round_s:
+            return 1
+        return free_cores(limit=self.limit())
+
+    def measured(self, seconds: float, rounds: int, threads: int) -> None:
+        """``rounds`` took ``seconds`` on ``threads`` threads: one thread's time per round is
+        taken as ``seconds * threads / rounds`` (an upper bound when they were not all busy,
+        which errs towards keeping the threads)."""
+        if rounds > 0:
+            self.round_s = seconds * threads / rounds

@@ -70,7 +70,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _kernels
-from ..cores import free_cores
+from ..cores import Pace
 from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
@@ -307,7 +307,7 @@ class AntColony:
         # a tour is a simple path, so its stack never holds more than the free cells
         stack = min(max_steps, free_cells) + 1
         crossed = max_steps if self.local_update is not None else 0
-        pace = _Threads(run.parallel, self.ants, _prior_moves(problem, self.ants), threads)
+        pace = _pace(run.parallel, self.ants, _prior_moves(problem, self.ants), threads)
         crew, tours = _new_crew(problem, stack, self.ants, 1, crossed)
         progress = _kernels.new_progress()
         if self.guidance is not None:
@@ -521,35 +521,18 @@ def _prior_moves(problem: Problem, ants: int) -> float:
     return ants * max(1, int(np.abs(a - b).max()))
 
 
-class _Threads:
+def _pace(shares: bool, ants: int, prior_moves: float, fixed: int | None) -> Pace:
     """How many threads each compiled call of a run walks its ants on.
 
     One, unless the colony lets ants walk in shares (no local update, not every ant
     depositing), an iteration is worth it (:data:`PARALLEL_MIN_S` of one thread's time,
     guessed from the straight-line distance and then measured call by call) and other
-    cores are free right now (:func:`antpath.cores.free_cores`, at most numba's threads in
-    this thread and one per ant).  The choice changes no result: each tour depends on its
-    ant's seed alone.
+    cores are free right now (:class:`antpath.cores.Pace`; at most numba's threads in this
+    thread and one per ant).  The choice changes no result: each tour depends on its ant's
+    seed alone.
     """
-
-    def __init__(self, shares: bool, ants: int, prior_moves: float, fixed: int | None):
-        self.shares, self.ants, self.fixed = shares, ants, fixed
-        self.iteration_s = prior_moves * _PRIOR_S_PER_MOVE
-
-    def next(self) -> int:
-        if not self.shares:
-            return 1
-        if self.fixed is not None:
-            return min(self.fixed, _kernels.worker_count(self.ants))
-        if self.iteration_s < PARALLEL_MIN_S:
-            return 1
-        return free_cores(limit=_kernels.worker_count(self.ants))
-
-    def measured(self, seconds: float, iterations: int, threads: int) -> None:
-        """A call's wall time for ``iterations`` on ``threads`` threads (the threads'
-        time, one thread's estimate: an upper bound when they were not all busy)."""
-        if iterations > 0:
-            self.iteration_s = seconds * threads / iterations
+    return Pace(PARALLEL_MIN_S, lambda: _kernels.worker_count(ants),
+                round_s=prior_moves * _PRIOR_S_PER_MOVE, fixed=fixed if shares else 1)
 
 
 def _history_arrays(rows: np.ndarray) -> dict[str, np.ndarray]:

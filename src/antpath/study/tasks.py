@@ -21,6 +21,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import threading
 from dataclasses import dataclass
 
@@ -272,11 +273,29 @@ def run_batch(payloads, tasks, keep_results: bool = False,
     """Run ``tasks`` in this worker, in order (``payloads``: maps it may not hold yet), the
     colony's ants on ``threads`` threads (see :func:`share_threads`; None: as they are)."""
     with _LOCK:  # a Dask worker may run several threads; the caches are per process
+        if _threaded_dask_worker():
+            threads = 1  # its other threads are other tasks' cores
         if threads is not None:
             share_threads(threads)
         if payloads:
             install_maps(payloads)
         return [run_task(t, keep_result=keep_results) for t in tasks]
+
+
+def _threaded_dask_worker() -> bool:
+    """Whether this call runs in a Dask worker started with more than one thread
+    (``dask worker --nthreads 4``): each of its threads is taken to own a core, so a
+    colony there walks its ants on one thread."""
+    if "distributed" not in sys.modules:  # not on a Dask worker: don't import Dask
+        return False
+    try:
+        from distributed import get_worker
+
+        w = get_worker()
+    except (ImportError, ValueError):  # no worker here
+        return False
+    state = getattr(w, "state", w)
+    return int(getattr(state, "nthreads", getattr(w, "nthreads", 1)) or 1) > 1
 
 
 def share_threads(threads: int) -> None:

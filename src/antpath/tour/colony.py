@@ -23,7 +23,6 @@ number of threads -- unless it is stopped by ``time_limit``.
 from __future__ import annotations
 
 import math
-import os
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
@@ -31,6 +30,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from .. import _kernels
+from ..cores import Pace, free_cores, usable_cores
 from ..colony.rules import GlobalUpdate, LocalUpdate, MaxMinBounds, StopRule, Transition
 from ..errors import InvalidParameterError
 from .heldkarp import _matrix, held_karp
@@ -61,9 +61,14 @@ def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
     return np.ascontiguousarray(nn, dtype=np.int64)
 
 
+#: an iteration's ants go to several threads only when one thread takes this long on them:
+#: a Python thread pool costs about a hundred microseconds a round (``cores.Pace``)
+PARALLEL_MIN_S = 1e-3
+
+
 def _default_workers() -> int:
-    return max(1, min(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                      else (os.cpu_count() or 1), 8))
+    """The threads a tour's parallel work may use: the cores free now, at most 8."""
+    return free_cores(limit=8)
 
 
 @dataclass(frozen=True)
@@ -98,7 +103,8 @@ class TourColony:
         With ``depositors="iteration_best"``, the best-so-far tour deposits instead every
         this many iterations (Stützle & Hoos' schedule, simplified).
     workers : int or None
-        Threads the ants run on; ``None``: the machine's cores (up to 8).
+        Threads the ants run on; ``None``: as many as pay -- one while an iteration is
+        shorter than :data:`PARALLEL_MIN_S`, else the cores free now (up to 8).
     """
 
     ants: int = 20
@@ -167,9 +173,12 @@ class TourColony:
         local_tau0 = (lu.tau0 if lu is not None and lu.tau0 is not None
                       else gu.q / (n * nn_cost))
         rng = np.random.default_rng(seed)
-        workers = 1 if xi > 0 else (self.workers or _default_workers())
-        workers = min(workers, self.ants)
-        chunks = np.array_split(np.arange(self.ants), workers)
+        # the ants of an iteration on the threads that pay (one with a local update, which
+        # makes later ants see earlier ones); ``workers`` fixes the count
+        limit = min(8 if self.workers is None else self.workers, usable_cores(), self.ants)
+        pace = Pace(PARALLEL_MIN_S, lambda: limit,
+                    fixed=1 if xi > 0 else None if self.workers is None else self.workers)
+        workers = 1
         tours = np.zeros((self.ants, n), np.int64)
         costs = np.zeros(self.ants)
         best_tour, best_cost = None, math.inf
@@ -177,7 +186,7 @@ class TourColony:
         last_improved = last_restart = 0
         stop_reason = "iterations"
         it = 0
-        pool = ThreadPoolExecutor(workers) if workers > 1 else None
+        pool = None
         try:
             for it in range(1, self.stop.iterations + 1):
                 choice = tau ** tr.alpha * eta_pow if tr.alpha != 1.0 else tau * eta_pow
@@ -185,14 +194,20 @@ class TourColony:
                 args = (choice, nn, d, tr.q0)
                 tail = (tau, eta_pow, tr.alpha, xi, local_tau0, symmetric, self.max_segment,
                         self.local_search)
-                if pool is None:
+                threads, t_it = pace.next(), time.perf_counter()
+                if threads == 1:
                     _kernels.run_ants(*args, seeds, tours, costs, *tail)
                 else:
+                    pool = pool or ThreadPoolExecutor(limit)
+                    workers = max(workers, threads)
                     futures = [pool.submit(_kernels.run_ants, *args, seeds[c[0]:c[-1] + 1],
                                            tours[c[0]:c[-1] + 1], costs[c[0]:c[-1] + 1],
-                                           *tail) for c in chunks if len(c)]
+                                           *tail)
+                               for c in np.array_split(np.arange(self.ants), threads)
+                               if len(c)]
                     for f in futures:
                         f.result()
+                pace.measured(time.perf_counter() - t_it, 1, threads)
                 ib = int(np.argmin(costs))
                 if costs[ib] < best_cost * (1.0 - 1e-12):
                     best_cost = float(costs[ib])
