@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import subprocess
 import sys
@@ -91,11 +90,11 @@ def child(cases: list[str], seeds: int, scenarios: int, waypoints: int, cache: d
         where, name = case.split(":")
         if where == "lab":
             colony = preset(name)
-            out[case] = _timed_runs(lambda p, s: colony.solve(p, seed=s), lab, range(seeds))
+            out[case] = _timed_runs(lambda p, s, c=colony: c.solve(p, seed=s), lab, range(seeds))
         elif where == "complex":
             complex_ = cache["complex"] = complex_ or _complex_problems(ap, scenarios)
             colony = preset(name)
-            out[case] = _timed_runs(lambda p, s: colony.solve(p, seed=s), complex_[1],
+            out[case] = _timed_runs(lambda p, s, c=colony: c.solve(p, seed=s), complex_[1],
                                     range(2))
         elif where == "da1":
             if "da1" not in cache:
@@ -105,7 +104,7 @@ def child(cases: list[str], seeds: int, scenarios: int, waypoints: int, cache: d
                 cache["da1"] = [ap.Problem(grid, scen[i].start, scen[i].goal) for i in idx]
             problems = cache["da1"]
             colony = preset(name)
-            out[case] = _timed_runs(lambda p, s: colony.solve(p, seed=s), problems, range(1))
+            out[case] = _timed_runs(lambda p, s, c=colony: c.solve(p, seed=s), problems, range(1))
         elif where == "legs":
             from antpath.tour.legs import leg_matrix
             complex_ = cache["complex"] = complex_ or _complex_problems(ap, scenarios)
@@ -114,9 +113,13 @@ def child(cases: list[str], seeds: int, scenarios: int, waypoints: int, cache: d
             pick = free[np.random.default_rng(16).choice(len(free), waypoints, replace=False)]
             problem = ap.Problem(grid, tuple(pick[0]), tuple(pick[0]))
             names = [f"w{i}" for i in range(len(pick))]
-            out[case] = _timed_runs(lambda p, s: leg_matrix(p, pick, names), [problem],
-                                    range(1), warm=lambda p, s: leg_matrix(p, pick[:2],
-                                                                           names[:2]))
+            def legs(p, s, w=pick, n=names):
+                return leg_matrix(p, w, n)
+
+            def warm(p, s, w=pick[:2], n=names[:2]):
+                return leg_matrix(p, w, n)
+
+            out[case] = _timed_runs(legs, [problem], range(1), warm=warm)
     return out
 
 
@@ -265,7 +268,7 @@ def main(argv=None) -> int:
     rows = measure(cases, args)
     print()
     print(table(rows, cores))
-    print(f"\nload (1/5/15 min) per spinner count: " + "; ".join(
+    print("\nload (1/5/15 min) per spinner count: " + "; ".join(
         sorted({f"{r['spinners']}: {r['load_before']} -> {r['load_after']}" for r in rows})))
     print(f"total {time.perf_counter() - t0:.0f} s")
     if args.json:

@@ -12,6 +12,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from .atomic import fetch_add
 from .colony import (
     Tours,
     Workspace,
@@ -20,7 +21,6 @@ from .colony import (
     reset_pheromone,
     walk_ant,
 )
-from .atomic import fetch_add
 from .corridor import corridor_search
 
 #: The run's rules beside the ants' :class:`~.colony.TourRule`: persistence ρ, deposit

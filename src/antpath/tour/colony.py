@@ -30,8 +30,8 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from .. import _kernels
-from ..cores import Pace, free_cores, usable_cores
 from ..colony.rules import GlobalUpdate, LocalUpdate, MaxMinBounds, StopRule, Transition
+from ..cores import Pace, free_cores, usable_cores
 from ..errors import InvalidParameterError
 from .heldkarp import _matrix, held_karp
 
