@@ -49,7 +49,7 @@ def weights_at(problem, cell, *, rows=None, alpha=1.0, beta=5.0, tabu_cells=()):
     at = (u % t.px, (u // t.px) % (t.pxy // t.px), u // t.pxy)
     goal_at = (t.goal % t.px, (t.goal // t.px) % (t.pxy // t.px), t.goal // t.pxy)
     count = _kernels.candidate_weights(t, pheromone, rule, workspace, u, at, goal_at, 1, dirs,
-                                       w)
+                                       w, None)
     return count, {tuple(int(v) for v in np.add(cell, MOVES[d])): w[i]
                    for i, d in enumerate(dirs[:max(count, 0)])}
 
@@ -388,7 +388,7 @@ def test_local_update_after_the_walk_covers_every_crossed_edge_once_in_order():
             moves=np.empty(26, np.int64), weights=np.empty(26),
             crossed=np.empty(500, np.int64))
         n, ok, _, steps, n_crossed = _kernels.walk_one(
-            t, _kernels.new_pheromone(3.0), rule, ws, 500, 1, np.uint64(seed + 1))
+            t, _kernels.new_pheromone(3.0), rule, ws, 500, 1, np.uint64(seed + 1), None)
         assert ok
         crossed = ws.crossed[:n_crossed]
         edges = [(int(c) >> 5, int(c) & 31) for c in crossed]

@@ -408,7 +408,7 @@ def test_tabu_holds_for_every_stamp_a_long_run_reaches():
                                        np.zeros(n, np.uint32), cells, dirs,
                                        np.empty(26, np.int64), np.empty(26))
         top, ok, _, _, _ = _kernels.walk_ant(problem.tables, _kernels.new_pheromone(1.0), rule,
-                                             workspace, 199, stamp, np.uint64(7))
+                                             workspace, 199, stamp, np.uint64(7), None)
         assert ok
         assert len(set(cells[:top].tolist())) == top, f"revisits with stamp {stamp}"
 

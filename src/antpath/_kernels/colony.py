@@ -219,11 +219,12 @@ def _allowed_moves(tables, workspace, u, stamp, out_dirs):
 
 
 @njit(cache=True, inline="always")
-def _visibility(rule, at, goal_at, out_dirs, n, out_eta):
-    """eta**beta (or its log) of the ``n`` moves ``out_dirs`` from the cell at ``at``."""
+def _visibility(rule, guide, at, goal_at, out_dirs, n, out_eta):
+    """eta**beta (or its log) of the ``n`` moves ``out_dirs`` from the cell at ``at``: from
+    the distance table, or with ``guide`` (``rule.guide`` of a guided run, else ``None``,
+    which spares compiling the guided branch) from the coarse cost-to-go field."""
     ux, uy, uz = at
-    guide = rule.guide
-    if guide.shape[0] == 0:
+    if guide is None:
         table = rule.eta_pow_by_d2
         ex, ey, ez = ux - goal_at[0], uy - goal_at[1], uz - goal_at[2]
         for i in range(n):
@@ -289,7 +290,7 @@ def _times_pheromone(pheromone, rule, u, out_dirs, n, out_weights):
 
 @njit(cache=True, inline="always")
 def candidate_weights(tables, pheromone, rule, workspace, u, at, goal_at, stamp, out_dirs,
-                      out_weights):
+                      out_weights, guide):
     """Allowed moves out of ``u`` and their weights tau**alpha * eta**beta (paper eq. 4).
 
     A move is allowed when its target is free, not tabu (in the ant's tabu set under
@@ -319,7 +320,7 @@ def candidate_weights(tables, pheromone, rule, workspace, u, at, goal_at, stamp,
     """
     n = _allowed_moves(tables, workspace, u, stamp, out_dirs)
     if n > 0:
-        _visibility(rule, at, goal_at, out_dirs, n, out_weights)
+        _visibility(rule, guide, at, goal_at, out_dirs, n, out_weights)
         _times_pheromone(pheromone, rule, u, out_dirs, n, out_weights)
     return n
 
@@ -355,7 +356,7 @@ def choose(out_weights, n, q0, state):
 
 
 @njit(cache=True, inline="always")
-def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
+def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed, guide):
     """One ant's tour from ``tables.start`` (paper sec. 3.2), within ``max_steps`` moves.
 
     The tour is a stack in ``workspace.cells`` / ``dirs``; a dead end either pops it
@@ -395,7 +396,7 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
     while steps < max_steps:
         steps += 1
         n = candidate_weights(tables, pheromone, rule, workspace, u, (ux, uy, uz), goal_at,
-                              stamp, dirs, weights)
+                              stamp, dirs, weights, guide)
         if n == 0:
             if not backtrack or top == 0:
                 break
@@ -431,9 +432,9 @@ def walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def walk_one(tables, pheromone, rule, workspace, max_steps, stamp, seed):
+def walk_one(tables, pheromone, rule, workspace, max_steps, stamp, seed, guide):
     """:func:`walk_ant` as a call of its own, compiled without reference counting."""
-    return walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed)
+    return walk_ant(tables, pheromone, rule, workspace, max_steps, stamp, seed, guide)
 
 
 @njit(cache=True)
@@ -465,7 +466,7 @@ def _stored(tours, pos, n):
 
 
 @njit(cache=True)
-def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp, seeds):
+def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp, seeds, guide):
     """All ants of one iteration, one after another (eq. 6 makes later ants see earlier ones).
 
     Ant ``k`` walks with the seed ``seeds[k]`` and the tabu stamp ``first_stamp + k`` in the
@@ -483,7 +484,7 @@ def construct(tables, pheromone, rule, workspace, tours, max_steps, first_stamp,
     steps = 0
     for k in range(seeds.shape[0]):
         n, ok, c, s, n_crossed = walk_one(tables, pheromone, rule, workspace, max_steps,
-                                          first_stamp + k, seeds[k])
+                                          first_stamp + k, seeds[k], guide)
         if n_crossed:
             pheromone = local_update(pheromone, rule, workspace.crossed, n_crossed)
         steps += s

@@ -61,7 +61,7 @@ HISTORY = ("best_cost", "iteration_best_cost", "mean_cost", "n_reached", "tau_mi
 @njit(cache=True, nogil=True, _nrt=False)
 def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells, dirs,
                 moves, weights, best_cells, best_dirs, best_ant, lengths, steps, reached, costs,
-                cap, stamp, seeds, ticket):
+                cap, stamp, seeds, ticket, guide):
     """Worker ``w``'s ants of an iteration: it claims the next unwalked ant from the shared
     ``ticket[0]`` until none is left, keeping the cheapest of its tours (the first of equal
     costs: a worker's claims come in ant order).
@@ -78,7 +78,8 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
         k = fetch_add(ticket, 0, 1)
         if k >= ants:
             break
-        n, ok, c, s, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k])
+        n, ok, c, s, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k],
+                                  guide)
         steps[k] = s
         reached[k] = ok
         costs[k] = c
@@ -94,7 +95,7 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
 @njit(cache=True, parallel=True)
 def _walk_in_parallel(threads, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask,
                       cells, dirs, moves, weights, best_cells, best_dirs, best_ant, lengths,
-                      steps, reached, costs, cap, stamp, seeds, ticket):
+                      steps, reached, costs, cap, stamp, seeds, ticket, guide):
     """The ants of one iteration on ``threads`` threads, one :func:`_walk_share` each.
 
     No ant writes pheromone here (no local update), so each tour depends on its ant's seed
@@ -106,7 +107,7 @@ def _walk_in_parallel(threads, tables, pheromone, rule, tabu_cells, tabu_stamps,
     for w in prange(threads):
         _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, cells,
                     dirs, moves, weights, best_cells, best_dirs, best_ant, lengths, steps,
-                    reached, costs, cap, stamp, seeds, ticket)
+                    reached, costs, cap, stamp, seeds, ticket, guide)
 
 
 @njit(cache=True)
@@ -191,7 +192,7 @@ def _one_tour(cells, dirs, n, cost):
 
 @njit(cache=True)
 def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, history, first,
-               budget, threads, crossed, corridor):
+               budget, threads, crossed, corridor, guide):
     """Iterations ``first .. first + len(seeds) - 1`` of a colony run (0-based), ant ``k`` of
     the ``i``-th of them walking with seed ``seeds[i, k]``.
 
@@ -206,6 +207,8 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
       ``None``: in this thread, no parallel loop compiled or started.
     - ``corridor`` an int: the corridor local search of that radius on the iteration-best
       (:func:`~.corridor.corridor_search`); ``None``: none.
+    - ``guide`` the rule's coarse cost-to-go field (``rule.guide``) of a guided run;
+      ``None``: the paper's visibility 1 / d, and the guided branch is not compiled.
 
     Fills ``history[first + i]`` (columns :data:`HISTORY`) and stops early when the stop
     rule's target cost or patience is met (``progress.ints[6]``), or, with ``budget > 0``,
@@ -231,14 +234,14 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
                             crew.move_mask, crew.cells, crew.dirs, crew.moves, crew.weights,
                             crew.best_cells, crew.best_dirs, crew.best_ant, crew.lengths,
                             crew.steps, tours.reached, tours.costs, cap, stamp, seeds[i],
-                            crew.ticket)
+                            crew.ticket, guide)
             else:
                 workers = threads
                 _walk_in_parallel(threads, tables, pheromone, rule, crew.tabu_cells,
                                   crew.tabu_stamps, crew.move_mask, crew.cells, crew.dirs,
                                   crew.moves, crew.weights, crew.best_cells, crew.best_dirs,
                                   crew.best_ant, crew.lengths, crew.steps, tours.reached,
-                                  tours.costs, cap, stamp, seeds[i], crew.ticket)
+                                  tours.costs, cap, stamp, seeds[i], crew.ticket, guide)
             for k in range(ants):
                 ints[8] += crew.steps[k]
             cheapest, worker = -1, -1
@@ -258,7 +261,7 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
                            crew.cells[0], crew.dirs[0], crew.moves[0], crew.weights[0],
                            crossed)
             pheromone, tours, cheapest, steps = construct(tables, pheromone, rule, ws, tours,
-                                                          cap, stamp, seeds[i])
+                                                          cap, stamp, seeds[i], guide)
             ints[8] += steps
             it_cells, it_dirs, it_len = best_cells[:0].copy(), best_dirs[:0].copy(), 0
             if cheapest >= 0:

@@ -342,7 +342,8 @@ class AntColony:
                     pheromone, tours, progress = _kernels.run_colony(
                         problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
                         history, done, budget, threads if threads > 1 else None,
-                        None if run.parallel else crew.crossed, corridor)
+                        None if run.parallel else crew.crossed, corridor,
+                        rule.guide if self.guidance is not None else None)
                 done = int(progress.ints[7])
                 elapsed = time.perf_counter() - t0
                 if trace is not None:
