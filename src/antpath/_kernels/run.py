@@ -110,7 +110,7 @@ def _walk_in_parallel(threads, tables, pheromone, rule, tabu_cells, tabu_stamps,
                     reached, costs, cap, stamp, seeds, ticket, guide)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _block_sum(a, lo, n):
     """numpy's sum of a block of at most 128 values: sequential below 8, else 8 lanes
     added pairwise (the lanes are scalars: an array of them costs compile time)."""
@@ -141,10 +141,12 @@ def _block_sum(a, lo, n):
 
 
 @njit(cache=True)
-def _pairwise_sum(a, lo, n):
-    """numpy's pairwise summation of ``a[lo:lo + n]`` (``ndarray.sum``), bit for bit: blocks
-    of at most 128 summed in 8 lanes, halves (cut at a multiple of 8) added.  Written with
-    an explicit stack, as numba cannot load a recursive function from its cache."""
+def _pairwise_sum(a, n):
+    """numpy's pairwise summation of ``a[:n]`` (``ndarray.sum``), bit for bit: blocks of at
+    most 128 summed in 8 lanes, halves (cut at a multiple of 8) added.  Written with an
+    explicit stack, as numba cannot load a recursive function from its cache.  (No
+    constant argument: numba would compile a version for each literal value.)"""
+    lo = n - n  # 0, typed as n
     if n <= 128:
         return _block_sum(a, lo, n)
     node_lo = np.empty(128, np.int64)
@@ -323,7 +325,7 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
         row = history[iteration]
         row[0] = floats[0]
         row[1] = it_cost
-        row[2] = _pairwise_sum(finished, 0, n_reached) / n_reached if n_reached else np.nan
+        row[2] = _pairwise_sum(finished, np.int64(n_reached)) / n_reached if n_reached else np.nan
         row[3] = n_reached
         if bounded:
             row[4], row[5] = tau_min, tau_max
