@@ -384,6 +384,36 @@ def ours_runs(colony, problem, reps):
     return runs, times
 
 
+def in_turns(problem, peers, ours, ours_reps):
+    """Time the peers' runs and ours in turns, so that both see the same machine: turn
+    ``t`` runs every peer configuration's seed ``t`` (``peers``: label -> (reps, run(seed)
+    -> (path, cost))), then the next share of each of our colonies' ``ours_reps`` seeds.  A
+    load that comes and goes during the section then falls on both sides alike, and the
+    ratio of medians stays put between runs minutes apart (all of ours after all of a
+    peer's made it swing with the load).  Returns label -> (runs, times)."""
+    turns = max(reps for reps, _ in peers.values())
+    out = {label: ([], []) for label in [*peers, *ours]}
+    for colony in ours.values():
+        colony.solve(problem, seed=WARMUP_SEED)
+    seed = 0
+    for t in range(turns):
+        for label, (reps, run) in peers.items():
+            if t < reps:
+                (path, cost), dt = timed(run, t)
+                out[label][1].append(dt)
+                out[label][0].append(check(problem, path, cost) if path is not None
+                                     else (False, math.nan, "no path"))
+        share = ours_reps * (t + 1) // turns - seed
+        for label, colony in ours.items():
+            for s in range(seed, seed + share):
+                r, dt = timed_solve(colony, problem, s)
+                out[label][1].append(dt)
+                out[label][0].append(check(problem, r.path, r.cost) if r.status == "solved"
+                                     else (False, math.nan, r.status))
+        seed += share
+    return out
+
+
 def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
     print(f"\n## Ant colony against peer colonies ({ANTS} ants x {ITERATIONS} iterations)"
           f"\n\nload before: {load()}")
@@ -407,25 +437,24 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
         problem = lab_floor_problem(case)
         opt = ap.AStar().solve(problem).cost
         pmp_run(problem, WARMUP_SEED)
-        p_runs, p_times = [], []
-        for seed in range(pmp_reps):
-            (path, cost), dt = timed(pmp_run, problem, seed)
-            p_times.append(dt)
-            p_runs.append(check(problem, path, cost) if path is not None
-                          else (False, math.nan, "no path"))
-        ref = med(p_times)
-        rows = [peer_row("python-motion-planning ACO", "α 1, β 5, ρ_evap 0.7, Q 100",
-                         problem, opt, p_runs, p_times, pmp_reps)]
         paper_col = preset("paper", ants=ANTS, iterations=ITERATIONS)
         matched = preset("ant_system", ants=ANTS, iterations=ITERATIONS, alpha=ALPHA,
                          beta=BETA, rho=PERSISTENCE, q=Q, tau0=1.0, dead_end="discard",
                          max_steps=pmp_steps_cap(problem))
+        timed_runs = in_turns(problem, {"pmp": (pmp_reps, lambda seed, p=problem:
+                                                pmp_run(p, seed))},
+                              {"antpath paper": paper_col, "antpath ant_system": matched},
+                              ours_reps)
+        p_runs, p_times = timed_runs["pmp"]
+        ref = med(p_times)
+        rows = [peer_row("python-motion-planning ACO", "α 1, β 5, ρ_evap 0.7, Q 100",
+                         problem, opt, p_runs, p_times, pmp_reps)]
         res = {"optimum": opt, "pmp": {"runs": p_runs, "times_s": p_times}}
-        for label, colony, config in (
-                ("antpath paper", paper_col, "Table 1, strict"),
-                ("antpath ant_system", matched, "matched: all deposit, τ0 1, discard, "
-                                                f"{pmp_steps_cap(problem)} steps")):
-            runs, times = ours_runs(colony, problem, ours_reps)
+        for label, config in (
+                ("antpath paper", "Table 1, strict"),
+                ("antpath ant_system", "matched: all deposit, τ0 1, discard, "
+                                       f"{pmp_steps_cap(problem)} steps")):
+            runs, times = timed_runs[label]
             rows.append(peer_row(label, config, problem, opt, runs, times, ours_reps, ref))
             res[label] = {"runs": runs, "times_s": times}
         s, g = problem.start, problem.goal
@@ -444,15 +473,16 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
         paper_col = preset("paper", ants=ANTS, iterations=ITERATIONS)
         max_steps = paper_col.solve(problem, seed=WARMUP_SEED).stats["max_steps"]
         rows, res = [], {"optimum": opt, "graph_build_s": build_s}
+        ant_system = preset("ant_system", ants=ANTS, iterations=ITERATIONS)
+        timed_runs = in_turns(
+            problem,
+            {defaults: (routing_reps, lambda seed, d=defaults, p=problem, g=graph,
+                        m=max_steps: aco_routing_run(p, g, seed, m, d))
+             for defaults in (False, True)},
+            {"antpath paper": paper_col, "antpath ant_system": ant_system}, ours_reps)
         ref = None
         for defaults in (False, True):
-            runs, times = [], []
-            for seed in range(routing_reps):
-                (path, cost), dt = timed(aco_routing_run, problem, graph, seed, max_steps,
-                                         defaults)
-                times.append(dt)
-                runs.append(check(problem, path, cost) if path is not None
-                            else (False, math.nan, "solution ant stuck"))
+            runs, times = timed_runs[defaults]
             config = ("its defaults: α 0.7, β 0.3, evap 0.1" if defaults
                       else "α 1, β 5, evap 0.7")
             rows.append(peer_row("aco-routing", config + f", {max_steps} steps", problem, opt,
@@ -460,11 +490,9 @@ def section_peers(ours_reps: int, pmp_reps: int, routing_reps: int) -> dict:
             res["aco-routing defaults" if defaults else "aco-routing"] = \
                 {"runs": runs, "times_s": times}
             ref = med(times) if ref is None else min(ref, med(times))
-        for label, colony, config in (
-                ("antpath paper", paper_col, "Table 1, strict"),
-                ("antpath ant_system", preset("ant_system", ants=ANTS, iterations=ITERATIONS),
-                 "all deposit, strict")):
-            runs, times = ours_runs(colony, problem, ours_reps)
+        for label, config in (("antpath paper", "Table 1, strict"),
+                              ("antpath ant_system", "all deposit, strict")):
+            runs, times = timed_runs[label]
             rows.append(peer_row(label, config, problem, opt, runs, times, ours_reps, ref))
             res[label] = {"runs": runs, "times_s": times}
         print(f"\n3D: lab 10x10x5, {case}, strict corners, k = 1, optimum W {opt:.3f}; "
