@@ -9,6 +9,7 @@ from .grid import _MOVES, _coords, _legal, _lower_bound
 from .heap import _grow, _sift_down, _sift_up
 
 _INF = np.inf
+_NO_LIMIT = np.iinfo(np.int64).max
 
 
 # The search loops run in functions compiled without numba's reference counting
@@ -56,19 +57,22 @@ def _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, tar
                   g, parent, out, hf, hg, hn, touched, counters):
     """The loop of :func:`_search`: settle cells in order of ``g`` (+ the lower bound to
     ``tables.goal`` with ``use_heuristic``) until every cell of ``targets`` is settled, the
-    heap is empty, or the heap or ``touched`` may overflow in the next expansion.
+    heap is empty, the heap or ``touched`` may overflow in the next expansion, or
+    ``expanded`` reaches its limit (so a caller in Python can look at the clock or a
+    cancellation between two slices of one search: :func:`search_slice`).
 
     A settled target's cost goes to ``out``; ``parent`` (when not empty) records each
     cell's predecessor.  ``counters`` = (heap size, cells touched, targets remaining,
-    expanded), read and written back."""
+    expanded, expansion limit), read and written back."""
     (blocked, px, pxy, _, goal, move_offsets, check_offsets, check_counts,
      move_costs) = tables
     size, n_touched, remaining, expanded = counters[0], counters[1], counters[2], counters[3]
+    limit = counters[4]
     record = parent.shape[0] > 0
     gx, gy, gz = _coords(goal, px, pxy)
     ux = uy = uz = 0
     while size > 0 and remaining > 0:
-        if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0]:
+        if size + 26 > hf.shape[0] or n_touched + 26 > touched.shape[0] or expanded >= limit:
             break
         u, gu = hn[0], hg[0]
         size -= 1
@@ -140,7 +144,7 @@ def _search(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets, 
         h0 = _lower_bound(sx - gx, sy - gy, sz - gz, gz - sz, cell_size, climb_weight,
                           climb_abs)
     hf[0], hg[0], hn[0] = h0, 0.0, start
-    counters = np.array([1, 1, targets.shape[0], 0], np.int64)
+    counters = np.array([1, 1, targets.shape[0], 0, _NO_LIMIT], np.int64)
     while True:
         _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets,
                       state, g, parent, out, hf, hg, hn, touched, counters)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -66,6 +67,9 @@ class TourResult:
     leg_costs: np.ndarray = field(repr=False)
     stats: dict[str, Any] = field(default_factory=dict)
     history: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    #: where ``leg_costs`` is exact; False: a lower bound the order saw for a leg it never
+    #: flies (candidate legs only)
+    leg_exact: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def solved(self) -> bool:
@@ -93,6 +97,8 @@ class TourResult:
             "waypoints": self.waypoints, "start": list(self.start) if self.start else None,
             "closed": self.closed, "problem": self.problem.to_dict(),
             "leg_costs": self.leg_costs, "stats": self.stats,
+            "leg_exact": (self.leg_exact if self.leg_exact is not None
+                          else np.ones(np.shape(self.leg_costs), bool)),
         })
 
 
@@ -111,7 +117,9 @@ def _cells(waypoints) -> np.ndarray:
 def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
               cost: CostModel | None = None, corner: str = "strict", seed: int | None = 0,
               time_limit: float | None = None, method: str = "auto",
-              colony: TourColony | None = None, workers: int | None = None) -> TourResult:
+              colony: TourColony | None = None, workers: int | None = None,
+              legs: str = "auto", progress: Callable[[int, int], None] | None = None
+              ) -> TourResult:
     """Plan one flight that visits every waypoint once (and returns, when ``closed``).
 
     Parameters
@@ -130,7 +138,9 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     seed : int, optional
         The colony's seed (recorded also when Held-Karp solves the order).
     time_limit : float, optional
-        Seconds the colony may run.
+        Seconds the whole tour may take: the leg searches (stopped, with
+        :class:`~antpath.tour.legs.LegTimeLimit`, when they need longer) and then the
+        colony, which gets what is left.
     method : {"auto", "exact", "colony"}
         ``auto``: Held-Karp for small tours (up to 13 waypoints on an open tour with a
         start, 15 on a closed one), the colony beyond.
@@ -138,6 +148,14 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
         Default the ``mmas`` preset.
     workers : int, optional
         Threads for the leg searches and the ants; default the machine's cores.
+    legs : {"auto", "dijkstra", "astar", "candidates"}
+        How the exact legs are searched (:mod:`antpath.tour.legs`).  With candidate legs
+        the order is first found on a matrix whose other legs are lower bounds; every
+        bound the order uses is then searched and the order found again, until it uses
+        exact legs only (``stats["legs"]`` counts the rounds and the legs left as bounds,
+        ``leg_exact`` marks them).
+    progress : callable, optional
+        ``progress(done, total)`` after each leg search.
 
     Raises
     ------
@@ -167,19 +185,17 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     check_waypoints(grid, node_cells, node_names)
     cost = cost if cost is not None else CostModel()
     base = Problem(grid, node_cells[0], node_cells[0], cost=cost, corner=corner)
-    legs = leg_matrix(base, node_cells, node_names, workers=workers)
+    deadline = None if time_limit is None else t0 + float(time_limit)
+    legs = leg_matrix(base, node_cells, node_names, workers=workers, strategy=legs,
+                      deadline=deadline, progress=progress)
     col = colony or TOUR_PRESETS["mmas"]
     if workers is not None and colony is None:
         col = replace(col, workers=workers)
-    ordering = solve_order(legs.costs, start=0 if start is not None or closed else None,
-                           closed=closed, seed=seed, method=method, colony=col,
-                           time_limit=time_limit)
+    ordering, flights, rounds = _order_on_exact_legs(legs, start is not None, closed, seed,
+                                                     method, col, deadline)
     seq = [int(v) for v in ordering.sequence]
     offset = 1 if start is not None else 0
     order = [v - offset for v in seq if v >= offset]
-    flights = list(zip(seq[:-1], seq[1:], strict=True))
-    if closed and len(seq) > 1:
-        flights.append((seq[-1], seq[0]))
     t_paths = time.perf_counter()
     pieces, leg_w, leg_ends = [node_cells[seq[0]][None, :]], [], []
     n_path = 1
@@ -204,14 +220,49 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     stats = {"legs_s": legs.elapsed_s, "order_s": ordering.elapsed_s,
              "paths_s": time.perf_counter() - t_paths, "expanded": legs.expanded,
              "workers": legs.workers, "leg_matrix_symmetric": legs.symmetric,
+             "legs": {**legs.stats(), "lazy_rounds": rounds},
              "order_cost": ordering.cost, **ordering.stats}
     result = TourResult(
         "solved", order, path, float(sum(leg_w)), parts.length, parts.climb, leg_w,
         leg_ends, cells, tuple(int(v) for v in node_cells[0]) if start is not None else None,
         closed, flight, seed, params, time.perf_counter() - t0, legs.costs, stats,
-        ordering.history)
+        ordering.history, leg_exact=legs.exact.copy())
     validate_tour(result)
     return result
+
+
+def _flights(sequence, closed: bool) -> list[tuple[int, int]]:
+    seq = [int(v) for v in sequence]
+    flights = list(zip(seq[:-1], seq[1:], strict=True))
+    if closed and len(seq) > 1:
+        flights.append((seq[-1], seq[0]))
+    return flights
+
+
+def _order_on_exact_legs(legs, fixed_start: bool, closed: bool, seed, method, colony,
+                         deadline):
+    """The order, found again until every leg it flies is exact: ``(ordering, flights,
+    rounds)``.
+
+    With candidate legs some entries of ``legs.costs`` are lower bounds.  After each
+    order, the bounds it flies are searched (each can only rise) and the order is found
+    again on the updated matrix; it ends when the order flies exact legs only, so the
+    tour's cost is a sum of exact legs.  Every round makes at least one more leg exact, so
+    it ends.  With a full matrix this is one round.
+    """
+    rounds, order_s = 0, 0.0
+    while True:
+        limit = None
+        if deadline is not None:
+            limit = max(0.05, deadline - time.perf_counter())
+        ordering = solve_order(legs.costs, start=0 if fixed_start or closed else None,
+                               closed=closed, seed=seed, method=method, colony=colony,
+                               time_limit=limit)
+        rounds += 1
+        order_s += ordering.elapsed_s
+        flights = _flights(ordering.sequence, closed)
+        if not legs.make_exact(flights):
+            return replace(ordering, elapsed_s=order_s), flights, rounds
 
 
 def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:

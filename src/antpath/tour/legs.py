@@ -1,28 +1,57 @@
 """Exact legs between waypoints: the leg-cost matrix and the flown legs' paths.
 
-Row ``a`` of the matrix is one Dijkstra from waypoint ``a`` that stops once every later
-waypoint is settled (:func:`antpath._kernels.dijkstra_to_targets`); rows run on several
-threads, since the kernel releases the GIL.  Under the climb weight the cost of a -> b
-(ascent charged) is not that of b -> a, so the matrix is asymmetric; its lower triangle
-follows exactly from the upper one (see :func:`leg_matrix`).  A leg's path is an A* query on
-the same tables (:func:`antpath._kernels.best_first_search`), and its cost is the matrix's.
+Three ways to the same exact costs (``strategy``), chosen by the work they take:
+
+``dijkstra``
+    Row ``a`` is one Dijkstra from waypoint ``a`` that stops once every later waypoint is
+    settled.  It settles most of the map per row when the waypoints are spread out, but
+    serves every pair of a row at once: best when the waypoints are dense or the map is a
+    maze, where an A* explores as much as a Dijkstra.
+``astar``
+    One A* per unordered pair.  On a mostly open map an A* between two waypoints settles
+    a thin tube around the straight line -- on Moving AI's Complex a few thousand cells
+    against the seven million of a Dijkstra row.
+``candidates``
+    A* only for each waypoint's :data:`CANDIDATES` nearest (by the octile lower bound);
+    every other leg starts as that lower bound and is made exact only when a tour uses it
+    (lazy evaluation, as LKH's candidate sets): see :func:`antpath.tour.plan_tour`.
+``auto``
+    ``candidates`` beyond :data:`CANDIDATES_FROM` nodes; else A* for the pairs of the
+    first waypoint, then A* for the rest if the mean A* so far, times the pairs left, is
+    less work than a Dijkstra row over the map's free cells per waypoint -- else Dijkstra
+    rows.  The matrix records which ran (:attr:`LegMatrix.strategy`).
+
+Under the climb weight the cost of a -> b (ascent charged) is not that of b -> a, so the
+matrix is asymmetric; one search per unordered pair gives both (see :meth:`LegMatrix._set`).
+The searches run on threads, a slice at a time (:mod:`.leg_search`), so a time limit or an
+interrupt stops them within a fraction of a second.  A leg's path is an A* query on the
+same tables (:func:`antpath._kernels.best_first_search`), and its cost is the matrix's.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable
 
 import numpy as np
 
 from .. import _kernels
-from ..errors import InvalidProblemError
+from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
+from ..validate import PathInvalid
 from .colony import _default_workers
+from .leg_search import Job, LegTimeLimit, run_jobs
 
-__all__ = ["LegMatrix", "leg_matrix", "leg_path", "check_waypoints"]
+__all__ = ["CANDIDATES", "CANDIDATES_FROM", "LegMatrix", "LegTimeLimit", "STRATEGIES",
+           "check_waypoints", "leg_matrix", "leg_path"]
+
+STRATEGIES = ("auto", "dijkstra", "astar", "candidates")
+#: nearest waypoints (by the lower bound) whose legs ``candidates`` computes up front
+CANDIDATES = 10
+#: ``auto`` uses candidate legs beyond this many nodes
+CANDIDATES_FROM = 200
 
 
 class _Workspace(threading.local):
@@ -41,20 +70,188 @@ _WORKSPACE = _Workspace()
 
 class LegMatrix:
     """Leg costs between the nodes of a tour (``costs[a, b]``: a -> b) on one problem's
-    tables, and the time and work they took."""
+    tables, which of them are exact, and the time and work they took.
 
-    def __init__(self, problem: Problem, cells: np.ndarray, costs: np.ndarray,
-                 elapsed_s: float, expanded: int, workers: int):
+    ``exact[a, b]`` is False where ``costs[a, b]`` is still the octile lower bound (only
+    with the ``candidates`` strategy); :meth:`make_exact` searches such legs.
+    """
+
+    def __init__(self, problem: Problem, cells: np.ndarray, names, *, workers: int,
+                 strategy: str, requested: str, deadline: float | None = None,
+                 progress: Callable[[int, int], None] | None = None):
         self.problem = problem
         self.cells = cells
-        self.costs = costs
-        self.elapsed_s = elapsed_s
-        self.expanded = expanded
+        self.names = list(names)
+        self.flat = problem.to_flat(cells).reshape(-1).astype(np.int64)
         self.workers = workers
+        self.strategy = strategy
+        self.requested = requested
+        self.deadline = deadline
+        self.elapsed_s = 0.0
+        self.expanded = 0
+        self.searches = 0
+        self.probe: dict | None = None
+        self._progress = progress
+        self._done = self._total = 0
+        self._lock = threading.Lock()
+        n = len(cells)
+        grid, cost = problem.grid, problem.cost
+        self.costs = _kernels.lower_bounds(self.flat, problem.tables.px, problem.tables.pxy,
+                                           grid.cell_size, cost.climb_weight,
+                                           cost.climb == "abs")
+        self.exact = self.flat[:, None] == self.flat[None, :]  # a cell to itself: 0
+        self.costs[self.exact] = 0.0
+        self._z = cells[:, 2].astype(float) * grid.cell_size if n else np.zeros(0)
+        self._k = cost.climb_weight if cost.climb == "ascent" else 0.0
 
     @property
     def symmetric(self) -> bool:
         return bool(np.array_equal(self.costs, self.costs.T))
+
+    @property
+    def complete(self) -> bool:
+        """Every leg exact."""
+        return bool(self.exact.all())
+
+    def stats(self) -> dict:
+        """What the record says about the legs."""
+        n = len(self.cells)
+        pairs = n * (n - 1) // 2
+        bound = int((~self.exact).sum())
+        out = {"strategy": self.strategy, "requested": self.requested,
+               "searches": self.searches, "pairs": pairs, "lower_bound_legs": bound,
+               "exact_legs": n * (n - 1) - bound, "workers": self.workers}
+        if self.probe is not None:
+            out["probe"] = self.probe
+        return out
+
+    # ------------------------------------------------------------------ progress
+    def _grow_total(self, k: int) -> None:
+        self._total += k
+        if self._progress is not None:
+            self._progress(self._done, self._total)
+
+    def _advance(self, k: int) -> None:
+        with self._lock:
+            self._done += k
+            if self._progress is not None:
+                self._progress(self._done, self._total)
+
+    # ------------------------------------------------------------------ searches
+    def _set(self, a: int, b: int, w: float) -> None:
+        """The exact W(a -> b) and, from it, W(b -> a).
+
+        Legality is symmetric, and a path reversed keeps its length L while its ascent
+        becomes its descent, ascent - descent being the net climb dz of any path from a to
+        b; so W(b -> a) = W(a -> b) - k dz cell_size under "ascent" and W(b -> a) =
+        W(a -> b) under "abs": one search per pair suffices.
+        """
+        self.costs[a, b] = w
+        self.costs[b, a] = w - self._k * (self._z[b] - self._z[a])
+        self.exact[a, b] = self.exact[b, a] = True
+
+    def _run(self, jobs, stop_when=None):
+        self._grow_total(len(jobs))
+        results, expanded = run_jobs(self.problem, jobs, workers=self.workers,
+                                     deadline=self.deadline, progress=self._advance,
+                                     stop_when=stop_when)
+        self.expanded += expanded
+        self.searches += sum(r is not None for r in results)
+        return results
+
+    def make_exact(self, pairs) -> int:
+        """Search the legs ``pairs`` ((a, b) node pairs; either direction) not yet exact,
+        one A* per unordered pair; returns how many were searched.
+
+        Raises
+        ------
+        InvalidProblemError
+            When some node cannot reach another (walled in), naming it.
+        LegTimeLimit
+            When the deadline passes first.
+        """
+        todo = sorted({(min(a, b), max(a, b)) for a, b in pairs if not self.exact[a, b]})
+        if not todo:
+            return 0
+        t0 = time.perf_counter()
+        jobs = [Job(int(self.flat[a]), np.array([self.flat[b]], np.int64), True)
+                for a, b in todo]
+        results = self._run(jobs, stop_when=lambda i, out: not np.isfinite(out[0]))
+        for (a, b), out in zip(todo, results, strict=True):
+            if out is not None and np.isfinite(out[0]):
+                self._set(a, b, float(out[0]))
+        if any(out is not None and not np.isfinite(out[0]) for out in results):
+            self._walled_in()
+        self.elapsed_s += time.perf_counter() - t0
+        return len(todo)
+
+    def _dijkstra_rows(self, rows) -> None:
+        """Row ``i`` for each ``i`` of ``rows``: one Dijkstra to the waypoints after it."""
+        flat = self.flat
+        jobs, later = [], []
+        for i in rows:
+            targets = np.unique(flat[i + 1:])
+            later.append(targets)
+            jobs.append(Job(int(flat[i]), targets, False))
+        for i, targets, dist in zip(rows, later, self._run(jobs), strict=True):
+            row = dist[np.searchsorted(targets, flat[i + 1:])]
+            for j, w in zip(range(i + 1, len(flat)), row, strict=True):
+                if flat[j] != flat[i]:
+                    self._set(i, j, float(w))
+
+    def _first_row(self) -> np.ndarray:
+        """Row 0 to every node, checking that each can be reached (else the one line that
+        names the walled-in ones)."""
+        targets, where = np.unique(self.flat, return_inverse=True)
+        (dist,) = self._run([Job(int(self.flat[0]), targets, False)])
+        first = dist[where.reshape(-1)]
+        reach = np.isfinite(first)
+        if not reach.all():
+            n = len(self.flat)
+            cut = [i for i in range(n) if not reach[i]]
+            if 2 * len(cut) > n:  # the first one is the one walled in
+                cut = [i for i in range(n) if reach[i]]
+            what = ", ".join(f"{self.names[i]} ({_fmt(self.cells[i])})" for i in cut)
+            raise InvalidProblemError(f"unreachable: {what} cannot be reached from the "
+                                      f"other waypoints (walled in)")
+        return first
+
+    def _walled_in(self) -> None:
+        """An A* found a pair that cannot reach each other: name who is walled in."""
+        self._first_row()
+        raise PathInvalid("an A* leg found no path where the Dijkstra from the first "
+                          "waypoint reaches every waypoint")
+
+    # ------------------------------------------------------------------ strategies
+    def candidate_pairs(self, k: int = CANDIDATES) -> list[tuple[int, int]]:
+        """Each node's ``k`` nearest by the lower bound (both directions counted)."""
+        n = len(self.flat)
+        near = self.costs + self.costs.T
+        np.fill_diagonal(near, np.inf)
+        k = min(k, n - 1)
+        idx = np.argsort(near, axis=1, kind="stable")[:, :k]
+        return sorted({(min(a, int(b)), max(a, int(b))) for a in range(n) for b in idx[a]})
+
+    def _auto(self) -> None:
+        """A* for the first node's legs, then A* or Dijkstra rows for the rest, whichever
+        the A*s so far say is less work (see the module docstring)."""
+        n = len(self.flat)
+        before = self.expanded
+        probe = [(0, j) for j in range(1, n)]
+        searched = self.make_exact(probe)
+        mean = (self.expanded - before) / max(1, searched)
+        left = int((~self.exact[1:, 1:]).sum()) // 2
+        grid = self.problem.grid
+        free = int(np.prod(grid.shape)) - grid.n_occupied
+        dijkstra = free * max(0, n - 2)
+        self.probe = {"astar_pairs": searched, "astar_mean_expanded": mean,
+                      "estimated_astar": mean * left, "estimated_dijkstra": dijkstra}
+        if mean * left <= dijkstra:
+            self.strategy = "astar"
+            self.make_exact([(a, b) for a in range(1, n) for b in range(a + 1, n)])
+        else:
+            self.strategy = "dijkstra"
+            self._dijkstra_rows(list(range(1, n - 1)))
 
 
 def _fmt(cell) -> str:
@@ -73,64 +270,57 @@ def check_waypoints(grid: VoxelGrid, cells, names) -> None:
             raise InvalidProblemError(f"{name} {_fmt(c)} is inside an obstacle")
 
 
-def _row(problem: Problem, source_flat: int, targets: np.ndarray):
-    state, g, _ = _WORKSPACE.get(problem.blocked.shape[0])
-    tables = problem.tables._replace(start=source_flat)
-    return _kernels.dijkstra_to_targets(tables, targets, state, g)
+def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
+               strategy: str = "auto", deadline: float | None = None,
+               progress: Callable[[int, int], None] | None = None,
+               candidates: int = CANDIDATES) -> LegMatrix:
+    """Leg costs between ``cells`` under ``problem``'s moves, corner rule and cost.
 
-
-def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None) -> LegMatrix:
-    """Exact leg costs between ``cells`` under ``problem``'s moves, corner rule and cost.
+    Parameters
+    ----------
+    strategy : {"auto", "dijkstra", "astar", "candidates"}
+        How the exact legs are searched (module docstring); with ``candidates`` only each
+        node's ``candidates`` nearest legs are exact, the rest lower bounds.
+    deadline : float, optional
+        A ``time.perf_counter()`` value by which the searches must be done.
+    progress : callable, optional
+        ``progress(done, total)`` after each search (total grows as searches are added).
 
     Raises
     ------
     InvalidProblemError
         When some cells cannot reach the others (walled in), naming them.
+    LegTimeLimit
+        When ``deadline`` passes before the searches are done.
     """
     t0 = time.perf_counter()
+    if strategy not in STRATEGIES:
+        raise InvalidParameterError(f"leg strategy must be one of {', '.join(STRATEGIES)}, "
+                                    f"got {strategy!r}")
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 3)
     check_waypoints(problem.grid, cells, names)
-    flat = problem.to_flat(cells).reshape(-1)
-    targets, where = np.unique(flat, return_inverse=True)
     n = len(cells)
-    workers = max(1, min(workers or _default_workers(), n))
-    # the first row alone: it shows which cells are cut off before the others are searched
-    first, expanded = _row(problem, int(flat[0]), targets)
-    reach = np.isfinite(first[where])
-    if not reach.all():
-        cut = [i for i in range(n) if not reach[i]]
-        if 2 * len(cut) > n:  # the first one is the one walled in
-            cut = [i for i in range(n) if reach[i]]
-        what = ", ".join(f"{names[i]} ({_fmt(cells[i])})" for i in cut)
-        raise InvalidProblemError(f"unreachable: {what} cannot be reached from the other "
-                                  f"waypoints (walled in)")
-    costs = np.full((n, n), np.nan)
-    costs[0] = first[where]
-    # One search per pair suffices: legality is symmetric and a path reversed keeps its
-    # length L while its ascent becomes its descent, ascent - descent being the net climb
-    # dz of any path from a to b; so W(b -> a) = W(a -> b) - k dz cell_size under "ascent"
-    # and W(b -> a) = W(a -> b) under "abs".  Row i searches only the waypoints after i.
-    z = cells[:, 2].astype(float) * problem.grid.cell_size
-    k = problem.cost.climb_weight if problem.cost.climb == "ascent" else 0.0
-
-    def row(i):
-        later = np.unique(flat[i + 1:])
-        return i, later, _row(problem, int(flat[i]), later)
-
-    todo = [i for i in range(1, n - 1)]
-    if workers > 1 and len(todo) > 1:
-        with ThreadPoolExecutor(workers) as pool:
-            rows = list(pool.map(row, todo))
-    else:
-        rows = [row(i) for i in todo]
-    for i, later, (dist, exp) in rows:
-        expanded += int(exp)
-        costs[i, i + 1:] = dist[np.searchsorted(later, flat[i + 1:])]
-    for i in range(n):
-        for j in range(i + 1, n):
-            costs[j, i] = costs[i, j] - k * (z[j] - z[i])
-    np.fill_diagonal(costs, 0.0)
-    return LegMatrix(problem, cells, costs, time.perf_counter() - t0, int(expanded), workers)
+    workers = max(1, min(workers or _default_workers(), max(1, n * (n - 1) // 2)))
+    chosen = strategy
+    if strategy == "auto" and n > CANDIDATES_FROM:
+        chosen = "candidates"
+    legs = LegMatrix(problem, cells, names, workers=workers, strategy=chosen,
+                     requested=strategy, deadline=deadline, progress=progress)
+    if n > 1:
+        if chosen == "dijkstra":
+            first = legs._first_row()
+            for j in range(1, n):
+                if legs.flat[j] != legs.flat[0]:
+                    legs._set(0, j, float(first[j]))
+            legs._dijkstra_rows(list(range(1, n - 1)))
+        elif chosen == "astar":
+            legs.make_exact([(a, b) for a in range(n) for b in range(a + 1, n)])
+        elif chosen == "candidates":
+            legs.make_exact(legs.candidate_pairs(candidates))
+        else:
+            legs._auto()
+    legs.elapsed_s = time.perf_counter() - t0
+    return legs
 
 
 def leg_path(problem: Problem, a, b) -> np.ndarray:

@@ -1,0 +1,158 @@
+"""The leg searches of a tour run on threads, a slice at a time.
+
+Each job is one exact search on a problem's tables: a Dijkstra from a waypoint to a set of
+targets (a row of the leg matrix) or an A* from one waypoint to another (one leg).  The
+compiled kernel (:func:`antpath._kernels.search_slice`) releases the GIL and returns every
+:data:`SLICE` expansions, so between two slices a thread looks at the clock (a time
+limit), at a stop request (another job failed, the caller was interrupted) -- and stops
+within a fraction of a second instead of finishing a search that may take minutes.
+
+The threads are daemon threads: a command interrupted by Ctrl-C exits at once, without
+waiting for a search that nobody will read (a ``ThreadPoolExecutor``'s threads are joined
+when the interpreter exits, which kept ``antpath tour`` running for minutes after Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _kernels
+from ..errors import InvalidParameterError
+from ..problem import Problem
+
+__all__ = ["SLICE", "Job", "LegTimeLimit", "run_jobs"]
+
+#: expansions per slice: about 0.05-0.2 s of one core on a big map
+SLICE = 200_000
+
+
+class LegTimeLimit(InvalidParameterError):
+    """The leg searches did not finish within the run's time limit."""
+
+
+class _Stopped(Exception):
+    """A job was stopped between two slices (the run is being abandoned)."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One search: from flat cell ``source`` to the sorted, unique flat ``targets``; A*
+    (``heuristic``, one target) or Dijkstra."""
+
+    source: int
+    targets: np.ndarray
+    heuristic: bool
+
+
+class _Workspace:
+    """One thread's arrays, as long as the problem's padded grid: ``state`` (all zero
+    between searches) and ``g``."""
+
+    def __init__(self, n: int):
+        self.state = np.zeros(n, np.uint8)
+        self.g = np.empty(n, np.float64)
+
+
+def _search(problem: Problem, job: Job, ws: _Workspace, should_stop) -> tuple[np.ndarray, int]:
+    cost = problem.cost
+    tables = problem.tables._replace(start=job.source, goal=int(job.targets[0]))
+    args = (problem.grid.cell_size, cost.climb_weight, cost.climb == "abs", job.heuristic,
+            job.targets, ws.state, ws.g)
+    out, hf, hg, hn, touched, counters = _kernels.begin_search(tables, *args)
+    while True:
+        hf, hg, hn, touched = _kernels.search_slice(tables, *args, out, hf, hg, hn, touched,
+                                                    counters, SLICE)
+        if counters[5]:
+            return out, int(counters[3])
+        if should_stop():
+            _kernels.abandon(ws.state, touched, counters)
+            raise _Stopped
+
+
+def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
+             deadline: float | None = None, progress: Callable[[int], None] | None = None,
+             stop_when: Callable[[int, np.ndarray], bool] | None = None,
+             ) -> tuple[list, int]:
+    """Run ``jobs`` on up to ``workers`` threads; returns ``(results, expanded)``.
+
+    ``results[i]`` is job i's array of target costs (``inf`` where unreachable), or None
+    for a job never finished because ``stop_when(i, costs)`` returned True for an earlier
+    result (e.g. a waypoint found unreachable: the rest is moot).  ``progress(1)`` is
+    called after each job, in whichever thread ran it.  ``deadline`` is a
+    ``time.perf_counter()`` value.
+
+    Raises
+    ------
+    LegTimeLimit
+        When the deadline passes first (the unfinished searches are stopped).
+    """
+    results: list = [None] * len(jobs)
+    if not jobs:
+        return results, 0
+    lock = threading.Lock()
+    stop = threading.Event()
+    state = {"next": 0, "expanded": 0, "late": False}
+    errors: list[BaseException] = []
+    n_cells = problem.blocked.shape[0]
+
+    def should_stop() -> bool:
+        if stop.is_set():
+            return True
+        if deadline is not None and time.perf_counter() > deadline:
+            state["late"] = True
+            stop.set()
+            return True
+        return False
+
+    def work() -> None:
+        ws = None
+        while True:
+            with lock:
+                i = state["next"]
+                state["next"] += 1
+            if i >= len(jobs) or should_stop():
+                return
+            if ws is None:
+                ws = _Workspace(n_cells)
+            try:
+                out, expanded = _search(problem, jobs[i], ws, should_stop)
+            except _Stopped:
+                return
+            except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
+                errors.append(exc)
+                stop.set()
+                return
+            results[i] = out
+            with lock:
+                state["expanded"] += expanded
+            if stop_when is not None and stop_when(i, out):
+                stop.set()
+            if progress is not None:
+                progress(1)
+
+    n = max(1, min(int(workers), len(jobs)))
+    if n == 1:
+        work()
+    else:
+        threads = [threading.Thread(target=work, name=f"antpath-legs-{k}", daemon=True)
+                   for k in range(n)]
+        try:
+            for t in threads:
+                t.start()
+            for t in threads:
+                while t.is_alive():
+                    t.join(0.1)
+        finally:  # an interrupt in the caller's thread: the searches stop at their next slice
+            stop.set()
+    if errors:
+        raise errors[0]
+    if state["late"]:
+        done = sum(r is not None for r in results)
+        raise LegTimeLimit(f"the leg searches did not finish within the time limit "
+                           f"({done} of {len(jobs)} searches done)")
+    return results, int(state["expanded"])
