@@ -46,11 +46,11 @@ class Progress:
     """
 
     def __init__(self, total: int, description: str = "", *, enabled: bool | None = None,
-                 quiet: bool = False):
+                 quiet: bool = False, unit: str = "run"):
         self.enabled = progress_enabled(quiet) if enabled is None else bool(enabled)
         self._bar = tqdm(total=total, desc=description, disable=not self.enabled,
                          delay=DELAY_S, file=sys.stderr, leave=False, dynamic_ncols=True,
-                         unit="run")
+                         unit=unit)
         self.label = ""
         self.done = 0   #: steps advanced so far (counted even when the bar is hidden)
 
@@ -72,6 +72,16 @@ class Progress:
     def advance(self, n: int = 1) -> None:
         self.done += n
         self._bar.update(n)
+
+    def update_to(self, done: int, total: int) -> None:
+        """Show ``done`` of ``total`` steps (a total that grows as work is found): the
+        ``progress(done, total)`` callback of :func:`antpath.tour.plan_tour`."""
+        if self._bar.total != total:
+            self._bar.total = total
+        step = done - self.done
+        self.done = done
+        if step:
+            self._bar.update(step)
 
     def colony_callback(self) -> Callable[[dict], None]:
         """A ``callback(info)`` for a colony's ``solve`` that reports iteration and best W."""

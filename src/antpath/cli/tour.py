@@ -22,10 +22,12 @@ from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
 from ..io.tsplib import read_tsplib, tour_length
 from ..problem import CORNER_RULES
+from ..progress import Progress
 from ..result import to_json
 from ..smoothing import SMOOTHERS
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
 from ..tour.api import smooth_tour
+from ..tour.legs import STRATEGIES
 from ..tour.order import METHODS
 from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
@@ -66,7 +68,14 @@ def add_parser(sub) -> None:
                    help="climb height h: total ascent (default) or total |dz|")
     p.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
     p.add_argument("--time-limit", type=positive_float, metavar="T",
-                   help="seconds the ordering colony may run (default: until it stagnates)")
+                   help="seconds the tour may take: the leg searches, then the ordering "
+                        "colony with what is left (default: no limit; the colony stops "
+                        "when it stagnates)")
+    p.add_argument("--legs", choices=STRATEGIES, default="auto",
+                   help="how the exact legs are searched: auto (default: chosen from the "
+                        "map and the waypoint count), dijkstra (one search per waypoint), "
+                        "astar (one per pair) or candidates (each waypoint's nearest, the "
+                        "rest when a tour uses them)")
     p.add_argument("--method", choices=METHODS, default="auto",
                    help="ordering: auto (Held-Karp for small tours, else the colony), exact "
                         "or colony")
@@ -162,10 +171,12 @@ def run(args) -> bool:
     colony = TOUR_PRESETS[args.preset]
     if args.workers:
         colony = replace(colony, workers=args.workers)
-    tour = plan_tour(grid, waypoints, start=args.start, closed=not args.open,
-                     cost=CostModel(climb_weight=args.climb_weight, climb=args.climb),
-                     corner=args.corner, seed=args.seed, time_limit=args.time_limit,
-                     method=args.method, colony=colony, workers=args.workers or None)
+    with Progress(0, "legs", quiet=args.quiet, unit="search") as bar:
+        tour = plan_tour(grid, waypoints, start=args.start, closed=not args.open,
+                         cost=CostModel(climb_weight=args.climb_weight, climb=args.climb),
+                         corner=args.corner, seed=args.seed, time_limit=args.time_limit,
+                         method=args.method, colony=colony, workers=args.workers or None,
+                         legs=args.legs, progress=bar.update_to)
     human = _human(args)
     if not args.quiet:
         print(summary(tour, grid), file=human)
@@ -183,8 +194,9 @@ def run(args) -> bool:
     labels = _stop_labels(tour)
     if args.plot:
         from ..viz.tour_plots import save_tour_figures
-        written += save_tour_figures(tour.as_result(), tour.stops, labels, args.plot,
-                                     formats=args.plot_formats)
+        with Progress(0, "figures", quiet=args.quiet, unit="file") as bar:
+            written += save_tour_figures(tour.as_result(), tour.stops, labels, args.plot,
+                                         formats=args.plot_formats, progress=bar.update_to)
     if args.html:
         from ..viz.view3d import scene_figure, write_html
         fig = scene_figure(grid, [tour.as_result()], labels=["tour"], stops=tour.stops,
@@ -239,7 +251,21 @@ def summary(tour, grid) -> str:
             f"  W = {tour.cost:.4f}  (L = {tour.length:.4f} m, h = {tour.climb:.4f} m), "
             f"{len(tour.path)} cells, {tour.elapsed_s:.3f} s (legs {s['legs_s']:.3f} s, "
             f"order {s['order_s']:.3f} s), seed {tour.seed}\n"
+            f"  legs: {_legs_line(s)}\n"
             f"  order: {' '.join(map(str, tour.order))}")
+
+
+def _legs_line(stats) -> str:
+    """Which leg strategy ran, its searches, and the legs the order saw as lower bounds."""
+    legs = stats.get("legs", {})
+    how = legs.get("strategy", "?")
+    if legs.get("requested") == "auto":
+        how += " (auto)"
+    line = f"{how}, {legs.get('searches', 0)} searches"
+    if legs.get("lower_bound_legs"):
+        line += (f"; {legs['lower_bound_legs']} legs never flown kept as lower bounds, "
+                 f"{legs.get('lazy_rounds', 1)} ordering rounds")
+    return line
 
 
 def _run_tsplib(args) -> bool:

@@ -16,10 +16,13 @@ Three ways to the same exact costs (``strategy``), chosen by the work they take:
     every other leg starts as that lower bound and is made exact only when a tour uses it
     (lazy evaluation, as LKH's candidate sets): see :func:`antpath.tour.plan_tour`.
 ``auto``
-    ``candidates`` beyond :data:`CANDIDATES_FROM` nodes; else A* for the pairs of the
-    first waypoint, then A* for the rest if the mean A* so far, times the pairs left, is
-    less work than a Dijkstra row over the map's free cells per waypoint -- else Dijkstra
-    rows.  The matrix records which ran (:attr:`LegMatrix.strategy`).
+    First A* for up to :data:`PROBE` legs of the first waypoint.  When candidates would
+    leave legs out (more than :data:`CANDIDATES` + 1 nodes) and those legs cost at most
+    :data:`TIGHT_BOUNDS` times their lower bounds (an open map, where the bounds that stand
+    in for legs are close), ``candidates``; else the full matrix, by A* when the probe's
+    mean expansions times the pairs left are fewer than a Dijkstra row over the map's free
+    cells per waypoint, else by Dijkstra rows.  The matrix records which ran
+    (:attr:`LegMatrix.strategy`) and the probe's numbers.
 
 Under the climb weight the cost of a -> b (ascent charged) is not that of b -> a, so the
 matrix is asymmetric; one search per unordered pair gives both (see :meth:`LegMatrix._set`).
@@ -44,14 +47,17 @@ from ..validate import PathInvalid
 from .colony import _default_workers
 from .leg_search import Job, LegTimeLimit, run_jobs
 
-__all__ = ["CANDIDATES", "CANDIDATES_FROM", "LegMatrix", "LegTimeLimit", "STRATEGIES",
+__all__ = ["CANDIDATES", "LegMatrix", "LegTimeLimit", "STRATEGIES",
            "check_waypoints", "leg_matrix", "leg_path"]
 
 STRATEGIES = ("auto", "dijkstra", "astar", "candidates")
 #: nearest waypoints (by the lower bound) whose legs ``candidates`` computes up front
 CANDIDATES = 10
-#: ``auto`` uses candidate legs beyond this many nodes
-CANDIDATES_FROM = 200
+#: A* legs from the first node with which ``auto`` sizes up the map
+PROBE = 16
+#: ``auto`` takes candidate legs when the probe's exact legs cost at most this many times
+#: their lower bounds (an open map: the bounds that stand in for legs are close to them)
+TIGHT_BOUNDS = 1.25
 
 
 class _Workspace(threading.local):
@@ -232,26 +238,33 @@ class LegMatrix:
         idx = np.argsort(near, axis=1, kind="stable")[:, :k]
         return sorted({(min(a, int(b)), max(a, int(b))) for a in range(n) for b in idx[a]})
 
-    def _auto(self) -> None:
-        """A* for the first node's legs, then A* or Dijkstra rows for the rest, whichever
-        the A*s so far say is less work (see the module docstring)."""
+    def _auto(self, candidates: int) -> None:
+        """Probe with A* from the first node, then choose (see the module docstring)."""
         n = len(self.flat)
         before = self.expanded
-        probe = [(0, j) for j in range(1, n)]
+        probe = [(0, j) for j in range(1, min(n, PROBE + 1))]
+        bounds = np.array([self.costs[a, b] for a, b in probe])
         searched = self.make_exact(probe)
         mean = (self.expanded - before) / max(1, searched)
-        left = int((~self.exact[1:, 1:]).sum()) // 2
+        exact = np.array([self.costs[a, b] for a, b in probe])
+        tightness = float(exact.sum() / bounds.sum()) if bounds.sum() > 0 else 1.0
+        left = int((~self.exact).sum()) // 2
         grid = self.problem.grid
         free = int(np.prod(grid.shape)) - grid.n_occupied
-        dijkstra = free * max(0, n - 2)
+        rows = [i for i in range(n - 1) if not self.exact[i, i + 1:].all()]
+        dijkstra = free * len(rows)
         self.probe = {"astar_pairs": searched, "astar_mean_expanded": mean,
-                      "estimated_astar": mean * left, "estimated_dijkstra": dijkstra}
-        if mean * left <= dijkstra:
+                      "bound_tightness": tightness, "estimated_astar": mean * left,
+                      "estimated_dijkstra": dijkstra}
+        if n - 1 > candidates and tightness <= TIGHT_BOUNDS:
+            self.strategy = "candidates"
+            self.make_exact(self.candidate_pairs(candidates))
+        elif mean * left <= dijkstra:
             self.strategy = "astar"
-            self.make_exact([(a, b) for a in range(1, n) for b in range(a + 1, n)])
+            self.make_exact([(a, b) for a in range(n) for b in range(a + 1, n)])
         else:
             self.strategy = "dijkstra"
-            self._dijkstra_rows(list(range(1, n - 1)))
+            self._dijkstra_rows(rows)
 
 
 def _fmt(cell) -> str:
@@ -302,8 +315,6 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
     n = len(cells)
     workers = max(1, min(workers or _default_workers(), max(1, n * (n - 1) // 2)))
     chosen = strategy
-    if strategy == "auto" and n > CANDIDATES_FROM:
-        chosen = "candidates"
     legs = LegMatrix(problem, cells, names, workers=workers, strategy=chosen,
                      requested=strategy, deadline=deadline, progress=progress)
     if n > 1:
@@ -318,7 +329,7 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
         elif chosen == "candidates":
             legs.make_exact(legs.candidate_pairs(candidates))
         else:
-            legs._auto()
+            legs._auto(candidates)
     legs.elapsed_s = time.perf_counter() - t0
     return legs
 

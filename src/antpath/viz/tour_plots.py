@@ -8,7 +8,7 @@ was planned.  Artists carry ``gid`` labels: ``"obstacles"``, ``"flight"``, ``"st
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -82,13 +82,34 @@ def plot_tour_convergence(best_cost, time_s, *, title: str | None = None,
 
 
 def save_tour_figures(flight: Result, stops, labels: Sequence[str], out_dir, *,
-                      formats: Sequence[str] = DEFAULT_FIGURE_FORMATS) -> list[Path]:
+                      formats: Sequence[str] = DEFAULT_FIGURE_FORMATS,
+                      progress: Callable[[int, int], None] | None = None) -> list[Path]:
     """The tour's figures saved into ``out_dir``: ``tour`` and, when the colony ordered
-    it, ``tour_convergence``.  Returns the files written."""
+    it, ``tour_convergence``.  Returns the files written; ``progress(done, total)`` is
+    called after each figure drawn and each file written."""
     out = Path(out_dir)
-    written = save_figure(plot_tour(flight, stops, labels), out / "tour", formats)
     h = flight.history
-    if h.get("best_cost") is not None and len(h["best_cost"]):
-        written += save_figure(plot_tour_convergence(h["best_cost"], h["time_s"]),
-                               out / "tour_convergence", formats)
+    convergence = h.get("best_cost") is not None and len(h["best_cost"]) > 0
+    total = (1 + len(formats)) * (2 if convergence else 1)
+    done = 0
+
+    def step():
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, total)
+
+    if progress is not None:
+        progress(0, total)
+    figures = [("tour", lambda: plot_tour(flight, stops, labels))]
+    if convergence:
+        figures.append(("tour_convergence",
+                        lambda: plot_tour_convergence(h["best_cost"], h["time_s"])))
+    written: list[Path] = []
+    for name, draw in figures:
+        fig = draw()
+        step()
+        for fmt in formats:
+            written += save_figure(fig, out / name, [fmt])
+            step()
     return written

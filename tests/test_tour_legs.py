@@ -1,0 +1,314 @@
+"""The tour's leg strategies (issue 20): A* per pair, candidate legs with lazy exact
+evaluation and the automatic choice give the exact costs of the multi-target Dijkstra
+matrix; the sliced searches are the same searches; a time limit and a stop end them."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from antpath import CostModel, InvalidProblemError, Problem, VoxelGrid, _kernels, validate_path
+from antpath.tour import leg_matrix, plan_tour
+from antpath.tour.leg_search import Job, LegTimeLimit, run_jobs
+from antpath.tour.legs import STRATEGIES, LegMatrix
+from antpath.tour.order import sequence_cost
+from helpers import run
+
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"
+needs_complex = pytest.mark.skipif(not (SHARED / "Complex.3dmap").is_file(),
+                                   reason="needs ../shared/benchmarks/movingai3d")
+
+
+def random_instance(seed, n, shape=(11, 9, 4), density=0.3):
+    """A random map and ``n`` distinct free cells of its largest reachable part."""
+    rng = np.random.default_rng(seed)
+    occ = rng.random(shape) < density
+    free = np.argwhere(~occ)
+    pick = free[rng.choice(len(free), min(n, len(free)), replace=False)]
+    return VoxelGrid(occ, name=f"random{seed}"), pick
+
+
+def reachable(grid, cells, cost, corner):
+    """The cells that the first can reach (an oracle run of the old Dijkstra row)."""
+    p = Problem(grid, tuple(cells[0]), tuple(cells[0]), cost=cost, corner=corner)
+    flat = p.to_flat(cells).reshape(-1)
+    targets, where = np.unique(flat, return_inverse=True)
+    n = p.blocked.shape[0]
+    dist, _ = _kernels.dijkstra_to_targets(p.tables._replace(start=int(flat[0])), targets,
+                                           np.zeros(n, np.uint8), np.empty(n))
+    return cells[np.isfinite(dist[where.reshape(-1)])]
+
+
+COSTS = [CostModel(climb_weight=0.0), CostModel(climb_weight=1.5),
+         CostModel(climb_weight=2.0, climb="abs")]
+
+
+@pytest.mark.parametrize("corner", ["strict", "loose"])
+@pytest.mark.parametrize("cost", COSTS, ids=["k0", "k1.5-ascent", "k2-abs"])
+def test_every_strategy_gives_the_dijkstra_matrix_on_random_maps(corner, cost):
+    checked = 0
+    for seed in range(12):
+        g, cells = random_instance(seed, 14)
+        cells = reachable(g, cells, cost, corner)
+        if len(cells) < 3:
+            continue
+        names = [f"w{i}" for i in range(len(cells))]
+        base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost, corner=corner)
+        ref = leg_matrix(base, cells, names, strategy="dijkstra", workers=2)
+        assert ref.complete and ref.strategy == "dijkstra"
+        for strategy in ("astar", "candidates", "auto"):
+            m = leg_matrix(base, cells, names, strategy=strategy, workers=2,
+                           candidates=3)
+            assert m.requested == strategy and m.strategy in STRATEGIES[1:]
+            e = m.exact
+            np.testing.assert_allclose(m.costs[e], ref.costs[e], rtol=1e-12, atol=1e-12)
+            # a leg not searched is a lower bound of the exact one
+            assert np.all(m.costs[~e] <= ref.costs[~e] + 1e-12)
+            if strategy == "astar":
+                assert m.complete
+        checked += 1
+        if cost.climb_weight > 0 and cost.climb == "ascent" and len(set(cells[:, 2])) > 1:
+            assert not ref.symmetric   # the asymmetric case is among these
+    assert checked >= 8
+
+
+def test_a_star_legs_need_one_search_per_pair_and_candidates_fewer():
+    g, cells = random_instance(3, 16, shape=(14, 12, 4), density=0.15)
+    cells = reachable(g, cells, COSTS[1], "strict")
+    n = len(cells)
+    base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=COSTS[1])
+    names = [str(i) for i in range(n)]
+    assert leg_matrix(base, cells, names, strategy="astar").searches == n * (n - 1) // 2
+    assert leg_matrix(base, cells, names, strategy="dijkstra").searches == n - 1
+    m = leg_matrix(base, cells, names, strategy="candidates", candidates=3)
+    assert m.searches <= 3 * n < n * (n - 1) // 2     # each node's 3 nearest, once a pair
+    assert not m.complete and m.stats()["lower_bound_legs"] > 0
+
+
+@pytest.mark.parametrize("budget", [1, 7, 1000])
+def test_a_search_in_slices_is_the_same_search(budget):
+    g, cells = random_instance(5, 10, shape=(12, 10, 5))
+    cost = CostModel(climb_weight=1.0)
+    p = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost)
+    flat = p.to_flat(cells).reshape(-1)
+    n = p.blocked.shape[0]
+    state, gw = np.zeros(n, np.uint8), np.empty(n)
+    targets = np.unique(flat[1:])
+    tables = p.tables._replace(start=int(flat[0]), goal=int(targets[0]))
+    want, want_exp = _kernels.dijkstra_to_targets(tables, targets, state, gw)
+    args = (g.cell_size, 1.0, False, False, targets, state, gw)
+    out, hf, hg, hn, touched, counters = _kernels.begin_search(tables, *args)
+    calls = 0
+    while not counters[5]:
+        hf, hg, hn, touched = _kernels.search_slice(tables, *args, out, hf, hg, hn, touched,
+                                                    counters, budget)
+        calls += 1
+    assert np.array_equal(out, want) and counters[3] == want_exp
+    assert not state.any()                       # left clean for the next search
+    assert budget > 100 or calls > 10
+    # an A* in slices, stopped half-way, leaves the workspace clean too
+    tables = p.tables._replace(start=int(flat[0]), goal=int(flat[1]))
+    one = np.array([flat[1]], np.int64)
+    a = (g.cell_size, 1.0, False, True, one, state, gw)
+    out, hf, hg, hn, touched, counters = _kernels.begin_search(tables, *a)
+    hf, hg, hn, touched = _kernels.search_slice(tables, *a, out, hf, hg, hn, touched,
+                                                counters, 2)
+    _kernels.abandon(state, touched, counters)
+    assert not state.any()
+
+
+def maze(n_walls=4, size=(21, 9, 1)):
+    """Walls across x with one gap each, alternating ends: a serpentine."""
+    occ = np.zeros(size, bool)
+    for k in range(n_walls):
+        x = 2 + 4 * k
+        occ[x, :, :] = True
+        occ[x, (size[1] - 1) if k % 2 == 0 else 0, :] = False
+    return VoxelGrid(occ, name="maze")
+
+
+def test_auto_chooses_from_the_map_and_the_waypoint_count():
+    cost = CostModel(climb_weight=1.0)
+    # an open map with few waypoints: A* for every pair
+    open_map = VoxelGrid(np.zeros((30, 30, 6), bool), name="open")
+    rng = np.random.default_rng(0)
+    few = np.argwhere(~open_map.occupancy)[rng.choice(30 * 30 * 6, 6, replace=False)]
+    base = Problem(open_map, tuple(few[0]), tuple(few[0]), cost=cost)
+    m = leg_matrix(base, few, [str(i) for i in range(6)])
+    assert m.strategy == "astar" and m.requested == "auto" and m.complete
+    # many waypoints on an open map: candidate legs (the bounds are the legs there)
+    many = np.argwhere(~open_map.occupancy)[rng.choice(30 * 30 * 6, 40, replace=False)]
+    m = leg_matrix(base, many, [str(i) for i in range(40)])
+    assert m.strategy == "candidates" and not m.complete
+    assert m.probe["bound_tightness"] == pytest.approx(1.0)
+    # a maze with waypoints along it: far from the bounds, A* sweeps the map: Dijkstra
+    g = maze(n_walls=10, size=(41, 9, 1))
+    cells = np.array([(4 * k, 4 * (k % 3), 0) for k in range(11)])   # one per corridor
+    base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost)
+    m = leg_matrix(base, cells, [str(i) for i in range(len(cells))])
+    assert m.strategy == "dijkstra" and m.complete
+    assert m.probe["bound_tightness"] > 1.25
+
+
+def test_candidate_tours_fly_exact_legs_and_match_the_full_matrix_under_held_karp():
+    """Held-Karp on a matrix no larger than the exact one, whose tour flies exact legs
+    only, is optimal for the exact matrix: the same cost as the full-matrix tour."""
+    checked, relaxed = 0, 0
+    for seed in range(6):
+        g, cells = random_instance(40 + seed, 14, shape=(16, 12, 3), density=0.35)
+        for cost in (CostModel(climb_weight=0.0), CostModel(climb_weight=1.0)):
+            cells_ok = reachable(g, cells, cost, "strict")
+            if len(cells_ok) < 13:
+                continue
+            full = plan_tour(g, cells_ok, cost=cost, legs="dijkstra")
+            cand = plan_tour(g, cells_ok, cost=cost, legs="candidates")
+            assert cand.params["method"] == "held_karp"
+            assert cand.cost == pytest.approx(full.cost, rel=1e-9)
+            legs = cand.stats["legs"]
+            assert legs["strategy"] == "candidates" and legs["lower_bound_legs"] > 0
+            seq = list(cand.order)                 # closed: from waypoint 0
+            flown = list(zip(seq, seq[1:] + seq[:1], strict=True))
+            assert all(cand.leg_exact[a, b] for a, b in flown)
+            ref = full.leg_costs
+            for (a, b), w in zip(flown, cand.legs, strict=True):
+                assert w == pytest.approx(ref[a, b], rel=1e-9)
+            assert cand.cost == pytest.approx(sequence_cost(ref, seq, True), rel=1e-9)
+            rec = cand.to_dict()
+            assert np.array_equal(np.array(rec["leg_exact"]), cand.leg_exact)
+            checked += 1
+            relaxed += legs["lazy_rounds"] > 1
+    assert checked >= 6 and relaxed >= 2   # some orders first flew a bound, searched again
+
+
+def test_a_colony_tour_on_candidate_legs_is_valid_and_close_to_the_full_matrix():
+    g = VoxelGrid(np.zeros((24, 20, 4), bool), name="open")
+    occ = g.occupancy.copy()
+    occ[8:16, 5:15, :3] = True
+    g = VoxelGrid(occ, name="block")
+    rng = np.random.default_rng(7)
+    free = np.argwhere(~occ)
+    cells = free[rng.choice(len(free), 30, replace=False)]
+    full = plan_tour(g, cells, legs="astar", seed=1)
+    cand = plan_tour(g, cells, legs="candidates", seed=1)
+    assert cand.params["method"] == "colony" and cand.stats["legs"]["lower_bound_legs"] > 0
+    assert cand.cost <= full.cost * 1.005
+    assert validate_path(cand.problem, cand.path, cand.cost) == pytest.approx(cand.cost)
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_walled_in_waypoints_are_named_by_every_strategy(strategy):
+    occ = np.zeros((8, 8, 2), bool)
+    occ[4:7, 4:7, :] = True
+    occ[5, 5, 0] = False   # a free cell sealed inside a block
+    g = VoxelGrid(occ)
+    cells = [(0, 0, 0), (7, 7, 1), (5, 5, 0), (0, 7, 0)] + [(1, k, 1) for k in range(7)]
+    base = Problem(g, cells[0], cells[0])
+    with pytest.raises(InvalidProblemError, match=r"waypoint 2 \(5,5,0\) cannot be reached"):
+        leg_matrix(base, cells, [f"waypoint {i}" for i in range(len(cells))],
+                   strategy=strategy, candidates=2)
+
+
+def big_open(shape=(60, 60, 40)):
+    return VoxelGrid(np.zeros(shape, bool), name="big")
+
+
+def test_a_deadline_stops_the_searches_between_slices():
+    g = big_open()
+    cells = [(0, 0, 0), (59, 59, 39), (0, 59, 0), (59, 0, 39), (30, 30, 20)]
+    base = Problem(g, cells[0], cells[0])
+    flat = base.to_flat(np.array(cells)).reshape(-1)
+    jobs = [Job(int(flat[i]), np.unique(flat[i + 1:]), False) for i in range(4)]
+    t0 = time.perf_counter()
+    with pytest.raises(LegTimeLimit, match="did not finish within the time limit"):
+        run_jobs(base, jobs, workers=2, deadline=t0)
+    done = []
+    results, expanded = run_jobs(base, jobs, workers=2, progress=done.append)
+    assert all(r is not None for r in results) and len(done) == 4 and expanded > 0
+
+
+def test_plan_tour_time_limit_bounds_the_legs_and_progress_counts_them():
+    g = big_open()
+    rng = np.random.default_rng(2)
+    cells = np.argwhere(~g.occupancy)[rng.choice(60 * 60 * 40, 12, replace=False)]
+    with pytest.raises(LegTimeLimit):
+        plan_tour(g, cells, legs="dijkstra", time_limit=1e-3)
+    seen = []
+    t = plan_tour(g, cells, legs="astar", progress=lambda d, n: seen.append((d, n)))
+    assert seen[-1] == (66, 66) == (t.stats["legs"]["searches"],) * 2
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+
+def test_cli_tour_legs_option_and_record(tmp_path, capsys):
+    out = tmp_path / "t.json"
+    wps = ["0,0,0", "7,1,0", "2,6,1", "1,9,0", "9,2,2", "4,4,3"]
+    args = [a for w in wps for a in ("--waypoint", w)]
+    costs = {}
+    for legs in STRATEGIES:
+        code, stdout, err = run(capsys, "tour", "lab", *args, "--legs", legs, "--out", out)
+        assert code == 0, err
+        rec = json.loads(out.read_text())
+        assert rec["stats"]["legs"]["requested"] == legs
+        assert rec["stats"]["legs"]["strategy"] in STRATEGIES[1:]
+        assert f"legs: {rec['stats']['legs']['strategy']}" in stdout
+        assert np.array(rec["leg_exact"]).all()     # 6 waypoints: every leg is a candidate
+        costs[legs] = rec["cost"]
+    assert max(costs.values()) == pytest.approx(min(costs.values()), rel=1e-12)
+    code, _, err = run(capsys, "tour", "lab", *args, "--legs", "bfs")
+    assert code == 2 and err.count("\n") == 1 and "--legs" in err
+
+
+def test_cli_tour_time_limit_too_short_for_the_legs_is_one_line(tmp_path, capsys):
+    m = tmp_path / "big.npy"
+    np.save(m, np.zeros((60, 60, 40), bool))
+    rng = np.random.default_rng(3)
+    wps = np.argwhere(np.ones((60, 60, 40), bool))[rng.choice(144000, 12, replace=False)]
+    args = [a for w in wps for a in ("--waypoint", ",".join(map(str, w)))]
+    out = tmp_path / "t.json"
+    code, _, err = run(capsys, "tour", m, *args, "--legs", "dijkstra", "--time-limit",
+                       "0.001", "--out", out)
+    assert code == 2 and err.count("\n") == 1, err
+    assert "time limit" in err and not out.exists()
+
+
+def test_leg_matrix_refuses_an_unknown_strategy():
+    g = big_open((4, 4, 2))
+    with pytest.raises(ValueError, match="leg strategy"):
+        leg_matrix(Problem(g, (0, 0, 0), (0, 0, 0)), [(0, 0, 0), (3, 3, 1)], ["a", "b"],
+                   strategy="bfs")
+    assert LegMatrix  # the class is public in the module
+
+
+@needs_complex
+def test_sigint_during_the_leg_searches_exits_130_within_a_second(tmp_path):
+    rng = np.random.default_rng(4)
+    csv = tmp_path / "w.csv"
+    # free cells of Complex drawn as the benchmark does are not needed: any 30 cells the
+    # Dijkstra rows must sweep the map for; inside obstacles they are refused at once, so
+    # use the map's own free cells
+    from antpath.io.maps import load_scene
+    g = load_scene(str(SHARED / "Complex.3dmap")).grid
+    free = np.argwhere(~g.occupancy)
+    csv.write_text("\n".join(",".join(map(str, c))
+                             for c in free[rng.choice(len(free), 30, replace=False)]) + "\n")
+    out = tmp_path / "t.json"
+    p = subprocess.Popen([sys.executable, "-m", "antpath.cli", "tour",
+                          str(SHARED / "Complex.3dmap"), "--waypoints", str(csv), "--legs",
+                          "dijkstra", "--out", str(out), "--quiet"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    time.sleep(8.0)   # the map is loaded and the rows are running
+    assert p.poll() is None, p.stderr.read()
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    assert time.monotonic() - sent < 1.0 + 0.5   # 0.5 s of slack for a loaded machine
+    assert p.returncode == 130 and err == "antpath: interrupted\n"
+    assert not out.exists()
