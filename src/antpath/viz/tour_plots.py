@@ -15,10 +15,54 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..result import Result
-from .plot import _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
-from .style import DEFAULT_FIGURE_FORMATS, path_color
+from .plot import MAX_VOXELS, _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
+from .style import DEFAULT_FIGURE_FORMATS, OBSTACLE_COLOR, OBSTACLE_EDGE_COLOR, path_color
 
 __all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
+
+
+#: grids with more cells than this draw their (few) obstacles face by face: matplotlib's
+#: ``voxels`` walks every cell of the grid in Python (a minute on Moving AI's Simple, 1.5 M
+#: cells of which 512 are occupied); maps with many obstacles are decimated as ``plan``'s
+#: big-map figures are (:func:`antpath.viz.plot._draw_obstacles_3d`)
+VOXELS_MAX_CELLS = 200_000
+_FACES = [  # (axis, side): the 4 corners of the face of a unit cube, in cell units
+    (np.array([[0, 0, 0], [0, 1, 0], [0, 1, 1], [0, 0, 1]]), (-1, 0, 0)),
+    (np.array([[1, 0, 0], [1, 1, 0], [1, 1, 1], [1, 0, 1]]), (1, 0, 0)),
+    (np.array([[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]]), (0, -1, 0)),
+    (np.array([[0, 1, 0], [1, 1, 0], [1, 1, 1], [0, 1, 1]]), (0, 1, 0)),
+    (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]), (0, 0, -1)),
+    (np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]), (0, 0, 1)),
+]
+_SHADE = (0.78, 0.78, 0.88, 0.88, 0.7, 1.0)   # faces lit from above, as voxels() shades
+
+
+def _draw_obstacles(ax, grid, alpha: float) -> None:
+    """The obstacles in 3D: every visible cube face (few obstacles on a big grid), else
+    ``plan``'s drawing (cubes on small grids, a decimated surface on big maps)."""
+    occ = grid.occupancy
+    n_occ = int(np.count_nonzero(occ))
+    if n_occ == 0 or occ.size <= VOXELS_MAX_CELLS or n_occ > MAX_VOXELS:
+        _draw_obstacles_3d(ax, grid, alpha)
+        return
+    from matplotlib.colors import to_rgb
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    cells = np.argwhere(occ)
+    pad = np.pad(occ, 1, constant_values=False)
+    quads, colors = [], []
+    base = np.array(to_rgb(OBSTACLE_COLOR))
+    for (corners, (dx, dy, dz)), shade in zip(_FACES, _SHADE, strict=True):
+        nb = pad[cells[:, 0] + 1 + dx, cells[:, 1] + 1 + dy, cells[:, 2] + 1 + dz]
+        seen = cells[~nb]
+        if len(seen):
+            quads.append(seen[:, None, :] + corners[None, :, :])
+            colors += [(*(base * shade), alpha)] * len(seen)
+    q = np.concatenate(quads).astype(float)
+    q = grid.origin[None, None, :] + q * grid.cell_size
+    poly = Poly3DCollection(q, facecolors=colors, edgecolors=OBSTACLE_EDGE_COLOR,
+                            linewidths=0.3)
+    poly.set_gid("obstacles")
+    ax.add_collection3d(poly)
 
 
 def _stops_m(flight: Result, stops) -> np.ndarray:
@@ -44,7 +88,7 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
     fig = Figure(figsize=figsize, layout="constrained")
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
-    _draw_obstacles_3d(ax3, grid, 0.25)
+    _draw_obstacles(ax3, grid, 0.25)
     _draw_top(ax2, grid)
     p = flight.path_m
     color = path_color(0)
