@@ -312,3 +312,21 @@ def test_sigint_during_the_leg_searches_exits_130_within_a_second(tmp_path):
     assert time.monotonic() - sent < 1.0 + 0.5   # 0.5 s of slack for a loaded machine
     assert p.returncode == 130 and err == "antpath: interrupted\n"
     assert not out.exists()
+
+
+def test_a_tour_figure_on_a_big_grid_with_few_obstacles_draws_their_faces():
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from antpath.viz.tour_plots import VOXELS_MAX_CELLS, plot_tour
+    occ = np.zeros((80, 60, 50), bool)
+    assert occ.size > VOXELS_MAX_CELLS
+    occ[30:34, 20:40, 0:10] = True     # one block: 4 x 20 x 10 cells
+    g = VoxelGrid(occ, name="sparse")
+    t = plan_tour(g, [(0, 0, 0), (79, 59, 5), (10, 50, 20)], seed=0)
+    fig = plot_tour(t.as_result(), t.stops, ["a", "b", "c", ""])
+    ax3 = fig.axes[0]
+    polys = [c for c in ax3.collections
+             if isinstance(c, Poly3DCollection) and c.get_gid() == "obstacles"]
+    assert len(polys) == 1
+    # the block's surface: 2 (4*20 + 4*10 + 20*10) faces, none of the inner ones
+    assert len(polys[0].get_facecolor()) == 2 * (4 * 20 + 4 * 10 + 20 * 10)

@@ -3,8 +3,9 @@
 ==============  ===================================================================
 module          owns
 ==============  ===================================================================
-``legs``        the exact leg-cost matrix (one early-stopping Dijkstra per waypoint,
-                on several threads) and the flown legs' A* paths
+``legs``        the leg-cost matrix (Dijkstra rows, A* per pair, or candidate legs
+                made exact when a tour flies them) and the flown legs' A* paths
+``leg_search``  the leg searches on threads, a slice at a time (time limit, stop)
 ``heldkarp``    the exact order for small tours (and brute force, its yardstick)
 ``colony``      the ordering ant colony (ACS / MAX-MIN from the path colony's rules)
                 with 2-opt / Or-opt on every ant's tour
