@@ -253,7 +253,7 @@ def test_cli_tour_legs_option_and_record(tmp_path, capsys):
     costs = {}
     for legs in STRATEGIES:
         code, stdout, err = run(capsys, "tour", "lab", *args, "--legs", legs, "--out", out)
-        assert code == 0, err
+        assert code == 0 and err == "", err      # no progress bar off a terminal
         rec = json.loads(out.read_text())
         assert rec["stats"]["legs"]["requested"] == legs
         assert rec["stats"]["legs"]["strategy"] in STRATEGIES[1:]
@@ -330,3 +330,12 @@ def test_a_tour_figure_on_a_big_grid_with_few_obstacles_draws_their_faces():
     assert len(polys) == 1
     # the block's surface: 2 (4*20 + 4*10 + 20*10) faces, none of the inner ones
     assert len(polys[0].get_facecolor()) == 2 * (4 * 20 + 4 * 10 + 20 * 10)
+
+
+def test_the_progress_bar_follows_a_growing_total():
+    from antpath.progress import Progress
+    with Progress(0, "legs", enabled=True, unit="search") as bar:   # drawn after 1 s only
+        bar.update_to(0, 45)
+        bar.update_to(3, 45)
+        bar.update_to(5, 60)   # lazy legs added searches
+        assert bar.done == 5 and bar._bar.total == 60 and bar._bar.n == 5
