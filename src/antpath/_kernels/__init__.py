@@ -32,7 +32,7 @@ _HOME = {
     "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
     "new_progress": "run", "run_colony": "run", "worker_count": "run",
     "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
-    "abandon": "legs", "begin_search": "legs", "lower_bounds": "legs", "search_slice": "legs",
+    "search_slice": "legs",
     "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
     "nearest_neighbour_tour": "tour", "run_ants": "tour", "tour_cost": "tour",
 }

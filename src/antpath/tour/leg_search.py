@@ -25,7 +25,8 @@ from .. import _kernels
 from ..errors import InvalidParameterError
 from ..problem import Problem
 
-__all__ = ["SLICE", "Job", "LegTimeLimit", "run_jobs"]
+__all__ = ["SLICE", "Job", "LegTimeLimit", "abandon", "begin_search", "octile_bounds",
+           "run_jobs"]
 
 #: expansions per slice: about 0.05-0.2 s of one core on a big map
 SLICE = 200_000
@@ -58,19 +59,61 @@ class _Workspace:
         self.g = np.empty(n, np.float64)
 
 
+def octile_bounds(problem: Problem, flat_a, flat_b) -> np.ndarray:
+    """The consistent lower bound on W from flat cells ``flat_a`` to ``flat_b``
+    (broadcast): the octile distance in 26 moves plus the climb it must make -- the bound
+    every A* here steers by (``_kernels.grid._lower_bound``, the same operations in the
+    same order); it equals the exact leg when nothing is in the way."""
+    t = problem.tables
+    a, b = np.asarray(flat_a, np.int64), np.asarray(flat_b, np.int64)
+    ny = t.pxy // t.px
+
+    def xyz(p):
+        return p % t.px, (p // t.px) % ny, p // t.pxy
+    (ax, ay, az), (bx, by, bz) = xyz(a), xyz(b)
+    d = np.sort(np.abs(np.stack(np.broadcast_arrays(ax - bx, ay - by, az - bz))), axis=0)
+    c, m, big = d[0].astype(float), d[1].astype(float), d[2].astype(float)
+    octile = 1.7320508075688772 * c + 1.4142135623730951 * (m - c) + (big - m)
+    dz = (bz - az).astype(float)
+    cost = problem.cost
+    climb = np.abs(dz) if cost.climb == "abs" else np.maximum(dz, 0.0)
+    return (octile + cost.climb_weight * climb) * problem.grid.cell_size
+
+
+def begin_search(problem: Problem, job: Job, ws: _Workspace):
+    """A search's own arrays, its start pushed: ``(out, hf, hg, hn, touched, counters)``
+    for :func:`antpath._kernels.search_slice`."""
+    out = np.full(job.targets.shape[0], np.inf)
+    touched = np.empty(1024, np.int64)
+    hf, hg, hn = np.empty(1024), np.empty(1024), np.empty(1024, np.int64)
+    ws.g[job.source] = 0.0
+    ws.state[job.source] = 1
+    touched[0] = job.source
+    hf[0] = float(octile_bounds(problem, job.source, job.targets[0])) if job.heuristic else 0.0
+    hg[0], hn[0] = 0.0, job.source
+    counters = np.array([1, 1, job.targets.shape[0], 0, 0, 0], np.int64)
+    return out, hf, hg, hn, touched, counters
+
+
+def abandon(state: np.ndarray, touched: np.ndarray, counters: np.ndarray) -> None:
+    """Leave ``state`` all zero after a search stopped before it was done."""
+    state[touched[:counters[1]]] = 0
+    counters[1] = 0
+
+
 def _search(problem: Problem, job: Job, ws: _Workspace, should_stop) -> tuple[np.ndarray, int]:
     cost = problem.cost
     tables = problem.tables._replace(start=job.source, goal=int(job.targets[0]))
     args = (problem.grid.cell_size, cost.climb_weight, cost.climb == "abs", job.heuristic,
             job.targets, ws.state, ws.g)
-    out, hf, hg, hn, touched, counters = _kernels.begin_search(tables, *args)
+    out, hf, hg, hn, touched, counters = begin_search(problem, job, ws)
     while True:
         hf, hg, hn, touched = _kernels.search_slice(tables, *args, out, hf, hg, hn, touched,
                                                     counters, SLICE)
         if counters[5]:
             return out, int(counters[3])
         if should_stop():
-            _kernels.abandon(ws.state, touched, counters)
+            abandon(ws.state, touched, counters)
             raise _Stopped
 
 

@@ -45,7 +45,7 @@ from ..grid import VoxelGrid
 from ..problem import Problem
 from ..validate import PathInvalid
 from .colony import _default_workers
-from .leg_search import Job, LegTimeLimit, run_jobs
+from .leg_search import Job, LegTimeLimit, octile_bounds, run_jobs
 
 __all__ = ["CANDIDATES", "LegMatrix", "LegTimeLimit", "STRATEGIES",
            "check_waypoints", "leg_matrix", "leg_path"]
@@ -102,9 +102,7 @@ class LegMatrix:
         self._lock = threading.Lock()
         n = len(cells)
         grid, cost = problem.grid, problem.cost
-        self.costs = _kernels.lower_bounds(self.flat, problem.tables.px, problem.tables.pxy,
-                                           grid.cell_size, cost.climb_weight,
-                                           cost.climb == "abs")
+        self.costs = octile_bounds(problem, self.flat[:, None], self.flat[None, :])
         self.exact = self.flat[:, None] == self.flat[None, :]  # a cell to itself: 0
         self.costs[self.exact] = 0.0
         self._z = cells[:, 2].astype(float) * grid.cell_size if n else np.zeros(0)
