@@ -263,8 +263,9 @@ def _legs_line(stats) -> str:
         how += " (auto)"
     line = f"{how}, {legs.get('searches', 0)} searches"
     if legs.get("lower_bound_legs"):
+        rounds = legs.get("lazy_rounds", 1)
         line += (f"; {legs['lower_bound_legs']} legs never flown kept as lower bounds, "
-                 f"{legs.get('lazy_rounds', 1)} ordering rounds")
+                 f"ordered {'once' if rounds == 1 else f'{rounds} times'}")
     return line
 
 
