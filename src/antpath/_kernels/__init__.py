@@ -42,6 +42,7 @@ _HOME = {
     "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
     "new_progress": "run", "on_threads": "run", "run_colony": "run", "worker_count": "run",
     "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
+    "search_slice": "legs",
     "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
     "nearest_neighbour_tour": "tour", "run_ants": "tour", "tour_cost": "tour",
 }
