@@ -18,6 +18,10 @@ Cases (each warmed up first, untimed):
   (when the map is present) and a tour's leg matrix on Complex (``--waypoints`` random free
   waypoints, every run the same ones).
 
+``--variants omp-active,workqueue`` adds the other ways of running the threads that were
+measured when choosing (OpenMP's own active wait, numba's workqueue layer), each against
+one thread the same way.
+
 Targets (issue 16), default against one thread under every load: median <= 1.1x and
 p90 <= 1.25x on lab and Complex; on an idle machine the large work >= 1.6x faster than
 one thread on 2 cores.  The table marks each ratio that misses.
@@ -160,16 +164,23 @@ def fmt_ms(s: float) -> str:
     return f"{s * 1e3:.2f}" if s < 1 else f"{s * 1e3:.0f}"
 
 
+#: other ways to run the threads, for ``--variants`` (each against one thread, like the
+#: default): OpenMP's own active wait, numba's workqueue layer
+VARIANTS = {"omp-active": {"OMP_WAIT_POLICY": "ACTIVE"},
+            "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"}}
+
+
 def measure(cases, args) -> list[dict]:
     rows = []
+    variants = {"default": {}, **{v: VARIANTS[v] for v in args.variants},
+                "one": {"NUMBA_NUM_THREADS": "1"}}
     for n_spin in args.loads:
         procs = spinners(n_spin)
         try:
             time.sleep(1.0)  # the spinners are up and scheduled
             before = load()
-            runs = {"default": {}, "one": {}}
-            children = {"default": Child({}, args), "one": Child({"NUMBA_NUM_THREADS": "1"},
-                                                                args)}
+            runs = {label: {} for label in variants}
+            children = {label: Child(env, args) for label, env in variants.items()}
             try:
                 for case in cases:
                     for _ in range(args.rounds):
@@ -185,16 +196,23 @@ def measure(cases, args) -> list[dict]:
             for p in procs:
                 p.wait()
         for case in cases:
-            d, o = runs["default"][case], runs["one"][case]
-            rows.append({"spinners": n_spin, "case": case, "runs": len(d),
-                         "default_median_s": pct(d, 50), "default_p90_s": pct(d, 90),
-                         "one_median_s": pct(o, 50), "one_p90_s": pct(o, 90),
-                         "load_before": before, "load_after": after})
+            o = runs["one"][case]
+            for label in variants:
+                if label == "one":
+                    continue
+                d = runs[label][case]
+                rows.append({"spinners": n_spin, "case": case, "variant": label,
+                             "runs": len(d),
+                             "default_median_s": pct(d, 50), "default_p90_s": pct(d, 90),
+                             "one_median_s": pct(o, 50), "one_p90_s": pct(o, 90),
+                             "load_before": before, "load_after": after})
         time.sleep(2.0)
     return rows
 
 
 def verdict(row, cores: int) -> str:
+    if row["variant"] != "default":
+        return "(not antpath's default)"
     med = row["default_median_s"] / row["one_median_s"]
     p90 = row["default_p90_s"] / row["one_p90_s"]
     where = row["case"].split(":")[0]
@@ -210,12 +228,13 @@ def verdict(row, cores: int) -> str:
 
 
 def table(rows, cores) -> str:
-    head = ["spinners", "case", "runs", "default median ms", "default p90 ms",
+    head = ["spinners", "case", "threads", "runs", "median ms", "p90 ms",
             "1 thread median ms", "1 thread p90 ms", "median ratio", "p90 ratio", "target"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         lines.append("| " + " | ".join([
-            str(r["spinners"]), r["case"], str(r["runs"]), fmt_ms(r["default_median_s"]),
+            str(r["spinners"]), r["case"], r["variant"], str(r["runs"]),
+            fmt_ms(r["default_median_s"]),
             fmt_ms(r["default_p90_s"]), fmt_ms(r["one_median_s"]), fmt_ms(r["one_p90_s"]),
             f"{r['default_median_s'] / r['one_median_s']:.2f}",
             f"{r['default_p90_s'] / r['one_p90_s']:.2f}", verdict(r, cores)]) + " |")
@@ -234,6 +253,8 @@ def main(argv=None) -> int:
     ap.add_argument("--rounds", type=int, default=3,
                     help="turns of the default and the one-thread process per case")
     ap.add_argument("--cases", default=None, help="only these cases (comma-separated)")
+    ap.add_argument("--variants", default="",
+                    help=f"also run the threads these ways: {', '.join(VARIANTS)}")
     ap.add_argument("--json", type=Path, help="write the rows here too")
     args = ap.parse_args(argv)
     if args.child:  # serve: one case per line of stdin, its times as a JSON line
@@ -246,6 +267,10 @@ def main(argv=None) -> int:
     cores = usable_cores()
     if args.quick:
         args.seeds, args.scenarios, args.rounds = 15, 4, 2
+    args.variants = [v for v in args.variants.split(",") if v]
+    unknown = set(args.variants) - set(VARIANTS)
+    if unknown:
+        ap.error(f"unknown variant(s) {', '.join(sorted(unknown))}; known: {', '.join(VARIANTS)}")
     args.loads = ([int(v) for v in args.loads.split(",")] if args.loads
                   else sorted({0, 1, cores}))
     cases = [f"{w}:{p}" for w in ("lab", "complex") for p in PRESETS]
@@ -273,7 +298,8 @@ def main(argv=None) -> int:
     print(f"total {time.perf_counter() - t0:.0f} s")
     if args.json:
         args.json.write_text(json.dumps({"machine": info, "rows": rows}, indent=1))
-    return 0 if all(verdict(r, cores) == "met" for r in rows) else 1
+    return 0 if all(verdict(r, cores) in ("met", "(not antpath's default)") for r in rows) \
+        else 1
 
 
 if __name__ == "__main__":
