@@ -10,6 +10,7 @@ The record's keys are listed in ``docs/tour.md``.
 
 from __future__ import annotations
 
+import re
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -20,13 +21,14 @@ from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
 from ..inflate import MEASURES, check_endpoints_clear, inflate
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
+from ..io.text import read_text_limited
 from ..io.tsplib import read_tsplib, tour_length
 from ..problem import CORNER_RULES
 from ..result import to_json
 from ..smoothing import SMOOTHERS
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
 from ..tour.api import smooth_tour
-from ..tour.order import METHODS
+from ..tour.order import METHODS, check_order_size, max_order_nodes
 from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     any_float,
@@ -103,26 +105,45 @@ def add_parser(sub) -> None:
                    metavar="F,...", help="figure formats for --plot (default png,svg)")
 
 
-def read_waypoints(path) -> list[tuple[int, int, int]]:
-    """``x,y,z`` per line (a header line and blank lines allowed)."""
-    p = Path(path)
+#: the largest waypoint file read (10,000 waypoints take about 150 KB)
+MAX_WAYPOINT_BYTES = 16 << 20
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_ .()/-]*")
+
+
+def _is_name(token: str) -> bool:
+    """A header field: a name (``x``, ``y_cell``), never a number (``nan``, ``1e3``)."""
     try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise InvalidParameterError(f"{p}: cannot read the waypoints "
-                                    f"({exc.strerror or exc})") from None
-    out = []
+        float(token)
+    except ValueError:
+        return bool(_NAME.fullmatch(token))
+    return False
+
+
+def read_waypoints(path) -> list[tuple[int, int, int]]:
+    """``x,y,z`` per line, whole numbers (``;`` also separates; ``#`` starts a comment;
+    blank lines skipped).  The first row is a header only when every field is a name
+    (``x,y,z``); every other row is a waypoint or an error naming its line.  At most
+    :data:`MAX_WAYPOINT_BYTES`; a FIFO or ``<(…)`` is read like a file."""
+    p = Path(path)
+    lines = read_text_limited(p, limit=MAX_WAYPOINT_BYTES, what="a waypoint file") \
+        .splitlines()
+    out: list[tuple[int, int, int]] = []
+    first = True
     for i, line in enumerate(lines, 1):
         text = line.split("#", 1)[0].strip()
         if not text:
             continue
         parts = [t.strip() for t in text.replace(";", ",").split(",")]
-        if not out and i == next(j for j, s in enumerate(lines, 1) if s.strip()) and \
-                not all(t.lstrip("-").isdigit() for t in parts):
+        if first and all(_is_name(t) for t in parts):
+            first = False
             continue  # the header
-        if len(parts) != 3 or not all(t.lstrip("-").isdigit() for t in parts):
-            raise InvalidParameterError(f"{p}, line {i}: expected x,y,z as three integers, "
-                                        f"got {line.strip()!r}")
+        first = False
+        if len(parts) != 3 or not all(_INTEGER.fullmatch(t) for t in parts):
+            shown = line.strip()
+            shown = shown if len(shown) <= 60 else shown[:57] + "..."
+            raise InvalidParameterError(f"{p}, line {i}: expected x,y,z as three whole "
+                                        f"numbers, got {shown!r}")
         out.append(tuple(int(t) for t in parts))
     return out
 
@@ -252,7 +273,9 @@ def _run_tsplib(args) -> bool:
     if given:
         raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not to "
                                     f"a TSPLIB file")
-    inst = read_tsplib(args.map)
+    inst = read_tsplib(args.map, max_dimension=max_order_nodes())
+    check_order_size(inst.dimension, method=args.method, closed=not args.open,
+                           what="cities")
     colony = TOUR_PRESETS[args.preset]
     if args.workers:
         colony = replace(colony, workers=args.workers)

@@ -16,7 +16,10 @@ EXPLICIT    the weights given: FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW
 ==========  ===============================================================================
 
 A malformed file raises :class:`~antpath.errors.MapFormatError` naming the file, the line
-when known, and what is wrong, in one line.
+when known, and what is wrong, in one line.  Weights and distances must be finite,
+non-negative and at most :data:`MAX_TOUR_TOTAL` / DIMENSION, so that no tour's integer total
+can pass :data:`MAX_TOUR_TOTAL` (2^52: exact in int64 and in float64 alike); a node listed
+twice, a coordinate missing, a file past :data:`MAX_FILE_BYTES` are refused.
 
 Examples
 --------
@@ -43,9 +46,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MapFormatError
+from .text import read_text_limited
 
 __all__ = ["TsplibInstance", "read_tsplib", "parse_tsplib", "tour_length",
-           "EDGE_WEIGHT_TYPES", "EDGE_WEIGHT_FORMATS"]
+           "EDGE_WEIGHT_TYPES", "EDGE_WEIGHT_FORMATS", "MAX_TOUR_TOTAL", "MAX_FILE_BYTES",
+           "max_weight"]
 
 EDGE_WEIGHT_TYPES = ("EUC_2D", "EUC_3D", "CEIL_2D", "MAN_2D", "MAN_3D", "MAX_2D", "MAX_3D",
                      "ATT", "GEO", "EXPLICIT")
@@ -55,6 +60,16 @@ EDGE_WEIGHT_FORMATS = ("FULL_MATRIX", "UPPER_ROW", "LOWER_ROW", "UPPER_DIAG_ROW"
 _SECTIONS = ("NODE_COORD_SECTION", "EDGE_WEIGHT_SECTION", "DISPLAY_DATA_SECTION",
              "TOUR_SECTION", "FIXED_EDGES_SECTION", "DEPOT_SECTION", "DEMAND_SECTION")
 _MAX_DIMENSION = 20_000  # a dense matrix of this size is 3.2 GB: far past any use here
+#: no tour's total may pass this (2^52: exact as an int64 and as a float64)
+MAX_TOUR_TOTAL = 2**52
+#: the largest TSPLIB file read (a full matrix of 1,000 cities is about 5 MB)
+MAX_FILE_BYTES = 64 << 20
+
+
+def max_weight(n: int) -> int:
+    """The largest weight or distance an instance of ``n`` cities may hold: a tour has ``n``
+    legs, so its total stays within :data:`MAX_TOUR_TOTAL`."""
+    return MAX_TOUR_TOTAL // max(int(n), 1)
 
 
 @dataclass(frozen=True)
@@ -76,29 +91,50 @@ class TsplibInstance:
         return bool(np.array_equal(self.matrix, self.matrix.T))
 
 
-def _nint(x):
-    return np.floor(np.asarray(x, dtype=float) + 0.5).astype(np.int64)
-
-
 def _geo_radians(v: np.ndarray) -> np.ndarray:
     deg = np.trunc(v)
     minutes = v - deg
     return 3.141592 * (deg + 5.0 * minutes / 3.0) / 180.0  # TSPLIB's PI
 
 
-def _coord_matrix(kind: str, xy: np.ndarray) -> np.ndarray:
+def _coord_matrix(kind: str, xy: np.ndarray, fail) -> np.ndarray:
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _checked(_coord_distances(kind, xy), xy.shape[0], fail,
+                        "NODE_COORD_SECTION: the distance")
+
+
+def _checked(dist: np.ndarray, n: int, fail, what: str) -> np.ndarray:
+    """``dist`` (float, already rounded by TSPLIB's rule) as int64, once every entry is
+    finite, non-negative and within :func:`max_weight`."""
+    bound = max_weight(n)
+    bad = ~(np.isfinite(dist) & (dist >= 0) & (dist <= bound))
+    if bad.any():
+        i, j = (int(v) for v in np.argwhere(bad)[0])
+        v = dist[i, j]
+        why = ("not a number" if np.isnan(v) else "negative (not supported)" if v < 0
+               else f"above {bound} (2^52 / DIMENSION {n}, so that a tour's total cannot "
+                    f"overflow)")
+        fail(f"{what} {float(v):g} from node {i + 1} to node {j + 1} is {why}")
+    return dist.astype(np.int64)
+
+
+def _nint_f(x):
+    return np.floor(np.asarray(x, dtype=float) + 0.5)
+
+
+def _coord_distances(kind: str, xy: np.ndarray) -> np.ndarray:
     d = xy[:, None, :] - xy[None, :, :]
     if kind in ("EUC_2D", "EUC_3D"):
-        return _nint(np.sqrt((d * d).sum(axis=-1)))
+        return _nint_f(np.sqrt((d * d).sum(axis=-1)))
     if kind == "CEIL_2D":
-        return np.ceil(np.sqrt((d * d).sum(axis=-1))).astype(np.int64)
+        return np.ceil(np.sqrt((d * d).sum(axis=-1)))
     if kind in ("MAN_2D", "MAN_3D"):
-        return _nint(np.abs(d).sum(axis=-1))
+        return _nint_f(np.abs(d).sum(axis=-1))
     if kind in ("MAX_2D", "MAX_3D"):
-        return _nint(np.abs(d)).max(axis=-1)
+        return _nint_f(np.abs(d)).max(axis=-1)
     if kind == "ATT":
         r = np.sqrt((d * d).sum(axis=-1) / 10.0)
-        t = _nint(r)
+        t = _nint_f(r)
         return np.where(t < r, t + 1, t)
     # GEO
     lat, lon = _geo_radians(xy[:, 0]), _geo_radians(xy[:, 1])
@@ -106,7 +142,7 @@ def _coord_matrix(kind: str, xy: np.ndarray) -> np.ndarray:
     q2 = np.cos(lat[:, None] - lat[None, :])
     q3 = np.cos(lat[:, None] + lat[None, :])
     arg = np.clip(0.5 * ((1.0 + q1) * q2 - (1.0 - q1) * q3), -1.0, 1.0)
-    m = (6378.388 * np.arccos(arg) + 1.0).astype(np.int64)
+    m = np.trunc(6378.388 * np.arccos(arg) + 1.0)
     np.fill_diagonal(m, 0)
     return m
 
@@ -121,10 +157,11 @@ def _explicit_matrix(fmt: str, values: np.ndarray, n: int, fail) -> np.ndarray:
     if len(values) < need:
         fail(f"EDGE_WEIGHT_SECTION holds {len(values)} numbers, {fmt} of dimension {n} "
              f"needs {need}")
-    values = values[:need]
+    values = np.asarray(values[:need], dtype=float)
+    what = "EDGE_WEIGHT_SECTION: the weight"
     if fmt == "FULL_MATRIX":
-        return values.reshape(n, n).astype(np.int64)
-    m = np.zeros((n, n), dtype=np.int64)
+        return _checked(values.reshape(n, n), n, fail, what)
+    m = np.zeros((n, n))
     diag = "DIAG" in fmt
     # a COL format of one triangle lists the same numbers as the ROW format of the other
     upper = fmt.startswith("UPPER") != fmt.endswith("COL")
@@ -134,11 +171,16 @@ def _explicit_matrix(fmt: str, values: np.ndarray, n: int, fail) -> np.ndarray:
         rows, cols = np.tril_indices(n, 0 if diag else -1)
     m[rows, cols] = values
     m[cols, rows] = values
-    return m
+    return _checked(m, n, fail, what)
 
 
-def parse_tsplib(text: str, *, path: str | None = None) -> TsplibInstance:
-    """Parse the text of a TSPLIB ``.tsp``/``.atsp`` file (see the module docstring)."""
+def parse_tsplib(text: str, *, path: str | None = None,
+                 max_dimension: int | None = None) -> TsplibInstance:
+    """Parse the text of a TSPLIB ``.tsp``/``.atsp`` file (see the module docstring).
+
+    ``max_dimension`` lowers the largest DIMENSION accepted (say, to what this machine's
+    memory can order); the message then says so.
+    """
     def fail(msg, line=None):
         raise MapFormatError(msg, path=path, line=line)
 
@@ -176,6 +218,12 @@ def parse_tsplib(text: str, *, path: str | None = None) -> TsplibInstance:
                         fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
                     if len(xyz) not in (2, 3) or not all(map(math.isfinite, xyz)):
                         fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
+                    if node in coords:
+                        fail(f"NODE_COORD_SECTION: node {node} is listed twice", j)
+                    if coords and len(xyz) != len(next(iter(coords.values()))):
+                        fail(f"NODE_COORD_SECTION: node {node} has {len(xyz)} coordinates, "
+                             f"node {next(iter(coords))} {len(next(iter(coords.values())))}",
+                             j)
                     coords[node] = xyz
             elif key == "EDGE_WEIGHT_SECTION":
                 for j, line in enumerate(body, start + 1):
@@ -198,8 +246,10 @@ def parse_tsplib(text: str, *, path: str | None = None) -> TsplibInstance:
         fail("no DIMENSION")
     except ValueError:
         fail(f"DIMENSION must be a whole number, got {spec['DIMENSION']!r}")
-    if not 1 <= n <= _MAX_DIMENSION:
-        fail(f"DIMENSION must be in 1..{_MAX_DIMENSION}, got {n}")
+    top = _MAX_DIMENSION if max_dimension is None else min(_MAX_DIMENSION, max_dimension)
+    if not 1 <= n <= top:
+        why = "" if top == _MAX_DIMENSION else " (a larger matrix does not fit in memory)"
+        fail(f"DIMENSION must be in 1..{top}{why}, got {n}")
     ewt = spec.get("EDGE_WEIGHT_TYPE", "").upper()
     if ewt not in EDGE_WEIGHT_TYPES:
         fail(f"EDGE_WEIGHT_TYPE must be one of {', '.join(EDGE_WEIGHT_TYPES)}, got "
@@ -223,21 +273,18 @@ def parse_tsplib(text: str, *, path: str | None = None) -> TsplibInstance:
             fail(f"{ewt} needs a NODE_COORD_SECTION")
         if ewt.endswith("3D") != (xy.shape[1] == 3):
             fail(f"{ewt} needs {'3' if ewt.endswith('3D') else '2'} coordinates per node")
-        matrix = _coord_matrix(ewt, xy)
+        matrix = _coord_matrix(ewt, xy, fail)
     matrix.setflags(write=False)
     return TsplibInstance(name=spec.get("NAME", Path(path).stem if path else ""), kind=kind,
                           dimension=n, edge_weight_type=ewt, matrix=matrix, coords=xy,
                           comment=spec.get("COMMENT", ""))
 
 
-def read_tsplib(path) -> TsplibInstance:
-    """Read a TSPLIB file (see :func:`parse_tsplib`)."""
+def read_tsplib(path, *, max_dimension: int | None = None) -> TsplibInstance:
+    """Read a TSPLIB file of at most :data:`MAX_FILE_BYTES` (see :func:`parse_tsplib`)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise MapFormatError(f"cannot read: {exc.strerror or exc}", path=str(p)) from None
-    return parse_tsplib(text, path=str(p))
+    text = read_text_limited(p, limit=MAX_FILE_BYTES, what="a TSPLIB file")
+    return parse_tsplib(text, path=str(p), max_dimension=max_dimension)
 
 
 def tour_length(matrix, order, *, closed: bool = True) -> int:

@@ -24,7 +24,7 @@ from ..smoothing import smooth
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path
-from .order import solve_order
+from .order import check_order_size, solve_order
 
 __all__ = ["TourResult", "plan_tour", "smooth_tour", "validate_tour"]
 
@@ -96,16 +96,27 @@ class TourResult:
         })
 
 
-def _cells(waypoints) -> np.ndarray:
+#: a cell index beyond this is outside every grid (and would not fit an int64)
+_MAX_INDEX = 2**62
+
+
+def _cells(waypoints, what: str = "waypoint") -> np.ndarray:
     try:
         w = np.asarray(waypoints)
         ok = w.size > 0 and w.size % 3 == 0 and np.all(np.equal(np.mod(w, 1), 0))
-    except TypeError:
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
         raise InvalidProblemError("waypoints must be a non-empty list of x,y,z cells (whole "
                                   "numbers)")
-    return w.astype(np.int64).reshape(-1, 3)
+    w = w.reshape(-1, 3)
+    if w.dtype == object or not np.all(np.abs(w.astype(float)) < _MAX_INDEX):
+        for i, c in enumerate(w):
+            if not all(abs(int(v)) < _MAX_INDEX for v in c):
+                name = what if len(w) == 1 else f"{what} {i}"
+                shown = ",".join(str(int(v)) for v in c)
+                raise InvalidProblemError(f"{name} {shown[:80]} is outside any grid")
+    return w.astype(np.int64)
 
 
 def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
@@ -159,12 +170,14 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     names = [f"waypoint {i}" for i in range(len(cells))]
     node_cells, node_names = cells, names
     if start is not None:
-        s = _cells(start)
+        s = _cells(start, "start")
         if len(s) != 1:
             raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
         node_cells = np.concatenate([s, cells])
         node_names = ["start", *names]
     check_waypoints(grid, node_cells, node_names)
+    # an ordering this machine or the method cannot do is refused before any leg is searched
+    check_order_size(len(node_cells), method=method, closed=closed, what="tour stops")
     cost = cost if cost is not None else CostModel()
     base = Problem(grid, node_cells[0], node_cells[0], cost=cost, corner=corner)
     legs = leg_matrix(base, node_cells, node_names, workers=workers)

@@ -198,12 +198,15 @@ class TourColony:
                     best_cost = float(costs[ib])
                     best_tour = tours[ib].copy()
                     last_improved = it
-                    if bounds is not None:
+                    if bounds is not None and best_cost > 0.0:
                         tau_max = bounds.tau_max(gu.q, gu.rho, best_cost)
                         tau_min = bounds.tau_min(tau_max, n)
                 hist_ib.append(float(costs[ib]))
                 hist_best.append(best_cost)
                 hist_t.append(time.perf_counter() - t0)
+                if best_cost <= 0.0:  # no tour is shorter: weights are non-negative
+                    stop_reason = "zero_cost"
+                    break
                 # evaporation and deposit (eqs. 7-9), then the MAX-MIN bounds
                 tau *= gu.rho
                 for tour_k, cost_k in self._depositors(it, tours, costs, ib, best_tour,

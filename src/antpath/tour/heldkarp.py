@@ -23,6 +23,10 @@ def _matrix(dist) -> np.ndarray:
                                     f"{d.shape}")
     if not np.all(np.isfinite(d)):
         raise InvalidParameterError("a cost matrix must be finite")
+    if np.any(d < 0):
+        i, j = (int(v) for v in np.argwhere(d < 0)[0])
+        raise InvalidParameterError(f"a cost matrix must be non-negative (negative costs are "
+                                    f"not supported), got {d[i, j]:g} from {i} to {j}")
     return d
 
 

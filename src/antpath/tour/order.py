@@ -17,6 +17,7 @@ beyond that the ant colony's.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -25,13 +26,60 @@ import numpy as np
 from .. import _kernels
 from ..errors import InvalidParameterError
 from .colony import TOUR_PRESETS, TourColony
-from .heldkarp import _matrix, held_karp
+from .heldkarp import HELD_KARP_MAX_NODES, _matrix, held_karp
 
-__all__ = ["Ordering", "solve_order", "EXACT_MAX_NODES", "METHODS"]
+__all__ = ["Ordering", "solve_order", "EXACT_MAX_NODES", "METHODS", "check_order_size",
+           "max_order_nodes"]
 
 #: graphs up to this many nodes (a dummy for open tours included) are solved exactly
 EXACT_MAX_NODES = 15
 METHODS = ("auto", "exact", "colony")
+#: bytes per node pair of an ordering's n x n arrays (the leg or distance matrix, its copy
+#: with the dummy node, the colony's pheromone, heuristic, choice and candidate keys, and
+#: the TSPLIB reader's coordinate differences): twelve float64s
+_BYTES_PER_PAIR = 96
+
+
+def max_order_nodes() -> int:
+    """The most nodes whose ordering arrays fit in half of this machine's memory."""
+    try:
+        memory = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        memory = 8 << 30
+    return max(2, int((memory / 2 / _BYTES_PER_PAIR) ** 0.5))
+
+
+def graph_nodes(n: int, *, closed: bool) -> int:
+    """Nodes of the graph Held-Karp or the colony orders: ``n``, plus a dummy node for an
+    open tour (see the module text)."""
+    return n if closed or n == 1 else n + 1
+
+
+def check_order_size(n: int, *, method: str = "auto", closed: bool = True,
+                     what: str = "nodes") -> None:
+    """Refuse, before any leg is searched, an ordering this machine or ``method`` cannot
+    do: more nodes than :func:`max_order_nodes`, or ``method="exact"`` past Held-Karp's
+    :data:`~antpath.tour.heldkarp.HELD_KARP_MAX_NODES` (an open tour counts a dummy node).
+
+    Raises
+    ------
+    InvalidParameterError
+    """
+    if method not in METHODS:
+        raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}, got "
+                                    f"{method!r}")
+    top = max_order_nodes()
+    if n > top:
+        raise InvalidParameterError(
+            f"{n} {what} are more than this machine can order: its n x n arrays need "
+            f"{_BYTES_PER_PAIR * n * n / 2**30:.1f} GiB, over half the memory (up to {top} "
+            f"{what})")
+    m = graph_nodes(n, closed=closed)
+    if method == "exact" and m > HELD_KARP_MAX_NODES:
+        extra = "" if m == n else " (an open tour adds a dummy node)"
+        raise InvalidParameterError(
+            f"--method exact: Held-Karp takes up to {HELD_KARP_MAX_NODES} nodes, this tour "
+            f"has {m}{extra}; use --method auto or colony")
 
 
 @dataclass(frozen=True)
@@ -107,11 +155,9 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
     ([1, 0, 3, 2], 3.0)
     """
     t0 = time.perf_counter()
-    if method not in METHODS:
-        raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}, got "
-                                    f"{method!r}")
     d = _matrix(costs)
     n = d.shape[0]
+    check_order_size(n, method=method, closed=closed)
     if start is not None and not 0 <= int(start) < n:
         raise InvalidParameterError(f"start node {start!r} is not in 0..{n - 1}")
     symmetric = bool(np.array_equal(d, d.T))
