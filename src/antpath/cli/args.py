@@ -16,11 +16,12 @@ from ..errors import AntpathError, InvalidParameterError
 from ..export import check_export_target
 from ..io.atomic import check_writable_folder, is_stream
 from ..problem import CORNER_RULES
-from ..viz.style import FIGURE_FORMATS
+from ..viz.style import FIGURE_FORMATS, figure_files
 
 __all__ = [
     "Given", "Parser", "UsageError", "add_colony_arguments", "add_problem_arguments",
-    "any_float", "check_distinct_targets", "check_modifiers", "check_output_folder",
+    "any_float", "check_distinct_targets", "check_folder_apart", "check_modifiers",
+    "check_output_folder",
     "check_output_path", "colony_params", "drop_notes", "figure_formats",
     "join_negative_values", "nonneg_float", "nonneg_int", "note", "planner_list",
     "positive_float", "positive_int", "resolve_endpoints", "take_notes", "triple",
@@ -337,11 +338,15 @@ def check_output_path(path) -> None:
     _check_creatable(p)
 
 
-def check_mission_targets(args, inputs: dict) -> None:
+def check_mission_targets(args, inputs: dict, figures: tuple[str, ...] = ()) -> None:
     """The ``--out``/``--export``/``--plot``/``--html`` of a command that flies a path (plan,
-    tour): each can be written, no two name one file, none is one of ``inputs``."""
+    tour): each can be written, no two name one file, none is one of ``inputs``, none is a
+    file the ``--plot`` folder receives (``figures``: their names without the format)."""
     check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
                             "--html": args.html}, inputs)
+    if args.plot:
+        check_folder_apart("--plot", args.plot, figure_files(figures, args.plot_formats),
+                           {"--out": args.out, "--export": args.export, "--html": args.html})
     if args.out and args.out != "-":
         check_output_path(args.out)
     if args.export:
@@ -360,6 +365,28 @@ def check_output_folder(path) -> None:
     if p.exists() and not p.is_dir():
         raise InvalidParameterError(f"{p}: is a file, not a folder")
     _check_creatable(p)
+
+
+def _real(path) -> str:
+    return os.path.realpath(os.path.abspath(os.fspath(path)))
+
+
+def check_folder_apart(option: str, folder, names, files: dict) -> None:
+    """Refuse, before any work, a file output (``files``: option -> path) that is one of
+    the files ``names`` the output folder ``folder`` receives, the folder itself, or a
+    folder above it: one would overwrite the other."""
+    root = _real(folder)
+    taken = {os.path.join(root, n) for n in names}
+    for other, path in files.items():
+        if not path or str(path) == "-" or is_stream(path):
+            continue
+        p = _real(path)
+        if p in taken:
+            raise InvalidParameterError(f"{other} {path} is a file that {option} {folder} "
+                                        f"writes; give it another name")
+        if p == root or root.startswith(p.rstrip(os.sep) + os.sep):
+            raise InvalidParameterError(f"{other} {path} would be a file where {option} "
+                                        f"{folder} needs a folder")
 
 
 def _identity(path):

@@ -10,11 +10,19 @@ from ..io.maps import load_scene
 from ..planners import EXACT_PLANNERS
 from ..problem import Problem
 from ..progress import Progress
-from ..study.compare import compare, compare_rows, compare_table, write_compare
+from ..study.compare import (
+    COMPARE_FILES,
+    compare,
+    compare_rows,
+    compare_table,
+    write_compare,
+)
 from ..validate import validate_path
-from ..viz.style import DEFAULT_FIGURE_FORMATS
+from ..viz.style import COMPARE_FIGURES, DEFAULT_FIGURE_FORMATS, figure_files
 from .args import (
     add_problem_arguments,
+    check_distinct_targets,
+    check_folder_apart,
     check_output_folder,
     check_output_path,
     figure_formats,
@@ -54,8 +62,12 @@ def add_parser(sub) -> None:
 def run(args) -> bool:
     """Run ``antpath compare``; returns whether every planner found a path."""
     executor = executor_from_args(args, in_process=True)  # a bad --scheduler fails first
+    check_distinct_targets({"--html": args.html}, {"MAP": args.map})
     if args.out:
         check_output_folder(args.out)
+        check_folder_apart("--out", args.out,
+                           [*figure_files(COMPARE_FIGURES, args.formats), *COMPARE_FILES],
+                           {"--html": args.html})
     if args.html:
         check_output_path(args.html)
     scene = load_scene(args.map)

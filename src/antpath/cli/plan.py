@@ -33,7 +33,7 @@ from ..progress import Progress
 from ..result import Result, to_json
 from ..smoothing import SMOOTHERS, smooth
 from ..validate import validate_path
-from ..viz.style import DEFAULT_FIGURE_FORMATS
+from ..viz.style import DEFAULT_FIGURE_FORMATS, PLAN_FIGURES
 from .args import (
     Given,
     UsageError,
@@ -152,7 +152,7 @@ def _check_targets(args) -> None:
     inputs = {"MAP": args.map}
     if getattr(args, "scen", None):
         inputs["--scen"] = args.scen
-    check_mission_targets(args, inputs)
+    check_mission_targets(args, inputs, PLAN_FIGURES)
 
 
 def _check_cost_range(grid, climb_weight: float) -> None:

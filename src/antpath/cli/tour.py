@@ -18,7 +18,7 @@ from pathlib import Path
 from ..cost import CLIMB_MODES, CostModel
 from ..errors import InvalidParameterError
 from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
-from ..inflate import MEASURES, check_endpoints_clear, inflate
+from ..inflate import MEASURES, blocks_no_cell, check_endpoints_clear, inflate
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
 from ..io.text import read_text_limited
@@ -29,19 +29,22 @@ from ..smoothing import SMOOTHERS
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
 from ..tour.api import smooth_tour
 from ..tour.order import METHODS, check_order_size, max_order_nodes
-from ..viz.style import DEFAULT_FIGURE_FORMATS
+from ..viz.style import DEFAULT_FIGURE_FORMATS, TOUR_FIGURES
 from .args import (
+    Given,
     any_float,
     check_distinct_targets,
     check_mission_targets,
+    check_modifiers,
     check_output_path,
     figure_formats,
     nonneg_float,
     nonneg_int,
+    note,
     positive_float,
     triple,
 )
-from .plan import _home, add_map_options
+from .plan import _home, _modifier_rules, add_map_options
 
 __all__ = ["TSPLIB_SUFFIXES", "add_parser", "read_waypoints", "run"]
 
@@ -60,11 +63,12 @@ def add_parser(sub) -> None:
     p.add_argument("--start", type=triple, metavar="X,Y,Z",
                    help="start (and, unless --open, end) of the flight; default a waypoint")
     p.add_argument("--open", action="store_true", help="do not fly back to the start")
-    p.add_argument("--corner", choices=CORNER_RULES, default="strict",
+    p.add_argument("--corner", action=Given, choices=CORNER_RULES, default="strict",
                    help="corner rule (default strict)")
-    p.add_argument("--climb-weight", type=nonneg_float, default=1.0, metavar="K",
+    p.add_argument("--climb-weight", action=Given, type=nonneg_float, default=1.0,
+                   metavar="K",
                    help="climb weight k in W = L + k*h (default 1; > 0 makes legs asymmetric)")
-    p.add_argument("--climb", choices=CLIMB_MODES, default="ascent",
+    p.add_argument("--climb", action=Given, choices=CLIMB_MODES, default="ascent",
                    help="climb height h: total ascent (default) or total |dz|")
     p.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
     p.add_argument("--time-limit", type=positive_float, metavar="T",
@@ -81,28 +85,30 @@ def add_parser(sub) -> None:
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
     g = p.add_argument_group("real maps, UAV size, smoothing and export")
     add_map_options(g)
-    g.add_argument("--uav-radius", type=nonneg_float, default=0.0, metavar="R",
+    g.add_argument("--uav-radius", action=Given, type=nonneg_float, default=0.0,
+                   metavar="R",
                    help="UAV radius in metres: obstacles are inflated by R + margin")
-    g.add_argument("--margin", type=nonneg_float, default=0.0, metavar="M",
+    g.add_argument("--margin", action=Given, type=nonneg_float, default=0.0, metavar="M",
                    help="extra safety margin in metres (default 0)")
-    g.add_argument("--clearance-measure", choices=MEASURES, default="centre",
+    g.add_argument("--clearance-measure", action=Given, choices=MEASURES, default="centre",
                    help="what keeps the clearance: cell centres (default) or every point")
-    g.add_argument("--smooth", choices=SMOOTHERS, default="none",
+    g.add_argument("--smooth", action=Given, choices=SMOOTHERS, default="none",
                    help="smooth each leg: shortcut or spline (default none)")
     g.add_argument("--export", metavar="FILE",
                    help=f"write the flight's waypoints: {', '.join(EXPORT_SUFFIXES)}")
-    g.add_argument("--home", type=_home, metavar="LAT,LON,ALT",
+    g.add_argument("--home", action=Given, type=_home, metavar="LAT,LON,ALT",
                    help="geodetic position of the map origin, needed for .plan/.waypoints")
-    g.add_argument("--heading", type=any_float, default=0.0, metavar="DEG",
+    g.add_argument("--heading", action=Given, type=any_float, default=0.0, metavar="DEG",
                    help="bearing of the map's +x axis, degrees clockwise from north")
-    g.add_argument("--firmware", choices=tuple(FIRMWARE_TYPES), default="px4",
+    g.add_argument("--firmware", action=Given, choices=tuple(FIRMWARE_TYPES), default="px4",
                    help="firmwareType written into a .plan (default px4)")
     f = p.add_argument_group("figures and interactive view")
     f.add_argument("--plot", metavar="DIR", help="write the tour's figures into DIR")
     f.add_argument("--html", metavar="FILE",
                    help="write an interactive 3D view with the visiting order")
-    f.add_argument("--plot-formats", type=figure_formats, default=DEFAULT_FIGURE_FORMATS,
-                   metavar="F,...", help="figure formats for --plot (default png,svg)")
+    f.add_argument("--plot-formats", action=Given, type=figure_formats,
+                   default=DEFAULT_FIGURE_FORMATS, metavar="F,...",
+                   help="figure formats for --plot (default png,svg)")
 
 
 #: the largest waypoint file read (10,000 waypoints take about 150 KB)
@@ -149,8 +155,11 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
 
 
 def _check_outputs(args) -> None:
-    """Every output target can be written, no two name one file, none is an input."""
-    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints})
+    """Options that modify another need it; every output target can be written, no two
+    name one file, none is an input."""
+    check_modifiers(args, _modifier_rules(args))
+    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints},
+                          TOUR_FIGURES)
 
 
 def run(args) -> bool:
@@ -168,6 +177,11 @@ def run(args) -> bool:
     # 3. the UAV's size
     grid, inflation = scene.grid, None
     if args.uav_radius + args.margin > 0:
+        clearance = args.uav_radius + args.margin
+        if blocks_no_cell(grid, clearance, measure=args.clearance_measure):
+            note(f"antpath: warning: clearance {clearance:g} m blocks no extra cell at "
+                 f"{grid.cell_size:g} m cells with --clearance-measure centre; use "
+                 f"--clearance-measure cell for a guarantee at every point")
         grid = inflate(scene.grid, args.uav_radius, margin=args.margin,
                        measure=args.clearance_measure)
         ends = {f"waypoint {i}": c for i, c in enumerate(waypoints)}
@@ -269,10 +283,14 @@ def _run_tsplib(args) -> bool:
         check_output_path(args.out)
     given = [f for f, v in (("--waypoints", args.waypoints), ("--waypoint", args.waypoint),
                             ("--start", args.start), ("--export", args.export),
-                            ("--plot", args.plot), ("--html", args.html)) if v]
+                            ("--plot", args.plot), ("--html", args.html),
+                            ("--resolution", args.resolution)) if v]
+    given += sorted(getattr(args, "given", None) or ())
+    if args.unknown != "free":
+        given.append("--unknown")
     if given:
-        raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not to "
-                                    f"a TSPLIB file")
+        raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not "
+                                    f"to a TSPLIB file")
     inst = read_tsplib(args.map, max_dimension=max_order_nodes())
     check_order_size(inst.dimension, method=args.method, closed=not args.open,
                            what="cities")

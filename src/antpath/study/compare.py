@@ -9,12 +9,16 @@ from ..io.atomic import write_text_atomic
 from ..planners import EXACT_PLANNERS
 from ..problem import Problem
 from ..result import Result, to_json
+from ..viz.style import COMPARE_FIGURES
 from .engine import run_results
 from .paper import distinct_planners
 from .spec import Rules
 from .stats import is_optimal
 from .tasks import grid_payload, query_task
 from .text import fmt, fmt_ms
+
+#: what :func:`write_compare` writes besides the figures
+COMPARE_FILES = ("compare.md", "compare.json")
 
 __all__ = ["compare", "compare_rows", "compare_table", "write_compare"]
 
@@ -83,11 +87,12 @@ def write_compare(results: Sequence[Result], rows: Sequence[dict], out, *,
     from ..viz.plot import plot_convergence, plot_paths, save_figure
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    written = save_figure(plot_paths(list(results)), out / "compare_paths", formats)
+    paths, convergence = COMPARE_FIGURES
+    written = save_figure(plot_paths(list(results)), out / paths, formats)
     colony = [r for r in results if r.history.get("iteration_best_cost") is not None]
     if colony:
         written += save_figure(plot_convergence(colony, optimum=optimum),
-                               out / "compare_convergence", formats)
+                               out / convergence, formats)
     p = results[0].problem
     md = [f"# Comparison on {p.grid.name or 'map'}: {p.start} → {p.goal} "
           f"(k = {p.cost.climb_weight:g}, {p.corner} corners)", "",

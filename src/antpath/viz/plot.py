@@ -29,7 +29,13 @@ from ..grid import VoxelGrid
 from ..history import band, history
 from ..io.atomic import atomic_write
 from ..result import Result
-from .style import DEFAULT_FIGURE_FORMATS, OBSTACLE_COLOR, OBSTACLE_EDGE_COLOR, path_color
+from .style import (
+    DEFAULT_FIGURE_FORMATS,
+    OBSTACLE_COLOR,
+    OBSTACLE_EDGE_COLOR,
+    PLAN_FIGURES,
+    path_color,
+)
 
 __all__ = [
     "plot_path_3d",
@@ -485,8 +491,9 @@ def save_result_figures(result: Result, out_dir, *,
     """The figures of one plan, saved into ``out_dir``: the path in 3D, the top view and,
     for a colony, the cost per iteration.  Returns the files written."""
     out = Path(out_dir)
-    written = save_figure(plot_path_3d(result), out / "path3d", formats)
-    written += save_figure(plot_top_view(result), out / "top_view", formats)
+    path3d, top, conv = PLAN_FIGURES
+    written = save_figure(plot_path_3d(result), out / path3d, formats)
+    written += save_figure(plot_top_view(result), out / top, formats)
     if result.history.get("iteration_best_cost") is not None:
-        written += save_figure(plot_convergence(result), out / "convergence", formats)
+        written += save_figure(plot_convergence(result), out / conv, formats)
     return written

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
-__all__ = ["DEFAULT_FIGURE_FORMATS", "FIGURE_FORMATS", "OBSTACLE_COLOR", "OBSTACLE_EDGE_COLOR",
-           "PATH_COLORS", "path_color"]
+__all__ = ["COMPARE_FIGURES", "DEFAULT_FIGURE_FORMATS", "FIGURE_FORMATS", "OBSTACLE_COLOR",
+           "OBSTACLE_EDGE_COLOR", "PATH_COLORS", "PLAN_FIGURES", "TOUR_FIGURES",
+           "figure_files", "path_color"]
 
 #: the formats a figure can be saved in, and those written unless others are asked for
 FIGURE_FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGURE_FORMATS = ("png", "svg")
+#: the figures (file names without their format) a plan's and a tour's --plot folder and
+#: a comparison's folder receive, so that an output named inside that folder is checked
+#: against them before any work
+PLAN_FIGURES = ("path3d", "top_view", "convergence")
+TOUR_FIGURES = ("tour", "tour_convergence")
+COMPARE_FIGURES = ("compare_paths", "compare_convergence")
+
+
+def figure_files(stems, formats) -> list[str]:
+    """The file names ``stem.format`` of every stem and format."""
+    return [f"{s}.{f}" for s in stems for f in formats]
 #: the paper draws its obstacles yellow (its Fig. 2)
 OBSTACLE_COLOR = "#e8c547"
 OBSTACLE_EDGE_COLOR = "#9a7d1e"

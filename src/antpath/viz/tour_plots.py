@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .plot import _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
-from .style import DEFAULT_FIGURE_FORMATS, path_color
+from .style import DEFAULT_FIGURE_FORMATS, TOUR_FIGURES, path_color
 
 __all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
 
@@ -86,9 +86,10 @@ def save_tour_figures(flight: Result, stops, labels: Sequence[str], out_dir, *,
     """The tour's figures saved into ``out_dir``: ``tour`` and, when the colony ordered
     it, ``tour_convergence``.  Returns the files written."""
     out = Path(out_dir)
-    written = save_figure(plot_tour(flight, stops, labels), out / "tour", formats)
+    tour, convergence = TOUR_FIGURES
+    written = save_figure(plot_tour(flight, stops, labels), out / tour, formats)
     h = flight.history
     if h.get("best_cost") is not None and len(h["best_cost"]):
         written += save_figure(plot_tour_convergence(h["best_cost"], h["time_s"]),
-                               out / "tour_convergence", formats)
+                               out / convergence, formats)
     return written
