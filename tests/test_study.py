@@ -483,7 +483,8 @@ def test_the_optimum_is_computed_once_per_scenario_without_an_astar_planner(tmp_
     outcome = run_study(spec_file(tmp_path, text), out, Inline())
     rows = rows_of(out)
     assert {r["planner"] for r in rows} == {"paper"} and outcome.tasks == len(rows) == 8
-    assert outcome.ran == len(rows) + 2          # one A* reference per scenario, not per row
+    assert outcome.ran == len(rows)              # the study's tasks: references apart
+    assert outcome.references == 2               # one A* reference per scenario, not per row
     for case in ("case1", "case2"):
         assert len({r["optimum"] for r in rows if r["scenario"] == case}) == 1
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["AntpathError", "MapFormatError", "InvalidProblemError", "InvalidParameterError",
-           "plain_message"]
+__all__ = ["AntpathError", "ExecutorLost", "MapFormatError", "InvalidProblemError",
+           "InvalidParameterError", "plain_message"]
 
 
 def plain_message(exc: BaseException, *, limit: int = 120) -> str:
@@ -63,3 +63,10 @@ class InvalidProblemError(AntpathError):
 
 class InvalidParameterError(AntpathError):
     """A parameter is out of its domain (negative, NaN, unknown name, ...)."""
+
+
+class ExecutorLost(RuntimeError):
+    """The executor of a study was lost mid-run (a Dask scheduler stopped, every worker
+    holding a map gone): not bad input, and no task's fault.  The message says what was
+    lost in one line; every batch finished before it was handed over (a study keeps it,
+    and a rerun resumes)."""

@@ -15,9 +15,11 @@ experiment     :mod:`antpath.cli.experiment`    study.paper, study.report
 Exit codes (:func:`main` is the one place that maps outcomes to them): 0 solved (or a
 command that succeeded), 1 no path (the result file is still written), 2 bad input (one line
 on stderr, no output file), 3 internal error (a planner returned a path that fails
-validation; it is never written), 130 interrupted (one line ``antpath: interrupted``,
-nothing half-written).  Warnings and notes are queued and printed when the command ends,
-so exit 2 prints exactly one line.  ``docs/contract.md`` states the whole contract.
+validation; it is never written), 4 a study's executor lost mid-run (a Dask scheduler
+or its workers; one line saying what was lost, finished tasks kept: rerun to resume),
+130 interrupted (one line ``antpath: interrupted``, nothing half-written).  Warnings and
+notes are queued and printed when the command ends, so exit 2 prints exactly one line.
+``docs/contract.md`` states the whole contract.
 """
 
 from __future__ import annotations
@@ -29,16 +31,18 @@ import threading
 import warnings
 
 from .. import __version__
-from ..errors import AntpathError, plain_message
+from ..errors import AntpathError, ExecutorLost, plain_message
 from ..io.atomic import abort_writes, allow_writes
 from ..validate import PathInvalid
 from . import compare, experiment, maps, plan, study, tour
 from .args import Parser, join_negative_values, note, take_notes
 
-__all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_NO_PATH",
-           "EXIT_OK", "build_parser", "main"]
+__all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_EXECUTOR_LOST", "EXIT_INTERNAL",
+           "EXIT_INTERRUPTED", "EXIT_NO_PATH", "EXIT_OK", "build_parser", "main"]
 
 EXIT_OK, EXIT_NO_PATH, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+#: a study's executor was lost mid-run (Dask scheduler or workers); finished tasks are kept
+EXIT_EXECUTOR_LOST = 4
 
 #: command -> run(args), which returns whether it succeeded (False: no path)
 COMMANDS = {
@@ -152,6 +156,8 @@ def _outcome(argv) -> tuple[int, str | None]:
     except AntpathError as exc:
         msg = " ".join(str(exc).split())
         return EXIT_BAD_INPUT, f"antpath: error: {msg.removeprefix('antpath: error: ')}"
+    except ExecutorLost as exc:  # a Dask cluster gone mid-study: what was lost, rerun
+        return EXIT_EXECUTOR_LOST, f"antpath: error: {' '.join(str(exc).split())}"
     except PathInvalid as exc:  # a planner bug: never hand the path out, never exit 0/1
         return EXIT_INTERNAL, ("antpath: internal error: the planner returned an invalid "
                                f"path ({' '.join(str(exc).split())})")
@@ -185,7 +191,7 @@ def main(argv=None) -> int:
     finally:
         sys.stdout = guarded.stream
     notes = take_notes()
-    if code not in (EXIT_BAD_INPUT, EXIT_INTERRUPTED):
+    if code not in (EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_EXECUTOR_LOST):
         failure = guarded.failure
         if failure is not None and failure.errno != errno.EPIPE:  # a closed pipe is no news
             notes.append(f"antpath: warning: stdout could not be written "

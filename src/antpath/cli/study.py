@@ -7,6 +7,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..errors import ExecutorLost
 from .args import check_output_folder, figure_formats, positive_int
 
 __all__ = ["add_engine_arguments", "add_parser", "executor_from_args", "run"]
@@ -32,6 +33,15 @@ def executor_from_args(args, *, in_process: bool = False):
     return make_executor(args.workers, args.scheduler)
 
 
+def _quiet_dask_logs() -> None:
+    """Dask's own log lines (a lost connection, a worker's traceback) never reach the
+    terminal: a lost cluster is one line (:class:`~antpath.errors.ExecutorLost`)."""
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
 def add_parser(sub) -> None:
     """The ``study`` command."""
     p = sub.add_parser("study", help="run a study (maps x scenarios x planners x settings x "
@@ -43,6 +53,9 @@ def add_parser(sub) -> None:
     add_engine_arguments(p)
     p.add_argument("--formats", type=figure_formats, default=("png",), metavar="F,...",
                    help="figure formats (default png)")
+    p.add_argument("--max-tasks", type=positive_int, default=None, metavar="N",
+                   help="the most tasks the study may hold (default 1000000); a larger spec "
+                        "is refused before any task is built")
     p.add_argument("--retry-errors", action="store_true",
                    help="run again the tasks whose stored row is an error (e.g. after the "
                         "bug behind it was fixed); without it they are kept as they are")
@@ -54,8 +67,19 @@ def run(args) -> bool:
     executor = executor_from_args(args)  # a bad --scheduler fails before any work
     check_output_folder(args.out)
     from ..study.run import run_study  # pyarrow and the store load only for a study
-    outcome = run_study(args.spec, args.out, executor, quiet=args.quiet,
-                        formats=args.formats, retry_errors=args.retry_errors)
+    from ..study.spec import MAX_TASKS
+    from ..study.store import Store
+
+    Store.check(args.out)
+    _quiet_dask_logs()
+    try:
+        outcome = run_study(args.spec, args.out, executor, quiet=args.quiet,
+                            formats=args.formats, retry_errors=args.retry_errors,
+                            max_tasks=args.max_tasks or MAX_TASKS)
+    except ExecutorLost as exc:
+        raise ExecutorLost(f"{exc}; every finished task is kept in "
+                           f"{Path(args.out) / 'parts'}: rerun the same command to "
+                           f"resume") from None
     out = Path(args.out)
     if not args.quiet:
         print(f"study: {outcome.tasks} tasks ({outcome.ran} run now, {outcome.reused} from "

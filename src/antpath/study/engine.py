@@ -34,14 +34,14 @@ from concurrent.futures import wait as wait_futures
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import replace
 
-from ..errors import InvalidParameterError
+from ..errors import AntpathError, ExecutorLost, InvalidParameterError
 from ..problem import Problem
 from ..result import Result
 from . import tasks as worker
 from .tasks import MapPayload, Task, TaskOutcome
 
-__all__ = ["BATCH_TARGET_S", "DaskExecutor", "Inline", "ProcessPool", "execute",
-           "make_executor", "run_results"]
+__all__ = ["BATCH_TARGET_S", "DaskExecutor", "ExecutorLost", "Inline", "ProcessPool",
+           "check_scheduler_address", "execute", "make_executor", "run_results"]
 
 #: seconds of work a batch aims at once the cost of a task is known
 BATCH_TARGET_S = 0.25
@@ -51,6 +51,28 @@ MAX_BATCH = 512
 TASK_OVERHEAD_S = 2e-4
 #: a task whose worker died this many times is given up as an ``error`` row
 MAX_ATTEMPTS = 3
+#: the address schemes of a Dask scheduler
+SCHEDULER_SCHEMES = ("tcp", "tls")
+
+
+def _cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+        else (os.cpu_count() or 1)
+
+
+def _capped(workers: int | None) -> int:
+    """``workers`` (default every core), at most this machine's cores (with a warning):
+    more processes than cores only cost memory."""
+    cores = _cores()
+    if workers is None:
+        return cores
+    if workers > cores:
+        import warnings
+
+        warnings.warn(f"{workers} workers are more than this machine's {cores} cores; "
+                      f"running {cores}", stacklevel=3)
+        return cores
+    return workers
 
 
 # ------------------------------------------------------------------ executors
@@ -76,17 +98,41 @@ class Inline:
     abort = close
 
 
-def _init_process_worker(maps, threads) -> None:
+def _start_time(pid: int) -> str | None:
+    """The kernel's start time of process ``pid`` (``/proc``), or None when it is gone;
+    with the pid it names one process, even after the pid is reused."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            return fh.read().rsplit(b")", 1)[1].split()[19].decode()
+    except (OSError, IndexError):
+        return None
+
+
+def _alive(pid: int, started: str | None) -> bool:
+    if started is not None:
+        return _start_time(pid) == started
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _init_process_worker(maps, threads, driver: int, driver_started: str | None) -> None:
     # Ctrl-C reaches the whole process group: the driver decides, workers carry on
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     worker.share_threads(threads)
     worker.install_maps(maps)
-    parent = os.getppid()  # the driver, or the fork server that ends with it
 
-    def watch():  # a driver killed with SIGKILL leaves no worker behind
+    # A driver killed with SIGKILL leaves no worker behind.  The parent of a worker is the
+    # fork server, which outlives the driver as long as a worker holds its pipe; so the
+    # driver itself is watched, by its pid and start time.
+    def watch():
         while True:
             time.sleep(1.0)
-            if os.getppid() != parent:
+            if not _alive(driver, driver_started):
                 os._exit(1)
     threading.Thread(target=watch, daemon=True).start()
 
@@ -101,7 +147,7 @@ class ProcessPool:
     def __init__(self, workers: int | None = None):
         if workers is not None and workers < 1:
             raise InvalidParameterError(f"workers must be >= 1, got {workers}")
-        self.workers = workers or os.cpu_count() or 1
+        self.workers = _capped(workers)
         self._pool: ProcessPoolExecutor | None = None
         self._maps: Sequence[MapPayload] = ()
 
@@ -118,7 +164,8 @@ class ProcessPool:
         self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx,
                                          initializer=_init_process_worker,
                                          initargs=(self._maps,
-                                                   worker.threads_per_worker(self.workers)))
+                                                   worker.threads_per_worker(self.workers),
+                                                   os.getpid(), _start_time(os.getpid())))
 
     def submit(self, map_key: str, batch: list[Task], keep: bool) -> Future:
         try:
@@ -167,7 +214,7 @@ class DaskExecutor:
     def __init__(self, scheduler: str, workers: int | None = None):
         self.scheduler = scheduler
         self._n = workers
-        self.workers = workers or os.cpu_count() or 1
+        self.workers = _capped(workers) if scheduler == "local" else (workers or 1)
         self._cluster = self._client = None
         self._maps: dict = {}
         self._threads = 1
@@ -186,12 +233,13 @@ class DaskExecutor:
                 dashboard_address=":0", silence_logs=logging.ERROR)
             self._client = distributed.Client(self._cluster)
         else:
-            try:
-                self._client = distributed.Client(self.scheduler, timeout="10s")
-            except (OSError, TimeoutError) as exc:
-                raise InvalidParameterError(f"cannot reach the Dask scheduler at "
-                                            f"{self.scheduler}: {exc}") from None
+            self._client = _connect(distributed, self.scheduler)
         self.workers = max(1, sum(self._client.nthreads().values()))
+        if not self._client.nthreads():
+            self.close()
+            raise InvalidParameterError(f"the Dask scheduler at {self.scheduler} has no "
+                                        f"workers: start some with `dask worker "
+                                        f"{self.scheduler}`")
         # a LocalCluster's workers share this machine; a remote worker is taken to have a
         # core per Dask thread (docs/study.md: one worker process per core, --nthreads 1)
         self._threads = worker.threads_per_worker(self.workers) \
@@ -218,6 +266,14 @@ class DaskExecutor:
 
         return isinstance(exc, distributed.KilledWorker | OSError | TimeoutError)
 
+    def explain(self, exc: BaseException) -> str:
+        """What an exception out of Dask means: the cluster (or every worker holding a
+        map) was lost -- a task's own failure is a row, never an exception."""
+        what = "the Dask LocalCluster" if self.scheduler == "local" else \
+            f"the Dask scheduler at {self.scheduler}"
+        msg = " ".join(str(exc).split())[:100]
+        return f"{what} was lost ({type(exc).__name__}{': ' + msg if msg else ''})"
+
     def close(self) -> None:
         if self._client is not None:
             with contextlib.suppress(Exception):
@@ -233,14 +289,69 @@ class DaskExecutor:
         self.close()
 
 
+#: seconds a scheduler address may take to connect and answer as a Dask scheduler
+CONNECT_TIMEOUT_S = 10.0
+
+
+def _connect(distributed, address: str):
+    """A client of the scheduler at ``address``, or one line within
+    :data:`CONNECT_TIMEOUT_S` (also when what listens there is no Dask scheduler)."""
+    box: dict = {}
+
+    def attempt():
+        try:
+            box["client"] = distributed.Client(address,
+                                               timeout=f"{CONNECT_TIMEOUT_S - 1:g}s")
+        except BaseException as exc:  # noqa: BLE001 - reported below
+            box["error"] = exc
+    t = threading.Thread(target=attempt, daemon=True, name="antpath-dask-connect")
+    t.start()
+    t.join(CONNECT_TIMEOUT_S)
+    if "client" in box:
+        return box["client"]
+    why = "no answer as a Dask scheduler" if t.is_alive() else \
+        " ".join(str(box.get("error") or "").split())[:120] or type(box["error"]).__name__
+    raise InvalidParameterError(f"cannot reach the Dask scheduler at {address} within "
+                                f"{CONNECT_TIMEOUT_S:g} s ({why})")
+
+
+def check_scheduler_address(address: str) -> None:
+    """Refuse a ``--scheduler`` that is neither ``local`` nor ``tcp://HOST:PORT`` (or
+    ``tls://``), before anything connects."""
+    from urllib.parse import urlsplit
+
+    def bad(why):
+        return InvalidParameterError(f"--scheduler takes 'local' or a scheduler address like "
+                                     f"tcp://host:8786, got {address!r} ({why})")
+    if "://" not in address:
+        raise bad("no scheme")
+    try:
+        parts = urlsplit(address)
+        port = parts.port
+    except ValueError:
+        raise bad("the port is not a number in 1..65535") from None
+    if parts.scheme not in SCHEDULER_SCHEMES:
+        raise bad(f"the scheme must be {' or '.join(SCHEDULER_SCHEMES)}")
+    if not parts.hostname:
+        raise bad("no host")
+    if port is None or not 1 <= port <= 65535:
+        raise bad("no port" if port is None else "the port is not in 1..65535")
+    if parts.path not in ("", "/") or parts.query or parts.fragment:
+        raise bad("only scheme://host:port")
+
+
 def make_executor(workers: int | None = None, scheduler: str | None = None):
     """The executor of ``--workers`` and ``--scheduler``: a :class:`ProcessPool` unless a
-    scheduler (``"local"`` or ``"tcp://…"``) is given."""
+    scheduler (``"local"`` or ``"tcp://…"``) is given.  A bad address, or Dask missing, is
+    refused here, before anything is created or connected."""
     if scheduler is None:
         return ProcessPool(workers)
-    if scheduler != "local" and "://" not in scheduler:
-        raise InvalidParameterError(f"--scheduler takes 'local' or a scheduler address "
-                                    f"like tcp://host:8786, got {scheduler!r}")
+    if scheduler != "local":
+        check_scheduler_address(scheduler)
+    import importlib.util
+
+    if importlib.util.find_spec("distributed") is None:
+        raise InvalidParameterError("--scheduler needs Dask: pip install 'antpath[dask]'")
     if scheduler != "local" and workers is not None:
         raise InvalidParameterError("--workers does not apply to a running scheduler (its "
                                     "workers are started with `dask worker`)")
@@ -316,8 +427,13 @@ def execute(tasks: Iterable[Task], executor, *,
                     cost[key] = own if key not in cost else 0.7 * cost[key] + 0.3 * own
                 on_batch(outcomes)
                 done += len(outcomes)
-    except BaseException:
+    except BaseException as exc:
         executor.abort()
+        explain = getattr(executor, "explain", None)
+        if explain is not None and isinstance(exc, Exception) \
+                and not isinstance(exc, AntpathError | ExecutorLost):
+            raise ExecutorLost(f"{explain(exc)}; {done} of {n_total} tasks had "
+                               f"finished") from None
         raise
     assert done == n_total
     return done

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..progress import Progress
 from .engine import execute
-from .spec import StudySpec, load_spec
+from .spec import MAX_TASKS, StudySpec, load_spec
 from .store import Store
 from .tasks import build_tasks, grid_payload
 
@@ -33,6 +33,7 @@ class StudyOutcome:
     errors: int
     first_errors: list[str] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
+    references: int = 0   #: exact-optimum runs done now that are no task of the study
 
 
 def _optimum(row: dict | None) -> float | None:
@@ -45,18 +46,24 @@ def _optimum(row: dict | None) -> float | None:
 
 
 def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
-              progress: bool | None = None, retry_errors: bool = False) -> StudyOutcome:
+              progress: bool | None = None, retry_errors: bool = False,
+              max_tasks: int = MAX_TASKS) -> StudyOutcome:
     """Run the study ``spec`` (a path or a :class:`StudySpec`) into the folder ``out``.
 
     Tasks already in ``out`` (from an interrupted or earlier run, also of another spec)
     are not run again -- with ``retry_errors``, but those whose row is an ``error`` (say,
     after the bug behind it was fixed; a retry that succeeds replaces the error row).
     ``executor`` is an unstarted executor of :mod:`.engine`; it is started only when
-    something is left to run, and closed at the end.
+    something is left to run, and closed at the end.  A spec of more than ``max_tasks``
+    tasks is refused before they are built; ``out`` is checked before anything runs (and
+    a folder this run created is removed again when it fails before storing a task).
+    ``ran`` counts the study's tasks run now; the exact optimum of a scenario without an
+    ``astar`` planner is a reference run, not one of them.
     """
     from .summary import write_summary
 
-    spec = spec if isinstance(spec, StudySpec) else load_spec(spec)
+    Store.check(out)
+    spec = spec if isinstance(spec, StudySpec) else load_spec(spec, max_tasks=max_tasks)
     payloads = {m.name: grid_payload(m.grid) for m in spec.maps}
     tasks, refs = build_tasks(spec, {n: p.key for n, p in payloads.items()})
     with Store(out) as store:
@@ -66,25 +73,29 @@ def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
         reused = sum(t.task_id in rows for t in tasks)
         todo_refs = [t for t in refs if t.task_id not in rows]
         todo = [t for t in tasks if t.task_id not in rows]
-        ran = 0
+        task_ids = {t.task_id for t in tasks}
+        ran = references = 0
         if todo_refs or todo:
             wanted = {t.map_key for t in todo_refs + todo}
             executor.start([p for p in payloads.values() if p.key in wanted])
             try:
-                with Progress(len(todo_refs) + len(todo), "study", quiet=quiet,
-                              enabled=progress) as bar:
+                with Progress(len(todo), "study", quiet=quiet, enabled=progress) as bar:
                     def keep(outcomes):  # one part file per batch, as soon as it is back
+                        nonlocal ran, references
                         batch = [o.row for o in outcomes]
                         store.add(batch)
                         rows.update((r["task_id"], r) for r in batch)
-                        bar.advance(len(batch))
+                        mine = sum(r["task_id"] in task_ids for r in batch)
+                        ran += mine
+                        references += len(batch) - mine
+                        bar.advance(mine)
 
-                    ran += execute(todo_refs, executor, on_batch=keep)
+                    execute(todo_refs, executor, on_batch=keep)
                     optimum = {(t.map, t.scenario): _optimum(rows.get(t.task_id))
                                for t in refs}
                     todo = [replace(t, optimum=optimum[(t.map, t.scenario)])
                             for t in todo if t.task_id not in rows]
-                    ran += execute(todo, executor, on_batch=keep)
+                    execute(todo, executor, on_batch=keep)
             finally:
                 executor.close()
         table = [rows[t.task_id] for t in tasks]
@@ -93,4 +104,4 @@ def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
     files += write_summary(table, spec, out, formats=formats)
     return StudyOutcome(len(tasks), ran, reused, len(errors),
                         [f"{r['map']} {r['scenario']} {r['planner']} seed {r['seed']}: "
-                         f"{r['error']}" for r in errors[:3]], files)
+                         f"{r['error']}" for r in errors[:3]], files, references)

@@ -40,11 +40,12 @@ from ..grid import VoxelGrid
 from ..io import scenes
 from ..io.maps import load_scene
 from ..io.movingai import load_scenarios
+from ..io.text import read_text_limited
 from ..planners import EXACT_PLANNERS, make_planner, planner_names
 from ..problem import CORNER_RULES
 
-__all__ = ["MapEntry", "PlannerSetting", "Query", "Rules", "StudySpec", "load_spec",
-           "setting_json"]
+__all__ = ["MAX_SPEC_BYTES", "MAX_TASKS", "MapEntry", "PlannerSetting", "Query", "Rules",
+           "StudySpec", "load_spec", "setting_json"]
 
 _STUDY_KEYS = {"seeds", "corner", "climb_weight", "climb"}
 _MAP_KEYS = {"path", "name", "scenarios", "lines", "named", "pairs", "random_pairs",
@@ -52,6 +53,13 @@ _MAP_KEYS = {"path", "name", "scenarios", "lines", "named", "pairs", "random_pai
 _PLANNER_KEYS = {"name", "params"}
 #: attempts per wanted pair before random_pairs gives up on a map with little free space
 _RANDOM_TRIES = 1000
+#: the most tasks a study may hold unless told otherwise (``antpath study --max-tasks N``);
+#: checked before any task, setting or seed list is built
+MAX_TASKS = 10**6
+#: the largest spec file read
+MAX_SPEC_BYTES = 16 << 20
+#: seeds are stored as int64
+_MAX_SEED = 2**63 - 1
 
 
 @dataclass(frozen=True)
@@ -144,11 +152,13 @@ class _Where:
             raise self.bad(key, f"unknown key {extra[0]!r}; known: {', '.join(sorted(known))}")
 
 
-def load_spec(path) -> StudySpec:
+def load_spec(path, *, max_tasks: int = MAX_TASKS) -> StudySpec:
     """Read and check a study spec (see :mod:`antpath.study.spec` and ``docs/study.md``).
 
     Loads every map and scenario file it names, expands parameter grids (a list value is an
-    axis: one setting per combination) and draws ``random_pairs``.
+    axis: one setting per combination) and draws ``random_pairs``.  A study of more than
+    ``max_tasks`` tasks (seeds x scenarios x settings) is refused before its seeds, settings
+    or pairs are built.
 
     Raises
     ------
@@ -158,18 +168,18 @@ def load_spec(path) -> StudySpec:
         A key or value is wrong; the message names the spec file and the key.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapFormatError("no such file", path=str(path)) from None
-    except IsADirectoryError:
-        raise MapFormatError("is a folder, not a file", path=str(path)) from None
-    except (UnicodeDecodeError, OSError) as exc:
-        raise MapFormatError(f"cannot read: {exc}", path=str(path)) from None
+    if not path.exists():
+        raise MapFormatError("no such file", path=str(path))
+    if path.is_dir():
+        raise MapFormatError("is a folder, not a file", path=str(path))
+    text = read_text_limited(path, limit=MAX_SPEC_BYTES, what="a study spec")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise MapFormatError(f"not valid TOML: {exc}", path=str(path)) from None
+    except RecursionError:
+        raise MapFormatError("not valid TOML: it is nested too deeply",
+                             path=str(path)) from None
     w = _Where(path)
     w.unknown_keys("top level", doc, {"study", "maps", "planners"})
     head = doc.get("study", {})
@@ -177,21 +187,26 @@ def load_spec(path) -> StudySpec:
         raise w.bad("study", "must be a table ([study])")
     w.unknown_keys("study", head, _STUDY_KEYS)
     rules = _rules(w, head)
-    spec = StudySpec(path=path, seeds=_seeds(w, head.get("seeds", 1)), rules=rules)
+    bound = _TaskBound(w, max_tasks)
+    spec = StudySpec(path=path, seeds=_seeds(w, head.get("seeds", 1), bound), rules=rules)
     maps = doc.get("maps")
     if not isinstance(maps, list) or not maps or not all(isinstance(m, dict) for m in maps):
         raise w.bad("maps", "the study needs at least one [[maps]] table")
+    planners = doc.get("planners")
+    if not isinstance(planners, list) or not planners \
+            or not all(isinstance(p, dict) for p in planners):
+        raise w.bad("planners", "the study needs at least one [[planners]] table")
+    bound.per_query = len(spec.seeds) * sum(_grid_size(p) for p in planners)
+    bound.check(bound.per_query, "seeds x settings")
     for i, m in enumerate(maps):
-        spec.maps.append(_map_entry(w, f"maps[{i}]", m, rules))
+        spec.maps.append(_map_entry(w, f"maps[{i}]", m, rules, bound))
     names = [m.name for m in spec.maps]
     for i, n in enumerate(names):
         if names.index(n) != i:
             raise w.bad(f"maps[{i}]", f"the map name {n!r} is used twice; give one a "
                                       f"`name`")
-    planners = doc.get("planners")
-    if not isinstance(planners, list) or not planners \
-            or not all(isinstance(p, dict) for p in planners):
-        raise w.bad("planners", "the study needs at least one [[planners]] table")
+    bound.check(bound.per_query * sum(len(m.queries) for m in spec.maps),
+                "seeds x settings x scenarios")
     seen: dict[str, int] = {}
     for i, p in enumerate(planners):
         for s in _settings(w, i, p):
@@ -217,18 +232,44 @@ def _rules(w: _Where, head: dict) -> Rules:
     return Rules(corner, float(k), climb)
 
 
-def _seeds(w: _Where, seeds) -> list[int]:
+class _TaskBound:
+    """The study's task bound: a count past it is refused before it is built."""
+
+    def __init__(self, w: _Where, max_tasks: int):
+        self.w, self.max_tasks = w, max_tasks
+        self.per_query = 1  #: tasks per scenario (seeds x settings), once known
+
+    def check(self, count: int, what: str, key: str = "top level") -> None:
+        if count > self.max_tasks:
+            raise self.w.bad(key, f"{what} make {count} tasks, more than the bound of "
+                                  f"{self.max_tasks} (antpath study --max-tasks N raises it)")
+
+
+def _grid_size(p: dict) -> int:
+    """How many settings a ``[[planners]]`` table's grid holds (its axes' lengths
+    multiplied), counted before the settings are built; at least 1."""
+    params = p.get("params", {})
+    if not isinstance(params, dict):
+        return 1
+    return max(1, math.prod(len(v) for v in params.values() if isinstance(v, list)))
+
+
+def _seeds(w: _Where, seeds, bound: _TaskBound) -> list[int]:
     if isinstance(seeds, int) and not isinstance(seeds, bool):
         if seeds < 1:
             raise w.bad("study.seeds", f"must be >= 1 (seeds 0..n-1) or a list, got {seeds}")
+        bound.check(seeds, f"{seeds} seeds", "study.seeds")
         return list(range(seeds))
     if isinstance(seeds, list) and seeds and all(
-            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
+            isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= _MAX_SEED
+            for s in seeds):
         if len(set(seeds)) != len(seeds):
             raise w.bad("study.seeds", "a seed is listed twice")
         return list(seeds)
+    shown = repr(seeds)
+    shown = shown if len(shown) <= 80 else shown[:77] + "..."
     raise w.bad("study.seeds", f"expected a count n (seeds 0..n-1) or a list of whole "
-                               f"numbers >= 0, got {seeds!r}")
+                               f"numbers in 0..2^63-1, got {shown}")
 
 
 def _resolve(w: _Where, key: str, value) -> Path:
@@ -251,7 +292,7 @@ def _cell(w: _Where, key: str, value, grid: VoxelGrid) -> tuple[int, int, int]:
     return c  # type: ignore[return-value]
 
 
-def _map_entry(w: _Where, key: str, m: dict, rules: Rules) -> MapEntry:
+def _map_entry(w: _Where, key: str, m: dict, rules: Rules, bound: _TaskBound) -> MapEntry:
     w.unknown_keys(key, m, _MAP_KEYS)
     if "path" not in m:
         raise w.bad(key, "needs a `path` (a map file or a built-in scene name)")
@@ -295,7 +336,7 @@ def _map_entry(w: _Where, key: str, m: dict, rules: Rules) -> MapEntry:
             queries.append(Query(f"pair{j}", _cell(w, f"{key}.pairs[{j}][0]", pair[0], grid),
                                  _cell(w, f"{key}.pairs[{j}][1]", pair[1], grid)))
     if "random_pairs" in m:
-        queries += _random_pairs(w, key, m, grid, rules)
+        queries += _random_pairs(w, key, m, grid, rules, bound)
     elif "random_seed" in m:
         raise w.bad(f"{key}.random_seed", "applies to random_pairs only")
     if not queries:
@@ -349,10 +390,13 @@ def _components(grid: VoxelGrid, corner: str) -> np.ndarray:
     return labels
 
 
-def _random_pairs(w: _Where, key: str, m: dict, grid: VoxelGrid, rules: Rules) -> list[Query]:
+def _random_pairs(w: _Where, key: str, m: dict, grid: VoxelGrid, rules: Rules,
+                  bound: _TaskBound) -> list[Query]:
     n = m["random_pairs"]
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise w.bad(f"{key}.random_pairs", f"expected a count >= 1, got {n!r}")
+    bound.check(n * bound.per_query, f"{n} random pairs x seeds x settings",
+                f"{key}.random_pairs")
     seed = m.get("random_seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise w.bad(f"{key}.random_seed", f"expected a whole number >= 0, got {seed!r}")
@@ -375,6 +419,8 @@ def _random_pairs(w: _Where, key: str, m: dict, grid: VoxelGrid, rules: Rules) -
 def _settings(w: _Where, i: int, p: dict) -> list[PlannerSetting]:
     key = f"planners[{i}]"
     w.unknown_keys(key, p, _PLANNER_KEYS)
+    if "name" not in p:
+        raise w.bad(key, f"needs a `name`, one of {', '.join(planner_names())}")
     name = p.get("name")
     if name not in planner_names():
         raise w.bad(f"{key}.name", f"unknown planner {name!r}; known: "

@@ -13,6 +13,7 @@ written whole or not at all when the study is complete.
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import os
 import time
@@ -54,15 +55,39 @@ def read_table(path) -> pa.Table:
     return pq.read_table(path)
 
 
+def _read_part(path: Path) -> pa.Table | None:
+    """A part file's rows, or None (with a warning naming it) when it is corrupt or no part
+    of a study: its tasks then run again, and the file is left as it is."""
+    import warnings
+
+    try:
+        t = pq.read_table(path)
+        missing = [n for n in SCHEMA.names if n not in t.column_names]
+        if missing:
+            raise ValueError(f"no column {missing[0]!r}")
+        return t.select(SCHEMA.names).cast(SCHEMA)
+    except Exception as exc:  # noqa: BLE001 - pyarrow raises many kinds; all mean "unreadable"
+        why = " ".join(str(exc).split())[:80] or type(exc).__name__
+        warnings.warn(f"{path}: not a readable part file of a study ({why}); its tasks run "
+                      f"again", stacklevel=3)
+        return None
+
+
 class Store:
     """The part files and the results table of one study folder (see the module text)."""
 
+    #: the files of a study folder that must be files (checked before any work)
+    FILES = ("results.parquet", "summary.md", ".lock")
+
     def __init__(self, out):
         self.out = Path(out)
-        if self.out.exists() and not self.out.is_dir():
-            raise InvalidParameterError(f"{self.out}: is a file, not a folder")
+        self.check(self.out)
         self.parts = self.out / "parts"
+        # the folders this store makes: removed again if the run fails before storing a row
+        self._created = [d for d in (*reversed(self.parts.parents), self.parts)
+                         if not d.exists()]
         self.parts.mkdir(parents=True, exist_ok=True)
+        self._lock_new = not (self.out / ".lock").exists()
         self._lock = open(self.out / ".lock", "a")  # noqa: SIM115 -- held until close()
         try:
             fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -72,14 +97,35 @@ class Store:
                                         f"this folder") from None
         self._count = 0
 
-    def close(self) -> None:
+    @classmethod
+    def check(cls, out) -> None:
+        """Refuse, before any work, a study folder that cannot hold a study: a file where
+        it or its ``parts`` folder should be, or a folder where one of its files goes."""
+        out = Path(out)
+        if out.exists() and not out.is_dir():
+            raise InvalidParameterError(f"{out}: is a file, not a folder")
+        for name in cls.FILES:
+            if (out / name).is_dir():
+                raise InvalidParameterError(f"{out / name}: is a folder, not a file")
+        if (out / "parts").exists() and not (out / "parts").is_dir():
+            raise InvalidParameterError(f"{out / 'parts'}: is a file, not a folder")
+
+    def close(self, failed: bool = False) -> None:
         self._lock.close()
+        if failed and self._count == 0:
+            # nothing was stored: leave no trace of this run (its .lock and empty folders)
+            if self._lock_new:
+                with contextlib.suppress(OSError):
+                    (self.out / ".lock").unlink()
+            for d in reversed(self._created):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
 
     def __enter__(self) -> Store:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        self.close(failed=exc_type is not None)
 
     def _part_files(self) -> list[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
@@ -88,8 +134,12 @@ class Store:
         """Every stored row by task id, merging the parts into one file first when there are
         many.  Of repeats the first is kept, unless it is an ``error`` row and a later one
         (a retry, ``run_study(retry_errors=True)``) is not."""
-        files = self._part_files()
-        tables = [pq.read_table(f) for f in files]
+        files, tables = [], []
+        for f in self._part_files():
+            t = _read_part(f)
+            if t is not None:
+                files.append(f)
+                tables.append(t)
         rows: dict[str, dict] = {}
         for t in tables:
             for r in t.to_pylist():
