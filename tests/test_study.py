@@ -415,9 +415,16 @@ def test_a_driver_killed_with_sigkill_resumes(tmp_path):
     proc = subprocess.Popen(argv)
     try:
         _wait_for_parts(out, 3)
+        # the pool's workers, its fork server and the resource tracker
+        helpers = psutil.Process(proc.pid).children(recursive=True)
     finally:
         proc.kill()
         proc.wait()
+    assert len(helpers) >= 3
+    # none outlives the driver: each worker watches the driver itself, not the fork server
+    # (which stays as long as a worker holds its pipe); the others follow the workers
+    _, alive = psutil.wait_procs(helpers, timeout=30)
+    assert not alive, [p.cmdline()[:4] for p in alive]
     assert not (out / "results.parquet").exists()
     kept = {r["task_id"] for p in (out / "parts").glob("part-*.parquet")
             for r in read_table(p).to_pylist()}
@@ -469,7 +476,7 @@ def test_ctrl_c_keeps_every_finished_task(tmp_path):
         _, err = proc.communicate(timeout=60)
     finally:
         proc.kill()
-    assert proc.returncode == 130 and "interrupted" in err
+    assert proc.returncode == 130 and err == "antpath: interrupted\n"  # no leaked semaphores
     kept = {r["task_id"] for p in (out / "parts").glob("part-*.parquet")
             for r in read_table(p).to_pylist()}
     outcome = run_study(spec, out, ProcessPool(2))

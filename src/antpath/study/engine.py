@@ -123,6 +123,10 @@ def _alive(pid: int, started: str | None) -> bool:
 def _init_process_worker(maps, threads, driver: int, driver_started: str | None) -> None:
     # Ctrl-C reaches the whole process group: the driver decides, workers carry on
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # A worker starts no process; with "fork" as its default, the lock numba makes when it
+    # launches its threads is unlinked at once instead of registered with the resource
+    # tracker, which would report it as leaked when the worker is killed (Ctrl-C).
+    multiprocessing.set_start_method("fork", force=True)
     worker.share_threads(threads)
     worker.install_maps(maps)
 
