@@ -203,7 +203,9 @@ def test_a_closed_stdout_never_costs_the_files(tmp_path):
     p.stdout.close()  # like | head -1
     err = p.stderr.read()
     p.wait(60)
-    assert p.returncode == 0 and err == "", err
+    # (a busy machine may take over a second to load the kernels: that note is no error)
+    lines = [ln for ln in err.splitlines() if not ln.startswith("antpath: note: the first run")]
+    assert p.returncode == 0 and lines == [], err
     assert json.loads(out.read_text())["status"] == "solved" and list(figs.glob("*.png"))
 
 

@@ -32,7 +32,7 @@ import warnings
 
 from .. import __version__
 from ..errors import AntpathError, ExecutorLost, plain_message
-from ..io.atomic import abort_writes, allow_writes
+from ..io.atomic import abort_writes, allow_writes, undo_new_writes
 from ..validate import PathInvalid
 from . import compare, experiment, maps, plan, study, tour
 from .args import Parser, join_negative_values, note, take_notes
@@ -188,6 +188,8 @@ def main(argv=None) -> int:
             abort_writes()
             code, error = EXIT_INTERRUPTED, "antpath: interrupted"
         guarded.flush()
+        if code in (EXIT_BAD_INPUT, EXIT_INTERNAL):  # a failure after some outputs were
+            undo_new_writes()                        # written: remove what this run added
     finally:
         sys.stdout = guarded.stream
     notes = take_notes()

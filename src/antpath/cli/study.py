@@ -64,6 +64,9 @@ def add_parser(sub) -> None:
 
 def run(args) -> bool:
     """Run ``antpath study``; returns False when some task ended in status ``error``."""
+    from ..io.atomic import stop_journal
+
+    stop_journal()  # every part file is kept, whatever happens (a rerun resumes from them)
     executor = executor_from_args(args)  # a bad --scheduler fails before any work
     check_output_folder(args.out)
     from ..study.run import run_study  # pyarrow and the store load only for a study

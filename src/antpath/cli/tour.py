@@ -10,6 +10,7 @@ The record's keys are listed in ``docs/tour.md``.
 
 from __future__ import annotations
 
+import os
 import re
 import sys
 from dataclasses import replace
@@ -154,6 +155,17 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
     return out
 
 
+def _cap_workers(args) -> None:
+    """``--workers`` beyond this machine's cores is capped (with a warning): more threads
+    than cores only wait for each other."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+        else (os.cpu_count() or 1)
+    if args.workers > cores:
+        note(f"antpath: warning: --workers {args.workers} is more than this machine's "
+             f"{cores} cores; using {cores}")
+        args.workers = cores
+
+
 def _check_outputs(args) -> None:
     """Options that modify another need it; every output target can be written, no two
     name one file, none is an input."""
@@ -164,6 +176,7 @@ def _check_outputs(args) -> None:
 
 def run(args) -> bool:
     """Run ``antpath tour``; returns True (bad input raises)."""
+    _cap_workers(args)
     if Path(str(args.map)).suffix.lower() in TSPLIB_SUFFIXES:
         return _run_tsplib(args)
     # 1. every output target, before any time is spent

@@ -7,6 +7,12 @@ What the target is decides how it is written:
 - a FIFO or a character device (``/dev/stdout``, ``/dev/null``): opened and written as a
   stream, never replaced by a regular file.
 
+A stream whose reader has gone (``--out /dev/stdout | head -1``) is dropped silently, as
+a closed stdout is.  Each file written and folder made is noted in a journal, so that a
+command that fails after its work can remove the files and folders it added
+(:func:`undo_new_writes`; a file it replaced cannot be brought back, which is why every
+target is checked before the work).
+
 A temporary file is named ``.NAME.antpath-partial-PID-XXXXXXXX.tmp``: hidden, and saying
 what it is.  One left behind by a process that was killed hard is removed on the next write
 to the same target; while a write is under way, :func:`remove_partial_files` (which the CLI
@@ -23,14 +29,18 @@ from collections.abc import Callable
 from pathlib import Path
 
 __all__ = ["WritesAborted", "abort_writes", "allow_writes", "atomic_write",
-           "check_writable_folder", "is_stream", "remove_partial_files", "write_bytes_atomic",
-           "write_text_atomic"]
+           "check_writable_folder", "is_stream", "make_folders", "remove_partial_files",
+           "stop_journal", "undo_new_writes", "write_bytes_atomic", "write_text_atomic"]
 
 _TAG = "antpath-partial"
 #: temporary files this process is writing right now
 _PENDING: set[str] = set()
 #: set on Ctrl-C: no write that is under way may still be renamed onto its target
 _ABORTED = False
+#: what this command wrote (file, whether it existed before) and the folders it made
+_WRITTEN: list[tuple[Path, bool]] = []
+_MADE: list[Path] = []
+_JOURNAL = True
 
 
 class WritesAborted(Exception):
@@ -46,9 +56,57 @@ def abort_writes() -> None:
 
 
 def allow_writes() -> None:
-    """Undo :func:`abort_writes` (a new command starts)."""
-    global _ABORTED
+    """Undo :func:`abort_writes` (a new command starts) and start a new journal."""
+    global _ABORTED, _JOURNAL
     _ABORTED = False
+    _JOURNAL = True
+    _WRITTEN.clear()
+    _MADE.clear()
+
+
+def stop_journal() -> None:
+    """Note no more writes of this command (a study keeps every part it wrote)."""
+    global _JOURNAL
+    _JOURNAL = False
+    _WRITTEN.clear()
+    _MADE.clear()
+
+
+def undo_new_writes() -> list[Path]:
+    """Remove the files this command created (not those it replaced) and the folders it
+    made, once empty; returns what was removed.  The CLI calls it when a command fails
+    after some of its outputs were written."""
+    removed = []
+    for path, existed in reversed(_WRITTEN):
+        if not existed:
+            try:
+                os.unlink(path)
+                removed.append(path)
+            except OSError:
+                pass
+    for folder in reversed(_MADE):
+        try:
+            folder.rmdir()
+            removed.append(folder)
+        except OSError:
+            pass
+    _WRITTEN.clear()
+    _MADE.clear()
+    return removed
+
+
+def make_folders(folder) -> Path:
+    """``folder.mkdir(parents=True, exist_ok=True)``, noting the folders it makes."""
+    folder = Path(folder)
+    missing = []
+    for p in (folder, *folder.parents):
+        if p.exists() or not str(p):
+            break
+        missing.append(p)
+    folder.mkdir(parents=True, exist_ok=True)
+    if _JOURNAL:
+        _MADE.extend(reversed(missing))
+    return folder
 
 
 def _umask() -> int:
@@ -127,12 +185,15 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
     if _ABORTED:
         raise WritesAborted(str(path))
     if is_stream(path):
-        writer(str(path))
+        try:
+            writer(str(path))
+        except BrokenPipeError:  # the reader has gone (| head -1): the rest is dropped
+            pass
         return path
     target = Path(os.path.realpath(path)) if path.is_symlink() else path
     folder = target.parent if str(target.parent) else Path(".")
     try:
-        folder.mkdir(parents=True, exist_ok=True)
+        make_folders(folder)
         _remove_stale(folder, target.name)
         fd, tmp = tempfile.mkstemp(prefix=f"{_prefix(target.name)}{os.getpid()}-",
                                    suffix=".tmp", dir=folder)
@@ -146,7 +207,10 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
         os.chmod(tmp, 0o666 & ~_umask())
         if _ABORTED:
             raise WritesAborted(str(path))
+        existed = os.path.lexists(target)
         os.replace(tmp, target)
+        if _JOURNAL:
+            _WRITTEN.append((target, existed))
     except BaseException as exc:
         try:
             os.unlink(tmp)

@@ -6,7 +6,7 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..io.atomic import write_text_atomic
+from ..io.atomic import make_folders, write_text_atomic
 from ..planners import EXACT_PLANNERS
 from ..problem import Problem
 from ..result import Result, to_json
@@ -93,8 +93,7 @@ def write_compare(results: Sequence[Result], rows: Sequence[dict], out, *,
     figure.
     """
     from ..viz.plot import plot_convergence, plot_paths, save_figure
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folders(out)
     paths, convergence = COMPARE_FIGURES
     written = save_figure(plot_paths(list(results)), out / paths, formats)
     colony = [r for r in results if r.history.get("iteration_best_cost") is not None]

@@ -6,7 +6,7 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..io.atomic import write_text_atomic
+from ..io.atomic import make_folders, write_text_atomic
 from ..result import to_json
 from .paper import VARIANT_TEXT, Experiment
 from .text import fmt, fmt_ms, fmt_pct
@@ -121,7 +121,7 @@ def write_report(exp: Experiment, out, *, formats: Sequence[str] = ("png", "svg"
     figure (:data:`N_FIGURES`).  Returns the paths written.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folders(out)
     figs, files = _figures(exp, out, formats, progress)
     data = exp.data
     data["figures"] = figs
