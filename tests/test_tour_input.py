@@ -306,3 +306,13 @@ def test_other_files_in_the_figure_folder_are_fine(capsys, tmp_path):
                          "--plot-formats", "png", "-q")
     assert code == 0, err
     assert sorted(p.name for p in d.iterdir()) == ["tour.png", "view.html"]
+
+
+def test_the_record_leaves_out_a_leg_matrix_past_the_bound(monkeypatch):
+    import antpath.tour.api as api
+
+    g = grid((5, 5, 1))
+    t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0)])
+    assert len(t.to_dict()["leg_costs"]) == 3
+    monkeypatch.setattr(api, "RECORD_LEG_COSTS_MAX", 2)
+    assert t.to_dict()["leg_costs"] is None

@@ -26,7 +26,11 @@ from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path
 from .order import check_order_size, solve_order
 
-__all__ = ["TourResult", "plan_tour", "smooth_tour", "validate_tour"]
+__all__ = ["RECORD_LEG_COSTS_MAX", "TourResult", "plan_tour", "smooth_tour", "validate_tour"]
+
+#: the record holds the leg matrix up to this many stops (a million numbers, ~20 MB of
+#: JSON); beyond, its n x n numbers would dwarf the flight, and it is left out (null)
+RECORD_LEG_COSTS_MAX = 1000
 
 
 @dataclass
@@ -92,7 +96,8 @@ class TourResult:
             "params": self.params, "elapsed_s": self.elapsed_s,
             "waypoints": self.waypoints, "start": list(self.start) if self.start else None,
             "closed": self.closed, "problem": self.problem.to_dict(),
-            "leg_costs": self.leg_costs, "stats": self.stats,
+            "leg_costs": (self.leg_costs if len(self.leg_costs) <= RECORD_LEG_COSTS_MAX
+                          else None), "stats": self.stats,
         })
 
 
