@@ -42,6 +42,13 @@ def some_grid() -> VoxelGrid:
 
 
 # ------------------------------------------------------------------ the command line
+def without_compile_note(err: str) -> str:
+    """``err`` without the note that loading or compiling the kernels took over a second
+    (it does on a busy machine; it is no error and no warning)."""
+    return "".join(line for line in err.splitlines(keepends=True)
+                   if not line.startswith("antpath: note: the first run of these kernels"))
+
+
 def run(capsys, *argv):
     """Run the CLI in-process: (exit code, stdout, stderr)."""
     from antpath import cli

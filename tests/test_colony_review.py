@@ -21,6 +21,7 @@ from antpath.colony import FLAT_PARAMS, AntColony, eta_pow_table
 from antpath.colony.presets import preset, preset_names
 from antpath.colony.rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.errors import InvalidParameterError
+from helpers import without_compile_note
 
 
 def lab(case="case1", cost=None):
@@ -489,4 +490,4 @@ def test_every_colony_parameter_has_a_cli_flag():
 def test_preset_names_are_planners_in_the_cli(capsys, name):
     code, out, err = run(capsys, "plan", "lab", "--pair", "case2", "--planner", name,
                          "--ants", 3, "--iterations", 2, "--seed", 1)
-    assert code == 0 and err == "" and out.startswith(f"{name}: solved")
+    assert code == 0 and without_compile_note(err) == "" and out.startswith(f"{name}: solved")

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from antpath import __version__
-from helpers import run
+from helpers import run, without_compile_note
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"
 needs_movingai = pytest.mark.skipif(not (SHARED / "Complex.3dmap").is_file(),
@@ -203,9 +203,7 @@ def test_a_closed_stdout_never_costs_the_files(tmp_path):
     p.stdout.close()  # like | head -1
     err = p.stderr.read()
     p.wait(60)
-    # (a busy machine may take over a second to load the kernels: that note is no error)
-    lines = [ln for ln in err.splitlines() if not ln.startswith("antpath: note: the first run")]
-    assert p.returncode == 0 and lines == [], err
+    assert p.returncode == 0 and without_compile_note(err) == "", err
     assert json.loads(out.read_text())["status"] == "solved" and list(figs.glob("*.png"))
 
 
@@ -216,6 +214,7 @@ def test_a_full_stdout_never_costs_the_files(tmp_path):
         p = _cli(*ASTAR, "--out", out, stdout=full)
         _, err = p.communicate(timeout=60)
     assert p.returncode == 0
+    err = without_compile_note(err)
     assert err.count("\n") == 1 and "stdout could not be written" in err
     assert json.loads(out.read_text())["status"] == "solved"
 
