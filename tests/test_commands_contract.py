@@ -82,3 +82,50 @@ def test_tour_workers_beyond_the_cores_are_capped(capsys, tmp_path):
     code, out, err = run(capsys, "tour", f, "--workers", "1000000")
     assert code == 0 and "length 12" in out
     assert "--workers 1000000 is more than this machine's" in err
+
+
+# ------------------------------------------------------------------ Ctrl-C in long phases
+def _interrupted(argv, tmp_path, after=5.0):
+    """SIGINT ``after`` seconds into a run that would go on for minutes ends it: exit 130,
+    the one line, and no worker left to finish its task first (a generous bound, not a
+    timing measurement: the work left would take far longer)."""
+    import signal
+    import time
+
+    p = subprocess.Popen([sys.executable, "-m", "antpath.cli", *map(str, argv)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         cwd=tmp_path)
+    time.sleep(after)
+    assert p.poll() is None, p.stderr.read()
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+    assert p.returncode == 130 and err == "antpath: interrupted\n", err
+
+
+def test_sigint_ends_a_comparison_on_worker_processes(tmp_path):
+    _interrupted(["compare", "lab", "--pair", "case2", "--planners", "paper,ant_system",
+                  "--iterations", "100000000", "--workers", "2", "--out", "o"], tmp_path)
+    assert not (tmp_path / "o").exists()
+
+
+def test_sigint_ends_the_experiment(tmp_path):
+    _interrupted(["experiment", "paper", "--seeds", "2", "--iterations", "100000000",
+                  "--workers", "2", "--out", "o"], tmp_path)
+    assert not (tmp_path / "o").exists()
+
+
+def test_sigint_ends_a_tour_while_the_colony_orders_it(tmp_path):
+    import random
+
+    rng = random.Random(1)
+    n = 1500
+    body = "\n".join(f"{i} {rng.randint(0, 10**5)} {rng.randint(0, 10**5)}"
+                     for i in range(1, n + 1))
+    (tmp_path / "r.tsp").write_text(f"NAME : r\nTYPE : TSP\nDIMENSION : {n}\n"
+                                    f"EDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n"
+                                    f"{body}\nEOF\n")
+    _interrupted(["tour", "r.tsp", "--out", "t.json"], tmp_path, after=8.0)
+    assert not (tmp_path / "t.json").exists()

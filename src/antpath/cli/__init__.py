@@ -79,6 +79,17 @@ def build_parser() -> Parser:
 MAIN_THREAD_COMMANDS = ("study",)
 
 
+def _in_main_thread(args) -> bool:
+    """Whether the command waits on worker processes (a study, the experiment, a comparison
+    with --workers or --scheduler): then it runs in the main thread, where Ctrl-C reaches
+    the engine's wait and it ends its workers at once, instead of leaving them to run on
+    while the interpreter waits for them at exit."""
+    if args.command in MAIN_THREAD_COMMANDS or args.command == "experiment":
+        return True
+    return args.command == "compare" and (args.workers is not None
+                                          or args.scheduler is not None)
+
+
 class _GuardedStdout:
     """``sys.stdout`` for the length of a command: a closed pipe (``| head -1``) or a full
     device (``> /dev/full``) never stops the command or costs it the files it writes.
@@ -149,7 +160,7 @@ def _outcome(argv) -> tuple[int, str | None]:
         run = COMMANDS[args.command]
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            ok = run(args) if args.command in MAIN_THREAD_COMMANDS else _in_worker(run, args)
+            ok = run(args) if _in_main_thread(args) else _in_worker(run, args)
         for w in caught:
             note(f"antpath: warning: {w.message}")
         return (EXIT_OK if ok else EXIT_NO_PATH), None

@@ -141,6 +141,22 @@ def _init_process_worker(maps, threads, driver: int, driver_started: str | None)
     threading.Thread(target=watch, daemon=True).start()
 
 
+@contextlib.contextmanager
+def _sigint_deferred():
+    """Hold Ctrl-C back for the few milliseconds of starting a worker process: one
+    interrupted half-way is not yet the pool's to end, and would start after the driver
+    is gone (a traceback from the fork server).  The signal arrives right after."""
+    if threading.current_thread() is not threading.main_thread() \
+            or not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 class ProcessPool:
     """A pool of ``workers`` local processes (default: every core).
 
@@ -172,11 +188,12 @@ class ProcessPool:
                                                    os.getpid(), _start_time(os.getpid())))
 
     def submit(self, map_key: str, batch: list[Task], keep: bool) -> Future:
-        try:
-            return self._pool.submit(worker.run_batch, None, batch, keep)
-        except BrokenProcessPool:
-            self._restart()
-            return self._pool.submit(worker.run_batch, None, batch, keep)
+        with _sigint_deferred():  # a submit may start a worker: never half-started
+            try:
+                return self._pool.submit(worker.run_batch, None, batch, keep)
+            except BrokenProcessPool:
+                self._restart()
+                return self._pool.submit(worker.run_batch, None, batch, keep)
 
     def wait(self, futures, timeout: float):
         return wait_futures(futures, timeout=timeout, return_when=FIRST_COMPLETED).done
