@@ -251,3 +251,30 @@ def test_execute_turns_only_executor_failures_into_executor_lost(tmp_path):
     bad.submit = lambda *a: (_ for _ in ()).throw(MapFormatError("x"))
     with pytest.raises(MapFormatError):
         execute(tasks, bad, on_batch=lambda outs: None)
+
+
+@pytest.mark.slow
+def test_ctrl_c_from_a_terminal_on_a_local_cluster_is_one_line(tmp_path):
+    """A terminal's Ctrl-C reaches the whole process group; the LocalCluster's workers
+    start with it blocked, so only the driver answers (no worker tracebacks)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    pytest.importorskip("distributed")
+    f = spec(tmp_path, SPEC.format(seeds=3000).replace("iterations = 2", "iterations = 60"))
+    p = subprocess.Popen([sys.executable, "-m", "antpath.cli", "study", str(f), "--out",
+                          str(tmp_path / "o"), "--scheduler", "local", "--workers", "2", "-q"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not list((tmp_path / "o" / "parts").glob("part-*.parquet")):
+            assert p.poll() is None and time.monotonic() < deadline, p.stderr.read()
+            time.sleep(0.1)
+        os.killpg(p.pid, signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 130 and err == "antpath: interrupted\n", err

@@ -227,6 +227,21 @@ class ProcessPool:
                 p.kill()
 
 
+def _ignore_sigint_plugin():
+    """A worker plugin (made on first use: Dask is optional) that ignores SIGINT."""
+    import distributed
+
+    class IgnoreSigint(distributed.WorkerPlugin):
+        """A LocalCluster worker shares the driver's terminal: Ctrl-C is the driver's."""
+
+        name = "antpath-ignore-sigint"
+
+        def setup(self, worker):
+            if threading.current_thread() is threading.main_thread():
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+    return IgnoreSigint()
+
+
 class DaskExecutor:
     """Dask distributed: ``scheduler="local"`` starts a ``LocalCluster`` of ``workers``
     processes (default every core, one thread each); ``"tcp://host:port"`` connects to a
@@ -249,10 +264,16 @@ class DaskExecutor:
         import logging
 
         if self.scheduler == "local":
-            self._cluster = distributed.LocalCluster(
-                n_workers=self.workers, threads_per_worker=1, processes=True,
-                dashboard_address=":0", silence_logs=logging.ERROR)
+            # its worker processes are started with Ctrl-C blocked, so that the signal a
+            # terminal sends the whole group reaches only the driver, which ends them (no
+            # KeyboardInterrupt tracebacks from every worker and nanny)
+            with _sigint_deferred():
+                self._cluster = distributed.LocalCluster(
+                    n_workers=self.workers, threads_per_worker=1, processes=True,
+                    dashboard_address=":0", silence_logs=logging.ERROR)
             self._client = distributed.Client(self._cluster)
+            # and every worker, also one started later, ignores it from then on
+            self._client.register_plugin(_ignore_sigint_plugin())
         else:
             self._client = _connect(distributed, self.scheduler)
         self.workers = max(1, sum(self._client.nthreads().values()))
