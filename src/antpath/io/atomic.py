@@ -37,10 +37,12 @@ _TAG = "antpath-partial"
 _PENDING: set[str] = set()
 #: set on Ctrl-C: no write that is under way may still be renamed onto its target
 _ABORTED = False
-#: what this command wrote (file, whether it existed before) and the folders it made
+#: what this command wrote (file, whether it existed before) and the folders it made; kept
+#: only from :func:`allow_writes` (the CLI, when a command starts), so a library user's
+#: long run collects nothing
 _WRITTEN: list[tuple[Path, bool]] = []
 _MADE: list[Path] = []
-_JOURNAL = True
+_JOURNAL = False
 
 
 class WritesAborted(Exception):
