@@ -278,3 +278,47 @@ def test_ctrl_c_from_a_terminal_on_a_local_cluster_is_one_line(tmp_path):
     finally:
         p.kill()
     assert p.returncode == 130 and err == "antpath: interrupted\n", err
+
+
+def test_a_scheduler_without_workers_is_named_with_the_remedy(capsys, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    import logging
+
+    with distributed.LocalCluster(n_workers=0, processes=False, protocol="tcp",
+                                  dashboard_address=":0",
+                                  silence_logs=logging.ERROR) as cluster:
+        address = cluster.scheduler_address
+        code, out, err = run(capsys, "study", spec(tmp_path), "--out", tmp_path / "o",
+                             "--scheduler", address)
+    refused(code, out, err, address, "has no workers", "dask worker")
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_a_scheduler_stopped_mid_study_is_one_line_exit_4(capsys, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    import logging
+    import time
+
+    f = spec(tmp_path, SPEC.format(seeds=3000).replace("iterations = 2", "iterations = 60"))
+    out = tmp_path / "o"
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", silence_logs=logging.ERROR)
+
+    def stop_when_some_tasks_are_back():
+        while not (out / "parts").is_dir() or not list((out / "parts").glob("part-*")):
+            time.sleep(0.05)
+        try:
+            cluster.close()
+        except Exception:  # noqa: BLE001 - the cluster's own shutdown noise, not antpath's
+            pass
+    t = threading.Thread(target=stop_when_some_tasks_are_back, daemon=True)
+    t.start()
+    code, o, err = run(capsys, "study", f, "--out", out, "--scheduler",
+                       cluster.scheduler_address, "-q")
+    t.join(30)
+    assert code == 4, err
+    line = err.strip().splitlines()[-1]
+    assert err.count("antpath:") == 1 and "Traceback" not in err, err
+    assert "was lost" in line and "rerun the same command to resume" in line
+    assert list((out / "parts").glob("part-*.parquet"))
