@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -129,3 +130,25 @@ def test_sigint_ends_a_tour_while_the_colony_orders_it(tmp_path):
                                     f"{body}\nEOF\n")
     _interrupted(["tour", "r.tsp", "--out", "t.json"], tmp_path, after=8.0)
     assert not (tmp_path / "t.json").exists()
+
+
+def test_a_full_disk_is_one_line_naming_the_file(capsys, tmp_path, monkeypatch):
+    import antpath.io.atomic as atomic
+
+    def numpy_like(tmp):  # numpy's tofile on a full disk: an OSError without errno
+        Path(tmp).write_bytes(b"x")
+        raise OSError("1455300 requested and 12160 written")
+    monkeypatch.setattr(atomic, "_disk_full", lambda folder: True)
+    with pytest.raises(OSError) as exc:
+        atomic.atomic_write(tmp_path / "m.npy", numpy_like)
+    assert exc.value.filename == str(tmp_path / "m.npy")
+    assert exc.value.strerror == "No space left on device"
+    assert list(tmp_path.iterdir()) == []
+
+    def enospc(tmp):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr("antpath.io.npy.atomic_write",
+                        lambda path, writer: atomic.atomic_write(path, enospc))
+    code, out, err = run(capsys, "convert", "lab", tmp_path / "m.npy")
+    assert code == 2 and err == f"antpath: error: {tmp_path / 'm.npy'}: No space left on " \
+                                "device\n", err

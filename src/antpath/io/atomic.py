@@ -214,16 +214,29 @@ def atomic_write(path, writer: Callable[[str], None]) -> Path:
         if _JOURNAL:
             _WRITTEN.append((target, existed))
     except BaseException as exc:
+        full = isinstance(exc, OSError) and exc.errno is None and _disk_full(folder)
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
-        if isinstance(exc, OSError) and getattr(exc, "filename", None) == tmp:
-            raise OSError(exc.errno, exc.strerror, str(path)) from None
+        if isinstance(exc, OSError) and getattr(exc, "filename", None) in (tmp, None):
+            # name the file the user asked for; a writer's own message without an errno
+            # (numpy: "N requested and M written") on a full disk says what happened
+            why = exc.strerror or " ".join(str(exc).split()) or type(exc).__name__
+            if full:
+                why = "No space left on device"
+            raise OSError(exc.errno, why, str(path)) from None
         raise
     finally:
         _PENDING.discard(tmp)
     return path
+
+
+def _disk_full(folder: Path) -> bool:
+    try:
+        return os.statvfs(folder).f_bavail == 0
+    except OSError:
+        return False
 
 
 def check_writable_folder(folder) -> None:
