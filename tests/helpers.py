@@ -42,6 +42,13 @@ def some_grid() -> VoxelGrid:
 
 
 # ------------------------------------------------------------------ the command line
+def without_compile_note(err: str) -> str:
+    """``err`` without the line that says kernels are being compiled (only a cold numba
+    cache prints it, whatever the machine's load; it is no error and no warning)."""
+    return "".join(line for line in err.splitlines(keepends=True)
+                   if not line.startswith("antpath: compiling"))
+
+
 def run(capsys, *argv):
     """Run the CLI in-process: (exit code, stdout, stderr)."""
     from antpath import cli

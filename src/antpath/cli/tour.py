@@ -10,6 +10,8 @@ The record's keys are listed in ``docs/tour.md``.
 
 from __future__ import annotations
 
+import os
+import re
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -17,9 +19,10 @@ from pathlib import Path
 from ..cost import CLIMB_MODES, CostModel
 from ..errors import InvalidParameterError
 from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
-from ..inflate import MEASURES, check_endpoints_clear, inflate
+from ..inflate import MEASURES, blocks_no_cell, check_endpoints_clear, inflate
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
+from ..io.text import read_text_limited
 from ..io.tsplib import read_tsplib, tour_length
 from ..problem import CORNER_RULES
 from ..progress import Progress
@@ -28,20 +31,23 @@ from ..smoothing import SMOOTHERS
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
 from ..tour.api import smooth_tour
 from ..tour.legs import STRATEGIES
-from ..tour.order import METHODS
-from ..viz.style import DEFAULT_FIGURE_FORMATS
+from ..tour.order import METHODS, check_order_size, max_order_nodes
+from ..viz.style import DEFAULT_FIGURE_FORMATS, TOUR_FIGURES
 from .args import (
+    Given,
     any_float,
     check_distinct_targets,
     check_mission_targets,
+    check_modifiers,
     check_output_path,
     figure_formats,
     nonneg_float,
     nonneg_int,
+    note,
     positive_float,
     triple,
 )
-from .plan import _home, add_map_options
+from .plan import _home, _modifier_rules, add_map_options
 
 __all__ = ["TSPLIB_SUFFIXES", "add_parser", "read_waypoints", "run"]
 
@@ -60,11 +66,12 @@ def add_parser(sub) -> None:
     p.add_argument("--start", type=triple, metavar="X,Y,Z",
                    help="start (and, unless --open, end) of the flight; default a waypoint")
     p.add_argument("--open", action="store_true", help="do not fly back to the start")
-    p.add_argument("--corner", choices=CORNER_RULES, default="strict",
+    p.add_argument("--corner", action=Given, choices=CORNER_RULES, default="strict",
                    help="corner rule (default strict)")
-    p.add_argument("--climb-weight", type=nonneg_float, default=1.0, metavar="K",
+    p.add_argument("--climb-weight", action=Given, type=nonneg_float, default=1.0,
+                   metavar="K",
                    help="climb weight k in W = L + k*h (default 1; > 0 makes legs asymmetric)")
-    p.add_argument("--climb", choices=CLIMB_MODES, default="ascent",
+    p.add_argument("--climb", action=Given, choices=CLIMB_MODES, default="ascent",
                    help="climb height h: total ascent (default) or total |dz|")
     p.add_argument("--seed", type=nonneg_int, default=0, help="random seed (default 0)")
     p.add_argument("--time-limit", type=positive_float, metavar="T",
@@ -88,61 +95,97 @@ def add_parser(sub) -> None:
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
     g = p.add_argument_group("real maps, UAV size, smoothing and export")
     add_map_options(g)
-    g.add_argument("--uav-radius", type=nonneg_float, default=0.0, metavar="R",
+    g.add_argument("--uav-radius", action=Given, type=nonneg_float, default=0.0,
+                   metavar="R",
                    help="UAV radius in metres: obstacles are inflated by R + margin")
-    g.add_argument("--margin", type=nonneg_float, default=0.0, metavar="M",
+    g.add_argument("--margin", action=Given, type=nonneg_float, default=0.0, metavar="M",
                    help="extra safety margin in metres (default 0)")
-    g.add_argument("--clearance-measure", choices=MEASURES, default="centre",
+    g.add_argument("--clearance-measure", action=Given, choices=MEASURES, default="centre",
                    help="what keeps the clearance: cell centres (default) or every point")
-    g.add_argument("--smooth", choices=SMOOTHERS, default="none",
+    g.add_argument("--smooth", action=Given, choices=SMOOTHERS, default="none",
                    help="smooth each leg: shortcut or spline (default none)")
     g.add_argument("--export", metavar="FILE",
                    help=f"write the flight's waypoints: {', '.join(EXPORT_SUFFIXES)}")
-    g.add_argument("--home", type=_home, metavar="LAT,LON,ALT",
+    g.add_argument("--home", action=Given, type=_home, metavar="LAT,LON,ALT",
                    help="geodetic position of the map origin, needed for .plan/.waypoints")
-    g.add_argument("--heading", type=any_float, default=0.0, metavar="DEG",
+    g.add_argument("--heading", action=Given, type=any_float, default=0.0, metavar="DEG",
                    help="bearing of the map's +x axis, degrees clockwise from north")
-    g.add_argument("--firmware", choices=tuple(FIRMWARE_TYPES), default="px4",
+    g.add_argument("--firmware", action=Given, choices=tuple(FIRMWARE_TYPES), default="px4",
                    help="firmwareType written into a .plan (default px4)")
     f = p.add_argument_group("figures and interactive view")
     f.add_argument("--plot", metavar="DIR", help="write the tour's figures into DIR")
     f.add_argument("--html", metavar="FILE",
                    help="write an interactive 3D view with the visiting order")
-    f.add_argument("--plot-formats", type=figure_formats, default=DEFAULT_FIGURE_FORMATS,
-                   metavar="F,...", help="figure formats for --plot (default png,svg)")
+    f.add_argument("--plot-formats", action=Given, type=figure_formats,
+                   default=DEFAULT_FIGURE_FORMATS, metavar="F,...",
+                   help="figure formats for --plot (default png,svg)")
+
+
+#: the largest waypoint file read (10,000 waypoints take about 150 KB)
+MAX_WAYPOINT_BYTES = 16 << 20
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_ .()/-]*")
+
+
+def _is_name(token: str) -> bool:
+    """A header field: a name (``x``, ``y_cell``), never a number (``nan``, ``1e3``)."""
+    try:
+        float(token)
+    except ValueError:
+        return bool(_NAME.fullmatch(token))
+    return False
 
 
 def read_waypoints(path) -> list[tuple[int, int, int]]:
-    """``x,y,z`` per line (a header line and blank lines allowed)."""
+    """``x,y,z`` per line, whole numbers (``;`` also separates; ``#`` starts a comment;
+    blank lines skipped).  The first row is a header only when every field is a name
+    (``x,y,z``); every other row is a waypoint or an error naming its line.  At most
+    :data:`MAX_WAYPOINT_BYTES`; a FIFO or ``<(…)`` is read like a file."""
     p = Path(path)
-    try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise InvalidParameterError(f"{p}: cannot read the waypoints "
-                                    f"({exc.strerror or exc})") from None
-    out = []
+    lines = read_text_limited(p, limit=MAX_WAYPOINT_BYTES, what="a waypoint file") \
+        .splitlines()
+    out: list[tuple[int, int, int]] = []
+    first = True
     for i, line in enumerate(lines, 1):
         text = line.split("#", 1)[0].strip()
         if not text:
             continue
         parts = [t.strip() for t in text.replace(";", ",").split(",")]
-        if not out and i == next(j for j, s in enumerate(lines, 1) if s.strip()) and \
-                not all(t.lstrip("-").isdigit() for t in parts):
+        if first and all(_is_name(t) for t in parts):
+            first = False
             continue  # the header
-        if len(parts) != 3 or not all(t.lstrip("-").isdigit() for t in parts):
-            raise InvalidParameterError(f"{p}, line {i}: expected x,y,z as three integers, "
-                                        f"got {line.strip()!r}")
+        first = False
+        if len(parts) != 3 or not all(_INTEGER.fullmatch(t) for t in parts):
+            shown = line.strip()
+            shown = shown if len(shown) <= 60 else shown[:57] + "..."
+            raise InvalidParameterError(f"{p}, line {i}: expected x,y,z as three whole "
+                                        f"numbers, got {shown!r}")
         out.append(tuple(int(t) for t in parts))
     return out
 
 
+def _cap_workers(args) -> None:
+    """``--workers`` beyond this machine's cores is capped (with a warning): more threads
+    than cores only wait for each other."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+        else (os.cpu_count() or 1)
+    if args.workers > cores:
+        note(f"antpath: warning: --workers {args.workers} is more than this machine's "
+             f"{cores} cores; using {cores}")
+        args.workers = cores
+
+
 def _check_outputs(args) -> None:
-    """Every output target can be written, no two name one file, none is an input."""
-    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints})
+    """Options that modify another need it; every output target can be written, no two
+    name one file, none is an input."""
+    check_modifiers(args, _modifier_rules(args))
+    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints},
+                          TOUR_FIGURES)
 
 
 def run(args) -> bool:
     """Run ``antpath tour``; returns True (bad input raises)."""
+    _cap_workers(args)
     if Path(str(args.map)).suffix.lower() in TSPLIB_SUFFIXES:
         return _run_tsplib(args)
     # 1. every output target, before any time is spent
@@ -156,6 +199,11 @@ def run(args) -> bool:
     # 3. the UAV's size
     grid, inflation = scene.grid, None
     if args.uav_radius + args.margin > 0:
+        clearance = args.uav_radius + args.margin
+        if blocks_no_cell(grid, clearance, measure=args.clearance_measure):
+            note(f"antpath: warning: clearance {clearance:g} m blocks no extra cell at "
+                 f"{grid.cell_size:g} m cells with --clearance-measure centre; use "
+                 f"--clearance-measure cell for a guarantee at every point")
         grid = inflate(scene.grid, args.uav_radius, margin=args.margin,
                        measure=args.clearance_measure)
         ends = {f"waypoint {i}": c for i, c in enumerate(waypoints)}
@@ -275,11 +323,17 @@ def _run_tsplib(args) -> bool:
         check_output_path(args.out)
     given = [f for f, v in (("--waypoints", args.waypoints), ("--waypoint", args.waypoint),
                             ("--start", args.start), ("--export", args.export),
-                            ("--plot", args.plot), ("--html", args.html)) if v]
+                            ("--plot", args.plot), ("--html", args.html),
+                            ("--resolution", args.resolution)) if v]
+    given += sorted(getattr(args, "given", None) or ())
+    if args.unknown != "free":
+        given.append("--unknown")
     if given:
-        raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not to "
-                                    f"a TSPLIB file")
-    inst = read_tsplib(args.map)
+        raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not "
+                                    f"to a TSPLIB file")
+    inst = read_tsplib(args.map, max_dimension=max_order_nodes())
+    check_order_size(inst.dimension, method=args.method, closed=not args.open,
+                           what="cities")
     colony = TOUR_PRESETS[args.preset]
     if args.workers:
         colony = replace(colony, workers=args.workers)

@@ -2,19 +2,24 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
-from ..io.atomic import write_text_atomic
+from ..io.atomic import make_folders, write_text_atomic
 from ..planners import EXACT_PLANNERS
 from ..problem import Problem
 from ..result import Result, to_json
+from ..viz.style import COMPARE_FIGURES
 from .engine import run_results
 from .paper import distinct_planners
 from .spec import Rules
 from .stats import is_optimal
 from .tasks import grid_payload, query_task
 from .text import fmt, fmt_ms
+
+#: what :func:`write_compare` writes besides the figures
+COMPARE_FILES = ("compare.md", "compare.json")
 
 __all__ = ["compare", "compare_rows", "compare_table", "write_compare"]
 
@@ -37,6 +42,13 @@ def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
     return run_results(tasks, [problem] * len(tasks), [payload], executor, progress=progress)
 
 
+def _gap_pct(cost: float, optimum: float) -> float:
+    """The gap to W* in percent; a start that is its goal has W* = 0 (and every path 0)."""
+    if optimum > 0:
+        return (cost - optimum) / optimum * 100
+    return 0.0 if cost <= optimum else math.inf
+
+
 def compare_rows(results: Sequence[Result], optimum: float | None) -> list[dict]:
     """One plain row per result: status, W, L, h, cells, gap to W*, iterations, time."""
     rows = []
@@ -45,7 +57,7 @@ def compare_rows(results: Sequence[Result], optimum: float | None) -> list[dict]
             "planner": r.planner, "status": r.status, "cost": r.cost, "length": r.length,
             "climb": r.climb, "cells": len(r.path),
             "optimal": is_optimal(r.cost, optimum) if optimum is not None else None,
-            "gap_pct": ((r.cost - optimum) / optimum * 100
+            "gap_pct": (_gap_pct(r.cost, optimum)
                         if optimum is not None and r.solved else None),
             "best_iteration": r.stats.get("best_iteration"),
             "elapsed_s": r.elapsed_s, "seed": r.seed})
@@ -81,13 +93,13 @@ def write_compare(results: Sequence[Result], rows: Sequence[dict], out, *,
     figure.
     """
     from ..viz.plot import plot_convergence, plot_paths, save_figure
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    written = save_figure(plot_paths(list(results)), out / "compare_paths", formats)
+    out = make_folders(out)
+    paths, convergence = COMPARE_FIGURES
+    written = save_figure(plot_paths(list(results)), out / paths, formats)
     colony = [r for r in results if r.history.get("iteration_best_cost") is not None]
     if colony:
         written += save_figure(plot_convergence(colony, optimum=optimum),
-                               out / "compare_convergence", formats)
+                               out / convergence, formats)
     p = results[0].problem
     md = [f"# Comparison on {p.grid.name or 'map'}: {p.start} → {p.goal} "
           f"(k = {p.cost.climb_weight:g}, {p.corner} corners)", "",

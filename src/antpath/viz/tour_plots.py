@@ -16,7 +16,13 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .plot import MAX_VOXELS, _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
-from .style import DEFAULT_FIGURE_FORMATS, OBSTACLE_COLOR, OBSTACLE_EDGE_COLOR, path_color
+from .style import (
+    DEFAULT_FIGURE_FORMATS,
+    OBSTACLE_COLOR,
+    OBSTACLE_EDGE_COLOR,
+    TOUR_FIGURES,
+    path_color,
+)
 
 __all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
 
@@ -145,9 +151,10 @@ def save_tour_figures(flight: Result, stops, labels: Sequence[str], out_dir, *,
 
     if progress is not None:
         progress(0, total)
-    figures = [("tour", lambda: plot_tour(flight, stops, labels))]
+    tour_name, convergence_name = TOUR_FIGURES
+    figures = [(tour_name, lambda: plot_tour(flight, stops, labels))]
     if convergence:
-        figures.append(("tour_convergence",
+        figures.append((convergence_name,
                         lambda: plot_tour_convergence(h["best_cost"], h["time_s"])))
     written: list[Path] = []
     for name, draw in figures:
