@@ -16,7 +16,7 @@ Cases (each warmed up first, untimed):
   strict), presets ``paper``, ``guided``, ``paper_ls``, 2 seeds each;
 - the large work, where threads must pay on an idle machine: ``DA1`` ``paper`` queries
   (when the map is present) and a tour's leg matrix on Complex (``--waypoints`` random free
-  waypoints, every run the same ones).
+  waypoints, every run the same ones; the legs' ``auto`` strategy).
 
 ``--variants omp-active,workqueue`` adds the other ways of running the threads that were
 measured when choosing (OpenMP's own active wait, numba's workqueue layer), each against
@@ -120,7 +120,7 @@ def child(cases: list[str], seeds: int, scenarios: int, waypoints: int, cache: d
             def legs(p, s, w=pick, n=names):
                 return leg_matrix(p, w, n)
 
-            def warm(p, s, w=pick[:2], n=names[:2]):
+            def warm(p, s, w=pick[:3], n=names[:3]):
                 return leg_matrix(p, w, n)
 
             out[case] = _timed_runs(legs, [problem], range(1), warm=warm)
@@ -249,7 +249,7 @@ def main(argv=None) -> int:
                     help="spinner counts, comma-separated (default: 0, 1 and one per core)")
     ap.add_argument("--seeds", type=int, default=40, help="lab seeds per case and preset")
     ap.add_argument("--scenarios", type=int, default=8, help="Complex scenarios")
-    ap.add_argument("--waypoints", type=int, default=4, help="leg matrix waypoints")
+    ap.add_argument("--waypoints", type=int, default=20, help="leg matrix waypoints")
     ap.add_argument("--rounds", type=int, default=3,
                     help="turns of the default and the one-thread process per case")
     ap.add_argument("--cases", default=None, help="only these cases (comma-separated)")
@@ -276,7 +276,7 @@ def main(argv=None) -> int:
     cases = [f"{w}:{p}" for w in ("lab", "complex") for p in PRESETS]
     if (SHARED / "DA1.3dmap").exists():
         cases.append("da1:paper")
-    cases.append("legs:dijkstra")
+    cases.append("legs:auto")
     if not (SHARED / "Complex.3dmap").exists():
         cases = [c for c in cases if c.startswith("lab")]
         print("Moving AI maps not found beside the repository: lab cases only")
