@@ -345,23 +345,23 @@ def test_lab_walks_on_one_thread_and_a_long_iteration_on_the_free_cores(monkeypa
     """The automatic choice: lab's iterations are too short to share; a long one goes to the
     cores that are free, and to one thread when other programs hold them."""
     from antpath import _kernels, cores
-    from antpath.colony import engine
+    from antpath.colony import threads as colony_threads
 
     monkeypatch.setattr(_kernels, "worker_count", lambda ants: min(ants, 8))
     monkeypatch.setattr(cores, "usable_cores", lambda: 4)
     scene = ap.io.load_scene("lab")
     lab = ap.Problem(scene.grid, *scene.pairs["case1"])
-    short = engine._pace(True, 31, engine._prior_moves(lab, 31), None)
+    short = colony_threads.walkers(True, 31, colony_threads.prior_iteration_s(lab, 31), None)
     assert short.next() == 1
-    long = engine._pace(True, 31, 1.0, None)
+    long = colony_threads.walkers(True, 31, 0.0, None)
     long.measured(seconds=0.02, rounds=10, threads=1)   # 2 ms an iteration
     for others, threads in [(0, 4), (1, 3), (2.5, 2), (3, 1), (7, 1)]:
         monkeypatch.setattr(cores, "others_running", lambda o=others: o)
         assert long.next() == threads
     monkeypatch.setattr(cores, "others_running", lambda: 0)
-    assert engine._pace(False, 31, 1e9, None).next() == 1    # eq. 6: one by one
-    assert engine._pace(True, 31, 0.0, 3).next() == 3        # forced
-    assert engine._pace(True, 2, 0.0, 3).next() == 2         # at most one per ant
+    assert colony_threads.walkers(False, 31, 1e9, None).next() == 1    # eq. 6: one by one
+    assert colony_threads.walkers(True, 31, 0.0, 3).next() == 3        # forced
+    assert colony_threads.walkers(True, 2, 0.0, 3).next() == 2         # at most one per ant
 
 
 # ------------------------------------------------------------------ eq. 6 after the walk

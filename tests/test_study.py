@@ -517,13 +517,12 @@ name = "paper"
 
 def test_workers_share_the_cores_for_their_ants(monkeypatch):
     """Each worker's colonies get its share of the cores (results do not depend on it)."""
-    import os
-
     import numba
 
+    from antpath import cores
     from antpath.study import tasks
 
-    monkeypatch.setattr(os, "cpu_count", lambda: 8)
+    monkeypatch.setattr(cores, "usable_cores", lambda: 8)
     assert [tasks.threads_per_worker(w) for w in (1, 2, 3, 8, 16)] == [8, 4, 2, 1, 1]
     before = numba.get_num_threads()
     try:

@@ -10,12 +10,12 @@ The record's keys are listed in ``docs/tour.md``.
 
 from __future__ import annotations
 
-import os
 import re
 import sys
 from dataclasses import replace
 from pathlib import Path
 
+from ..cores import usable_cores
 from ..cost import CLIMB_MODES, CostModel
 from ..errors import InvalidParameterError
 from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
@@ -167,8 +167,7 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
 def _cap_workers(args) -> None:
     """``--workers`` beyond this machine's cores is capped (with a warning): more threads
     than cores only wait for each other."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
-        else (os.cpu_count() or 1)
+    cores = usable_cores()
     if args.workers > cores:
         note(f"antpath: warning: --workers {args.workers} is more than this machine's "
              f"{cores} cores; using {cores}")

@@ -70,7 +70,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import _kernels
-from ..cores import Pace
 from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
@@ -89,6 +88,7 @@ from .rules import (
     Transition,
     flat_params,
 )
+from .threads import PARALLEL_MIN_S, prior_iteration_s, walkers
 from .visibility import visibility_table
 
 if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
@@ -280,9 +280,9 @@ class AntColony:
         warm-up compiles that kernel too): the colony lets ants walk in shares, numba has
         more than one thread here, and the first guess of an iteration's work is within a
         factor 4 of :data:`PARALLEL_MIN_S`."""
-        work = _prior_moves(problem, self.ants) * _PRIOR_S_PER_MOVE
         return (self.local_update is None and self.global_update.depositors != "all"
-                and 4 * work >= PARALLEL_MIN_S and _kernels.worker_count(self.ants) > 1)
+                and 4 * prior_iteration_s(problem, self.ants) >= PARALLEL_MIN_S
+                and _kernels.worker_count(self.ants) > 1)
 
     def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None,
                threads=None) -> Result:
@@ -307,7 +307,7 @@ class AntColony:
         # a tour is a simple path, so its stack never holds more than the free cells
         stack = min(max_steps, free_cells) + 1
         crossed = max_steps if self.local_update is not None else 0
-        pace = _pace(run.parallel, self.ants, _prior_moves(problem, self.ants), threads)
+        pace = walkers(run.parallel, self.ants, prior_iteration_s(problem, self.ants), threads)
         crew, tours = _new_crew(problem, stack, self.ants, 1, crossed)
         progress = _kernels.new_progress()
         if self.guidance is not None:
@@ -505,35 +505,6 @@ def default_max_steps(n_free: int, octile: float) -> int:
     free cells and bounds the time an ant can lose in a large map.
     """
     return int(min(2 * n_free, max(20_000, 1000 + 100 * math.ceil(octile))))
-
-
-#: An iteration's ants walk on several threads only when walking them on one takes at least
-#: this long: waking the sleeping threads and meeting them again costs tens of microseconds
-#: (benchmarks/busy.py measures where the threads start to pay), and on lab an iteration is
-#: about that much work.
-PARALLEL_MIN_S = 4e-4
-#: one thread's time per ant move before a run has measured its own (Moving AI Complex)
-_PRIOR_S_PER_MOVE = 2.5e-7
-
-
-def _prior_moves(problem: Problem, ants: int) -> float:
-    """A first guess at an iteration's moves: every ant walks the straight-line distance."""
-    a, b = np.asarray(problem.start), np.asarray(problem.goal)
-    return ants * max(1, int(np.abs(a - b).max()))
-
-
-def _pace(shares: bool, ants: int, prior_moves: float, fixed: int | None) -> Pace:
-    """How many threads each compiled call of a run walks its ants on.
-
-    One, unless the colony lets ants walk in shares (no local update, not every ant
-    depositing), an iteration is worth it (:data:`PARALLEL_MIN_S` of one thread's time,
-    guessed from the straight-line distance and then measured call by call) and other
-    cores are free right now (:class:`antpath.cores.Pace`; at most numba's threads in this
-    thread and one per ant).  The choice changes no result: each tour depends on its ant's
-    seed alone.
-    """
-    return Pace(PARALLEL_MIN_S, lambda: _kernels.worker_count(ants),
-                round_s=prior_moves * _PRIOR_S_PER_MOVE, fixed=fixed if shares else 1)
 
 
 def _history_arrays(rows: np.ndarray) -> dict[str, np.ndarray]:

@@ -34,6 +34,7 @@ from concurrent.futures import wait as wait_futures
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import replace
 
+from ..cores import usable_cores
 from ..errors import AntpathError, ExecutorLost, InvalidParameterError
 from ..problem import Problem
 from ..result import Result
@@ -56,8 +57,7 @@ SCHEDULER_SCHEMES = ("tcp", "tls")
 
 
 def _cores() -> int:
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
-        else (os.cpu_count() or 1)
+    return usable_cores()
 
 
 def _capped(workers: int | None) -> int:

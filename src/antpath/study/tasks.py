@@ -20,13 +20,13 @@ import dataclasses
 import hashlib
 import json
 import math
-import os
 import sys
 import threading
 from dataclasses import dataclass
 
 import numpy as np
 
+from .. import cores
 from ..grid import VoxelGrid
 from ..planners import EXACT_PLANNERS, make_planner, warm_up
 from ..problem import Problem
@@ -314,4 +314,4 @@ def share_threads(threads: int) -> None:
 def threads_per_worker(workers: int) -> int:
     """The numba threads of each of ``workers`` worker processes on this machine: its cores
     shared out, at least one."""
-    return max(1, (os.cpu_count() or 1) // max(1, int(workers)))
+    return max(1, cores.usable_cores() // max(1, int(workers)))
