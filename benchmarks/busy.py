@@ -19,8 +19,9 @@ Cases (each warmed up first, untimed):
   waypoints, every run the same ones; the legs' ``auto`` strategy).
 
 ``--variants omp-active,workqueue`` adds the other ways of running the threads that were
-measured when choosing (OpenMP's own active wait, numba's workqueue layer), each against
-one thread the same way.
+measured when choosing (OpenMP's own active wait, numba's workqueue layer), each in a pass
+of its own against a one-thread process (an active wait keeps spinning between runs, so
+it loads the one-thread process beside it too).
 
 Targets (issue 16), default against one thread under every load: median <= 1.1x and
 p90 <= 1.25x on lab and Complex; on an idle machine the large work >= 1.6x faster than
@@ -165,48 +166,52 @@ def fmt_ms(s: float) -> str:
 
 
 #: other ways to run the threads, for ``--variants`` (each against one thread, like the
-#: default): OpenMP's own active wait, numba's workqueue layer
+#: default): OpenMP's own active wait, a short spin before sleeping, numba's workqueue layer
 VARIANTS = {"omp-active": {"OMP_WAIT_POLICY": "ACTIVE"},
+            "omp-spin": {"OMP_WAIT_POLICY": "", "GOMP_SPINCOUNT": "20000"},
             "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"}}
 
 
 def measure(cases, args) -> list[dict]:
+    """Each load, then each way of running the threads (the default, then ``--variants``)
+    in a pass of its own beside a one-thread process: a process whose OpenMP threads wait
+    actively keeps a core busy between its runs, and would load its neighbours."""
     rows = []
-    variants = {"default": {}, **{v: VARIANTS[v] for v in args.variants},
-                "one": {"NUMBA_NUM_THREADS": "1"}}
     for n_spin in args.loads:
         procs = spinners(n_spin)
         try:
             time.sleep(1.0)  # the spinners are up and scheduled
-            before = load()
-            runs = {label: {} for label in variants}
-            children = {label: Child(env, args) for label, env in variants.items()}
-            try:
-                for case in cases:
-                    for _ in range(args.rounds):
-                        for label, c in children.items():
-                            runs[label].setdefault(case, []).extend(c.time(case))
-            finally:
-                for c in children.values():
-                    c.close()
-            after = load()
+            for label in ["default", *args.variants]:
+                rows += _pass(label, VARIANTS.get(label, {}), n_spin, cases, args)
         finally:
             for p in procs:
                 p.kill()
             for p in procs:
                 p.wait()
-        for case in cases:
-            o = runs["one"][case]
-            for label in variants:
-                if label == "one":
-                    continue
-                d = runs[label][case]
-                rows.append({"spinners": n_spin, "case": case, "variant": label,
-                             "runs": len(d),
-                             "default_median_s": pct(d, 50), "default_p90_s": pct(d, 90),
-                             "one_median_s": pct(o, 50), "one_p90_s": pct(o, 90),
-                             "load_before": before, "load_after": after})
         time.sleep(2.0)
+    return rows
+
+
+def _pass(label, env, n_spin, cases, args) -> list[dict]:
+    before = load()
+    runs = {label: {}, "one": {}}
+    children = {label: Child(env, args), "one": Child({"NUMBA_NUM_THREADS": "1"}, args)}
+    try:
+        for case in cases:
+            for _ in range(args.rounds):
+                for name, c in children.items():
+                    runs[name].setdefault(case, []).extend(c.time(case))
+    finally:
+        for c in children.values():
+            c.close()
+    after = load()
+    rows = []
+    for case in cases:
+        d, o = runs[label][case], runs["one"][case]
+        rows.append({"spinners": n_spin, "case": case, "variant": label, "runs": len(d),
+                     "default_median_s": pct(d, 50), "default_p90_s": pct(d, 90),
+                     "one_median_s": pct(o, 50), "one_p90_s": pct(o, 90),
+                     "load_before": before, "load_after": after})
     return rows
 
 

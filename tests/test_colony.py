@@ -357,7 +357,12 @@ def test_lab_walks_on_one_thread_and_a_long_iteration_on_the_free_cores(monkeypa
     long.measured(seconds=0.02, rounds=10, threads=1)   # 2 ms an iteration
     for others, threads in [(0, 4), (1, 3), (2.5, 2), (3, 1), (7, 1)]:
         monkeypatch.setattr(cores, "others_running", lambda o=others: o)
+        long.next()                       # a load counts once seen twice in a row
         assert long.next() == threads
+    monkeypatch.setattr(cores, "others_running", lambda: 0)
+    long.next()
+    monkeypatch.setattr(cores, "others_running", lambda: 3)   # a blip, seen once
+    assert long.next() == 4
     monkeypatch.setattr(cores, "others_running", lambda: 0)
     assert colony_threads.walkers(False, 31, 1e9, None).next() == 1    # eq. 6: one by one
     assert colony_threads.walkers(True, 31, 0.0, 3).next() == 3        # forced

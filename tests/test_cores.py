@@ -35,7 +35,14 @@ def test_the_runnable_count_is_read_from_proc_loadavg_less_the_caller(monkeypatc
     real_open = open
     monkeypatch.setattr("builtins.open", lambda path, *a, **k: real_open(
         fake if path == "/proc/loadavg" else path, *a, **k))
+    monkeypatch.setattr(cores, "_running_here", lambda: 1)
     assert cores.others_running() == 2.0
+    monkeypatch.setattr(cores, "_running_here", lambda: 2)   # a worker thread on its way
+    assert cores.others_running() == 1.0
+
+
+def test_this_process_counts_at_least_the_caller():
+    assert cores._running_here() >= 1
 
 
 def test_without_proc_the_load_average_stands_in(monkeypatch):

@@ -13,7 +13,8 @@ workers) asks here instead of counting cores itself.  Two numbers matter:
   fastest choice (docs/benchmarks.md, ``benchmarks/busy.py``).
 
 "Free now" is read from the kernel's count of runnable tasks (``/proc/loadavg``, field 4:
-tasks running or waiting for a core at the moment of reading), less the thread that asks.
+tasks running or waiting for a core at the moment of reading), less this process's own
+runnable threads (``/proc/self/task/*/stat``).
 It is one cheap sample (a few microseconds), taken where a choice is made; where there is no
 ``/proc`` the one-minute load average stands in.
 """
@@ -58,16 +59,36 @@ def usable_cores() -> int:
     return max(1, n)
 
 
-def others_running() -> float:
-    """How many tasks besides the caller are running or waiting for a core now.
+def _running_here() -> int:
+    """This process's threads that are running or runnable now (the caller among them):
+    a worker thread that has just finished a parallel loop may still be on its way to
+    sleep, and must not count as another program's load."""
+    n = 0
+    try:
+        for tid in os.listdir("/proc/self/task"):
+            try:
+                with open(f"/proc/self/task/{tid}/stat", "rb") as f:
+                    # the state follows the command name, which is in parentheses
+                    if f.read().rsplit(b")", 1)[1].split()[0] == b"R":
+                        n += 1
+            except (OSError, IndexError):
+                continue
+    except OSError:
+        return 1
+    return max(n, 1)
 
-    Linux: the runnable count of ``/proc/loadavg`` less the calling thread; elsewhere the
-    one-minute load average (which lags by tens of seconds); 0 when neither is known.
+
+def others_running() -> float:
+    """How many tasks of other processes are running or waiting for a core now.
+
+    Linux: the runnable count of ``/proc/loadavg`` less this process's runnable threads;
+    elsewhere the one-minute load average less one (it lags by tens of seconds); 0 when
+    neither is known.
     """
     try:
         with open("/proc/loadavg", "rb") as f:
             field = f.read().split()[3]
-        return max(0.0, float(field.split(b"/")[0]) - 1.0)
+        return max(0.0, float(field.split(b"/")[0]) - _running_here())
     except (OSError, IndexError, ValueError):
         pass
     try:
@@ -76,13 +97,16 @@ def others_running() -> float:
         return 0.0
 
 
-def free_cores(limit: int | None = None) -> int:
+def free_cores(limit: int | None = None, *, others: float | None = None) -> int:
     """The usable cores not taken by other programs now, counting the caller's own; at least
-    1 and at most ``limit`` (when given).
+    1 and at most ``limit`` (when given).  ``others``: the other programs' running tasks,
+    if already sampled (default :func:`others_running`).
 
     With 2 usable cores: 2 on an idle machine, 1 with one other busy program, 1 with two.
     """
-    n = usable_cores() - math.floor(others_running())
+    if others is None:
+        others = others_running()
+    n = usable_cores() - math.floor(others)
     if limit is not None:
         n = min(n, int(limit))
     return max(1, n)
@@ -103,14 +127,19 @@ class Pace:
                  fixed: int | None = None):
         self.min_round_s, self.limit, self.fixed = min_round_s, limit, fixed
         self.round_s = round_s
+        self._others = math.inf  # the sample before this one
 
     def next(self) -> int:
-        """The threads for the next rounds."""
+        """The threads for the next rounds.  Another program counts when it was running at
+        this sample and the one before: a kernel thread or a short job caught once is no
+        load worth giving a core up for, a busy program is seen every time."""
         if self.fixed is not None:
             return max(1, min(self.fixed, self.limit()))
         if self.round_s < self.min_round_s:
             return 1
-        return free_cores(limit=self.limit())
+        now = others_running()
+        others, self._others = min(now, self._others), now
+        return free_cores(limit=self.limit(), others=others)
 
     def measured(self, seconds: float, rounds: int, threads: int) -> None:
         """``rounds`` took ``seconds`` on ``threads`` threads: one thread's time per round is

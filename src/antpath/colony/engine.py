@@ -318,8 +318,12 @@ class AntColony:
         one_by_one = callback is not None or trace is not None
         # moves per compiled call (0: no limit): calls of about 20 ms, so that a time limit
         # or Ctrl-C is heard; the first guesses 100 ns a move, or is one iteration under a
-        # time limit
-        budget = 0 if one_by_one else 1 if self.stop.time_limit is not None else _FIRST_BUDGET
+        # time limit or when the guess at an iteration's work is too uncertain to choose
+        # the threads by (one iteration measures it)
+        unsure = pace.fixed is None and run.parallel and \
+            PARALLEL_MIN_S / 2 <= pace.round_s < PARALLEL_MIN_S
+        budget = 0 if one_by_one else 1 if self.stop.time_limit is not None or unsure \
+            else _FIRST_BUDGET
         corridor = run.ls_radius if run.ls_radius >= 0 else None
         done, stop_reason = 0, None
         while stop_reason is None and done < iterations:

@@ -13,7 +13,7 @@ __all__ = ["PARALLEL_MIN_S", "prior_iteration_s", "walkers"]
 #: An iteration's ants walk on several threads only when walking them on one takes at least
 #: this long: waking the sleeping threads and meeting them again costs tens of microseconds
 #: (benchmarks/busy.py), and on lab an iteration is about that much work.
-PARALLEL_MIN_S = 4e-4
+PARALLEL_MIN_S = 1.5e-4
 #: one thread's time per ant move before a run has measured its own (Moving AI Complex)
 PRIOR_S_PER_MOVE = 2.5e-7
 
