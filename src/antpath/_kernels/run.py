@@ -19,7 +19,7 @@ from .colony import (
     construct,
     global_update,
     reset_pheromone,
-    walk_one,
+    walk_ant,
 )
 from .corridor import corridor_search
 
@@ -78,7 +78,7 @@ def _walk_share(w, tables, pheromone, rule, tabu_cells, tabu_stamps, move_mask, 
         k = fetch_add(ticket, 0, 1)
         if k >= ants:
             break
-        n, ok, c, s, _ = walk_one(tables, pheromone, rule, ws, cap, stamp + k, seeds[k],
+        n, ok, c, s, _ = walk_ant(tables, pheromone, rule, ws, cap, stamp + k, seeds[k],
                                   guide)
         steps[k] = s
         reached[k] = ok

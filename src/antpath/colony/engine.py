@@ -278,10 +278,11 @@ class AntColony:
     def may_share_ants(self, problem: Problem) -> bool:
         """Whether a run on ``problem`` may walk its ants on several threads (so that a
         warm-up compiles that kernel too): the colony lets ants walk in shares, numba has
-        more than one thread here, and the first guess of an iteration's work is within a
-        factor 4 of :data:`PARALLEL_MIN_S`."""
+        more than one thread here, and the first guess of an iteration's work is at least
+        half :data:`PARALLEL_MIN_S` (below it the run stays on one thread unless an
+        iteration turns out much longer than guessed)."""
         return (self.local_update is None and self.global_update.depositors != "all"
-                and 4 * prior_iteration_s(problem, self.ants) >= PARALLEL_MIN_S
+                and 2 * prior_iteration_s(problem, self.ants) >= PARALLEL_MIN_S
                 and _kernels.worker_count(self.ants) > 1)
 
     def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None,
