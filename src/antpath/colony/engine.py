@@ -88,7 +88,7 @@ from .rules import (
     Transition,
     flat_params,
 )
-from .threads import PARALLEL_MIN_S, prior_iteration_s, walkers
+from .threads import PARALLEL_MIN_S, PRIOR_S_PER_MOVE, prior_iteration_s, walkers
 from .visibility import visibility_table
 
 if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
@@ -355,7 +355,9 @@ class AntColony:
                     trace.append(_traced(before, pheromone, tours, crew, run.parallel,
                                          threads))
                 stop_reason = self._stop_reason(done, progress, started, callback)
-                pace.measured(elapsed, done - before_it, threads)
+                if done > before_it:  # an iteration's work, counted in ant moves
+                    pace.round_s = (int(progress.ints[8]) - moves) / (done - before_it) \
+                        * PRIOR_S_PER_MOVE
                 if budget:
                     per_move = elapsed / max(int(progress.ints[8]) - moves, 1)
                     budget = max(1, int(0.02 / max(per_move, 1e-10)))

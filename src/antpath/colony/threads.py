@@ -8,13 +8,18 @@ from .. import _kernels
 from ..cores import Pace
 from ..problem import Problem
 
-__all__ = ["PARALLEL_MIN_S", "prior_iteration_s", "walkers"]
+__all__ = ["PARALLEL_MIN_S", "PRIOR_S_PER_MOVE", "prior_iteration_s", "walkers"]
 
 #: An iteration's ants walk on several threads only when walking them on one takes at least
 #: this long: waking the sleeping threads and meeting them again costs tens of microseconds
-#: (benchmarks/busy.py), and on lab an iteration is about that much work.
-PARALLEL_MIN_S = 1.5e-4
-#: one thread's time per ant move before a run has measured its own (Moving AI Complex)
+#: (benchmarks/busy.py).  With :data:`PRIOR_S_PER_MOVE` that is 800 ant moves an
+#: iteration: lab's iterations are 250-700 (one thread), Moving AI Complex's 1,100-4,600.
+PARALLEL_MIN_S = 2e-4
+#: one thread's time per ant move (``paper`` on Moving AI Complex).  An iteration's work is
+#: counted in moves -- guessed from the straight-line distance, then counted by the run --
+#: and priced at this, not timed: a busy machine stretches wall time, and a run's choice
+#: would then depend on it (a colony with a callback makes a call per iteration, whose
+#: Python overhead timed as work sent lab runs to two threads).
 PRIOR_S_PER_MOVE = 2.5e-7
 
 
@@ -30,7 +35,7 @@ def walkers(shares: bool, ants: int, iteration_s: float, fixed: int | None) -> P
 
     One, unless the colony lets ants walk in shares (no local update, not every ant
     depositing), an iteration is worth it (:data:`PARALLEL_MIN_S` of one thread's time,
-    first ``iteration_s``, then measured call by call) and other cores are free right now
+    first ``iteration_s``, then counted in moves call by call) and other cores are free now
     (:class:`antpath.cores.Pace`; at most numba's threads in this thread and one per ant).
     ``fixed`` forces a count.  The choice changes no result: each tour depends on its ant's
     seed alone.
