@@ -349,6 +349,7 @@ def test_lab_walks_on_one_thread_and_a_long_iteration_on_the_free_cores(monkeypa
 
     monkeypatch.setattr(_kernels, "worker_count", lambda ants: min(ants, 8))
     monkeypatch.setattr(cores, "usable_cores", lambda: 4)
+    monkeypatch.setattr(cores, "SAMPLE_EVERY_S", 0.0)   # a fresh sample at every choice
     scene = ap.io.load_scene("lab")
     lab = ap.Problem(scene.grid, *scene.pairs["case1"])
     short = colony_threads.walkers(True, 31, colony_threads.prior_iteration_s(lab, 31), None)
@@ -367,6 +368,19 @@ def test_lab_walks_on_one_thread_and_a_long_iteration_on_the_free_cores(monkeypa
     assert colony_threads.walkers(False, 31, 1e9, None).next() == 1    # eq. 6: one by one
     assert colony_threads.walkers(True, 31, 0.0, 3).next() == 3        # forced
     assert colony_threads.walkers(True, 2, 0.0, 3).next() == 2         # at most one per ant
+
+
+def test_the_load_is_sampled_at_most_every_sample_interval(monkeypatch):
+    """A run with a callback makes a compiled call per iteration; the machine's load is not
+    read at each of them."""
+    from antpath import cores
+
+    reads = []
+    monkeypatch.setattr(cores, "others_running", lambda: reads.append(1) or 0.0)
+    monkeypatch.setattr(cores, "usable_cores", lambda: 2)
+    pace = cores.Pace(1e-4, lambda: 2, round_s=1.0)
+    assert [pace.next() for _ in range(50)] == [2] * 50
+    assert len(reads) < 50
 
 
 # ------------------------------------------------------------------ eq. 6 after the walk

@@ -15,7 +15,8 @@ workers) asks here instead of counting cores itself.  Two numbers matter:
 "Free now" is read from the kernel's count of runnable tasks (``/proc/loadavg``, field 4:
 tasks running or waiting for a core at the moment of reading), less this process's own
 runnable threads (``/proc/self/task/*/stat``).
-It is one cheap sample (a few microseconds), taken where a choice is made; where there is no
+It is one sample of a few small files, taken where a choice is made (:class:`Pace` takes one
+at most every :data:`SAMPLE_EVERY_S`); where there is no
 ``/proc`` the one-minute load average stands in.
 """
 
@@ -23,9 +24,15 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from pathlib import Path
 
-__all__ = ["Pace", "free_cores", "others_running", "usable_cores"]
+__all__ = ["SAMPLE_EVERY_S", "Pace", "free_cores", "others_running", "usable_cores"]
+
+#: how often a :class:`Pace` looks at the machine's load: reading it costs tens of
+#: ``/proc`` files' worth of system calls, and a colony with a callback makes a compiled call
+#: per iteration, so sampling at every call would put that cost into every iteration
+SAMPLE_EVERY_S = 0.02
 
 
 def _quota_cores() -> float:
@@ -97,16 +104,19 @@ def others_running() -> float:
         return 0.0
 
 
-def free_cores(limit: int | None = None, *, others: float | None = None) -> int:
+def free_cores(limit: int | None = None, *, others: float | None = None,
+               usable: int | None = None) -> int:
     """The usable cores not taken by other programs now, counting the caller's own; at least
-    1 and at most ``limit`` (when given).  ``others``: the other programs' running tasks,
-    if already sampled (default :func:`others_running`).
+    1 and at most ``limit`` (when given).  ``others`` and ``usable``: the other programs'
+    running tasks and :func:`usable_cores`, when the caller has them already.
 
     With 2 usable cores: 2 on an idle machine, 1 with one other busy program, 1 with two.
     """
     if others is None:
         others = others_running()
-    n = usable_cores() - math.floor(others)
+    if usable is None:
+        usable = usable_cores()
+    n = usable - math.floor(others)
     if limit is not None:
         n = min(n, int(limit))
     return max(1, n)
@@ -127,7 +137,10 @@ class Pace:
                  fixed: int | None = None):
         self.min_round_s, self.limit, self.fixed = min_round_s, limit, fixed
         self.round_s = round_s
-        self._others = math.inf  # the sample before this one
+        self._others = math.inf  # the sample before the last one
+        self._last = math.inf    # the last one ...
+        self._when = -math.inf   # ... and when it was taken
+        self._usable = None      # usable_cores(): affinity and quota, read once
 
     def next(self) -> int:
         """The threads for the next rounds.  Another program counts when it was running at
@@ -137,9 +150,13 @@ class Pace:
             return max(1, min(self.fixed, self.limit()))
         if self.round_s < self.min_round_s:
             return 1
-        now = others_running()
-        others, self._others = min(now, self._others), now
-        return free_cores(limit=self.limit(), others=others)
+        t = time.monotonic()
+        if t - self._when >= SAMPLE_EVERY_S:
+            self._others, self._last, self._when = self._last, others_running(), t
+        if self._usable is None:
+            self._usable = usable_cores()
+        return free_cores(limit=self.limit(), others=min(self._last, self._others),
+                          usable=self._usable)
 
     def measured(self, seconds: float, rounds: int, threads: int) -> None:
         """``rounds`` took ``seconds`` on ``threads`` threads: one thread's time per round is

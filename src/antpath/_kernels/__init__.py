@@ -21,10 +21,10 @@ import os
 
 # How numba's threads wait, chosen on measurement (docs/architecture.md, "Threads"): with
 # OpenMP's default active wait a thread that finished its ants spins on a core, which on a
-# busy machine is the core the thread it waits for needs (lab runs 100x slower with one
-# other program running).  A passive wait sleeps instead.  Both settings must be in place
-# before numba starts its thread pool, so they are made here, on the way to any kernel; a
-# value the user set wins.
+# busy machine is the core the thread it waits for needs (issue 16 measured lab runs 150x
+# slower with one other program running).  A passive wait sleeps instead.  Both settings
+# must be in place before numba starts its thread pool, so they are made here, on the way
+# to any kernel; a value the user set wins.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 

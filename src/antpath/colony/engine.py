@@ -88,7 +88,7 @@ from .rules import (
     Transition,
     flat_params,
 )
-from .threads import PARALLEL_MIN_S, PRIOR_S_PER_MOVE, prior_iteration_s, walkers
+from .threads import PARALLEL_MIN_S, PRIOR_S_PER_MOVE, borderline, prior_iteration_s, walkers
 from .visibility import visibility_table
 
 if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
@@ -281,8 +281,9 @@ class AntColony:
         more than one thread here, and the first guess of an iteration's work is at least
         half :data:`PARALLEL_MIN_S` (below it the run stays on one thread unless an
         iteration turns out much longer than guessed)."""
+        guess = prior_iteration_s(problem, self.ants)
         return (self.local_update is None and self.global_update.depositors != "all"
-                and 2 * prior_iteration_s(problem, self.ants) >= PARALLEL_MIN_S
+                and (guess >= PARALLEL_MIN_S or borderline(guess))
                 and _kernels.worker_count(self.ants) > 1)
 
     def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None,
@@ -321,8 +322,7 @@ class AntColony:
         # or Ctrl-C is heard; the first guesses 100 ns a move, or is one iteration under a
         # time limit or when the guess at an iteration's work is too uncertain to choose
         # the threads by (one iteration measures it)
-        unsure = pace.fixed is None and run.parallel and \
-            PARALLEL_MIN_S / 2 <= pace.round_s < PARALLEL_MIN_S
+        unsure = pace.fixed is None and run.parallel and borderline(pace.round_s)
         budget = 0 if one_by_one else 1 if self.stop.time_limit is not None or unsure \
             else _FIRST_BUDGET
         corridor = run.ls_radius if run.ls_radius >= 0 else None

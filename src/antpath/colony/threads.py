@@ -8,12 +8,14 @@ from .. import _kernels
 from ..cores import Pace
 from ..problem import Problem
 
-__all__ = ["PARALLEL_MIN_S", "PRIOR_S_PER_MOVE", "prior_iteration_s", "walkers"]
+__all__ = ["PARALLEL_MIN_S", "PRIOR_S_PER_MOVE", "borderline", "prior_iteration_s",
+           "walkers"]
 
 #: An iteration's ants walk on several threads only when walking them on one takes at least
-#: this long: waking the sleeping threads and meeting them again costs tens of microseconds
-#: (benchmarks/busy.py).  With :data:`PRIOR_S_PER_MOVE` that is 800 ant moves an
-#: iteration: lab's iterations are 250-700 (one thread), Moving AI Complex's 1,100-4,600.
+#: this long: the threads are woken and met again at every iteration.  With
+#: :data:`PRIOR_S_PER_MOVE` that is 800 ant moves an iteration; by the runs' own move
+#: counter lab's iterations are 250-700 (one thread) and Moving AI Complex's 1,100-4,600,
+#: where benchmarks/busy.py shows two threads paying on an idle machine.
 PARALLEL_MIN_S = 2e-4
 #: one thread's time per ant move (``paper`` on Moving AI Complex).  An iteration's work is
 #: counted in moves -- guessed from the straight-line distance, then counted by the run --
@@ -28,6 +30,14 @@ def prior_iteration_s(problem: Problem, ants: int) -> float:
     straight-line distance (in moves) at :data:`PRIOR_S_PER_MOVE`."""
     a, b = np.asarray(problem.start), np.asarray(problem.goal)
     return ants * max(1, int(np.abs(a - b).max())) * PRIOR_S_PER_MOVE
+
+
+def borderline(iteration_s: float) -> bool:
+    """Whether a guess at an iteration's work is close enough below
+    :data:`PARALLEL_MIN_S` (within a factor 2) that the run may yet go to threads: a
+    warm-up then compiles the parallel kernel too, and the run measures one iteration
+    before it chooses."""
+    return PARALLEL_MIN_S / 2 <= iteration_s < PARALLEL_MIN_S
 
 
 def walkers(shares: bool, ants: int, iteration_s: float, fixed: int | None) -> Pace:

@@ -61,8 +61,9 @@ def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
     return np.ascontiguousarray(nn, dtype=np.int64)
 
 
-#: an iteration's ants go to several threads only when one thread takes this long on them:
-#: a Python thread pool costs about a hundred microseconds a round (``cores.Pace``)
+#: an iteration's ants go to several threads only when one thread takes this long on them
+#: (``cores.Pace``): a Python thread pool's round costs more than numba's, so the bar is
+#: higher than the path colony's (a setting, not measured)
 PARALLEL_MIN_S = 1e-3
 
 
