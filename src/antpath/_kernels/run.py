@@ -113,7 +113,7 @@ def _walk_in_parallel(threads, tables, pheromone, rule, tabu_cells, tabu_stamps,
 @njit(cache=True, inline="always")
 def _block_sum(a, lo, n):
     """numpy's sum of a block of at most 128 values: sequential below 8, else 8 lanes
-    added pairwise (the lanes are scalars: an array of them costs compile time)."""
+    added pairwise (the lanes are scalars, not a slice copy: nothing to allocate)."""
     if n < 8:
         res = 0.0
         for i in range(n):
@@ -198,7 +198,7 @@ def run_colony(tables, pheromone, rule, run, crew, tours, progress, seeds, histo
     """Iterations ``first .. first + len(seeds) - 1`` of a colony run (0-based), ant ``k`` of
     the ``i``-th of them walking with seed ``seeds[i, k]``.
 
-    How the ants walk is chosen by the types of the last three arguments, so that numba
+    What a run does is chosen by the types of the last four arguments, so that numba
     compiles only what a run uses (a ``None`` argument prunes its branch before compiling,
     and with it every kernel that only that branch calls):
 
