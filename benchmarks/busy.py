@@ -116,7 +116,7 @@ def child(cases: list[str], seeds: int, scenarios: int, waypoints: int, cache: d
             grid = complex_[0]
             free = np.argwhere(~grid.occupancy)
             pick = free[np.random.default_rng(16).choice(len(free), waypoints, replace=False)]
-            problem = ap.Problem(grid, tuple(pick[0]), tuple(pick[0]))
+            problem = ap.Space(grid)
             names = [f"w{i}" for i in range(len(pick))]
             def legs(p, s, w=pick, n=names):
                 return leg_matrix(p, w, n)

@@ -37,7 +37,7 @@ from antpath.cost import CostModel
 from antpath.errors import InvalidProblemError
 from antpath.io.maps import load_scene
 from antpath.io.tsplib import read_tsplib, tour_length
-from antpath.problem import Problem
+from antpath.space import Space
 from antpath.tour import TOUR_PRESETS, plan_tour
 from antpath.tour.legs import LegMatrix
 from antpath.tour.order import sequence_cost
@@ -225,8 +225,7 @@ def maps_table(maps, counts, seed, ortools_limit, tmp, dijkstra_max, astar_max):
             full = next((np.load(r["npz"]) for r in runs.values() if r["bound_legs"] == 0),
                         None)
             start = full if full is not None else np.load(runs["auto"]["npz"])
-            legs = LegMatrix(Problem(grid, tuple(cells[0]), tuple(cells[0]),
-                                     cost=CostModel(climb_weight=1.0)), cells,
+            legs = LegMatrix(Space(grid, cost=CostModel(climb_weight=1.0)), cells,
                              [f"waypoint {i}" for i in range(n)], workers=2,
                              strategy="candidates", requested="candidates")
             legs.costs, legs.exact = start["costs"].copy(), start["exact"].copy()

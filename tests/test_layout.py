@@ -154,8 +154,8 @@ def test_the_command_line_loads_without_numba():
 PUBLIC = [
     "AStar", "AntColony", "AntpathError", "CostModel", "Dijkstra", "InvalidParameterError",
     "InvalidProblemError", "MapFormatError", "PathCost", "PathInvalid", "Problem", "Result",
-    "SmoothPath", "VoxelGrid", "cost_to_go", "io", "load_map", "load_scene", "make_planner",
-    "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth", "spline",
+    "SmoothPath", "Space", "VoxelGrid", "cost_to_go", "io", "load_map", "load_scene",
+    "make_planner", "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth", "spline",
     "validate_path",
 ]
 

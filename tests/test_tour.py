@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath import CostModel, InvalidProblemError, PathInvalid, Problem, validate_path
+from antpath import CostModel, InvalidProblemError, PathInvalid, Problem, Space, validate_path
 from antpath.io import load_scene
 from antpath.tour import (
     TOUR_PRESETS,
@@ -199,7 +199,7 @@ def test_walled_in_and_inside_obstacle_waypoints_are_named():
     assert "unreachable" in str(e.value) and "waypoint 1 " not in str(e.value)
     with pytest.raises(InvalidProblemError, match=r"waypoint 2 \(4,4,0\)"):
         plan_tour(g, [(0, 0, 0), (1, 1, 0), (4, 4, 0)])
-    with pytest.raises(InvalidProblemError, match="waypoint 1 3,3,0 is inside an obstacle"):
+    with pytest.raises(InvalidProblemError, match=r"waypoint 1 3,3,0 \(cell number \d+\) is inside an obstacle"):
         plan_tour(g, [(0, 0, 0), (3, 3, 0)])
     with pytest.raises(InvalidProblemError, match="outside"):
         plan_tour(g, [(0, 0, 0), (9, 0, 0)])
@@ -339,7 +339,7 @@ def test_the_leg_matrix_equals_a_star_both_ways(climb):
     from antpath.tour import leg_matrix
     g = room()
     cost = CostModel(climb_weight=2.5, climb=climb)
-    base = Problem(g, WAYPOINTS[0], WAYPOINTS[0], cost=cost)
+    base = Space(g, cost=cost)
     m = leg_matrix(base, WAYPOINTS, [f"w{i}" for i in range(6)], workers=2).costs
     for i, a in enumerate(WAYPOINTS):
         for j, b in enumerate(WAYPOINTS):

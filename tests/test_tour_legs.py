@@ -15,7 +15,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath import CostModel, InvalidProblemError, Problem, VoxelGrid, _kernels, validate_path
+from antpath import (
+    CostModel,
+    InvalidProblemError,
+    Space,
+    VoxelGrid,
+    _kernels,
+    validate_path,
+)
 from antpath.tour import leg_matrix, plan_tour
 from antpath.tour.leg_search import (
     Job,
@@ -46,11 +53,11 @@ def random_instance(seed, n, shape=(11, 9, 4), density=0.3):
 
 def reachable(grid, cells, cost, corner):
     """The cells that the first can reach (an oracle run of the old Dijkstra row)."""
-    p = Problem(grid, tuple(cells[0]), tuple(cells[0]), cost=cost, corner=corner)
+    p = Space(grid, cost=cost, corner=corner)
     flat = p.to_flat(cells).reshape(-1)
     targets, where = np.unique(flat, return_inverse=True)
     n = p.blocked.shape[0]
-    dist, _ = _kernels.dijkstra_to_targets(p.tables._replace(start=int(flat[0])), targets,
+    dist, _ = _kernels.dijkstra_to_targets(p.tables(int(flat[0]), int(flat[0])), targets,
                                            np.zeros(n, np.uint8), np.empty(n))
     return cells[np.isfinite(dist[where.reshape(-1)])]
 
@@ -69,7 +76,7 @@ def test_every_strategy_gives_the_dijkstra_matrix_on_random_maps(corner, cost):
         if len(cells) < 3:
             continue
         names = [f"w{i}" for i in range(len(cells))]
-        base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost, corner=corner)
+        base = Space(g, cost=cost, corner=corner)
         ref = leg_matrix(base, cells, names, strategy="dijkstra", workers=2)
         assert ref.complete and ref.strategy == "dijkstra"
         for strategy in ("astar", "candidates", "auto"):
@@ -92,7 +99,7 @@ def test_a_star_legs_need_one_search_per_pair_and_candidates_fewer():
     g, cells = random_instance(3, 16, shape=(14, 12, 4), density=0.15)
     cells = reachable(g, cells, COSTS[1], "strict")
     n = len(cells)
-    base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=COSTS[1])
+    base = Space(g, cost=COSTS[1])
     names = [str(i) for i in range(n)]
     assert leg_matrix(base, cells, names, strategy="astar").searches == n * (n - 1) // 2
     assert leg_matrix(base, cells, names, strategy="dijkstra").searches == n - 1
@@ -105,12 +112,12 @@ def test_a_star_legs_need_one_search_per_pair_and_candidates_fewer():
 def test_a_search_in_slices_is_the_same_search(budget):
     g, cells = random_instance(5, 10, shape=(12, 10, 5))
     cost = CostModel(climb_weight=1.0)
-    p = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost)
+    p = Space(g, cost=cost)
     flat = p.to_flat(cells).reshape(-1)
     n = p.blocked.shape[0]
     state, gw = np.zeros(n, np.uint8), np.empty(n)
     targets = np.unique(flat[1:])
-    tables = p.tables._replace(start=int(flat[0]), goal=int(targets[0]))
+    tables = p.tables(int(flat[0]), int(targets[0]))
     want, want_exp = _kernels.dijkstra_to_targets(tables, targets, state, gw)
     ws = _Workspace(n)
     args = (g.cell_size, 1.0, False, False, targets, ws.state, ws.g)
@@ -124,7 +131,7 @@ def test_a_search_in_slices_is_the_same_search(budget):
     assert not ws.state.any()                    # left clean for the next search
     assert budget > 100 or calls > 10
     # an A* in slices, stopped half-way, leaves the workspace clean too
-    tables = p.tables._replace(start=int(flat[0]), goal=int(flat[1]))
+    tables = p.tables(int(flat[0]), int(flat[1]))
     one = np.array([flat[1]], np.int64)
     a = (g.cell_size, 1.0, False, True, one, ws.state, ws.g)
     out, hf, hg, hn, touched, counters = begin_search(p, Job(int(flat[0]), one, True), ws)
@@ -139,7 +146,7 @@ def test_the_octile_bounds_are_those_the_kernels_steer_by():
     from antpath._kernels.grid import _lower_bound
     g, cells = random_instance(8, 12, shape=(13, 11, 6))
     for cost in COSTS:
-        p = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost)
+        p = Space(g, cost=cost)
         flat = p.to_flat(cells).reshape(-1)
         b = octile_bounds(p, flat[:, None], flat[None, :])
         for i, (ax, ay, az) in enumerate(cells):
@@ -165,7 +172,7 @@ def test_auto_chooses_from_the_map_and_the_waypoint_count():
     open_map = VoxelGrid(np.zeros((30, 30, 6), bool), name="open")
     rng = np.random.default_rng(0)
     few = np.argwhere(~open_map.occupancy)[rng.choice(30 * 30 * 6, 6, replace=False)]
-    base = Problem(open_map, tuple(few[0]), tuple(few[0]), cost=cost)
+    base = Space(open_map, cost=cost)
     m = leg_matrix(base, few, [str(i) for i in range(6)])
     assert m.strategy == "astar" and m.requested == "auto" and m.complete
     # many waypoints on an open map: candidate legs (the bounds are the legs there)
@@ -176,7 +183,7 @@ def test_auto_chooses_from_the_map_and_the_waypoint_count():
     # a maze with waypoints along it: far from the bounds, A* sweeps the map: Dijkstra
     g = maze(n_walls=10, size=(41, 9, 1))
     cells = np.array([(4 * k, 4 * (k % 3), 0) for k in range(11)])   # one per corridor
-    base = Problem(g, tuple(cells[0]), tuple(cells[0]), cost=cost)
+    base = Space(g, cost=cost)
     m = leg_matrix(base, cells, [str(i) for i in range(len(cells))])
     assert m.strategy == "dijkstra" and m.complete
     assert m.probe["bound_tightness"] > 1.25
@@ -234,7 +241,7 @@ def test_walled_in_waypoints_are_named_by_every_strategy(strategy):
     occ[5, 5, 0] = False   # a free cell sealed inside a block
     g = VoxelGrid(occ)
     cells = [(0, 0, 0), (7, 7, 1), (5, 5, 0), (0, 7, 0)] + [(1, k, 1) for k in range(7)]
-    base = Problem(g, cells[0], cells[0])
+    base = Space(g)
     with pytest.raises(InvalidProblemError, match=r"waypoint 2 \(5,5,0\) cannot be reached"):
         leg_matrix(base, cells, [f"waypoint {i}" for i in range(len(cells))],
                    strategy=strategy, candidates=2)
@@ -247,7 +254,7 @@ def big_open(shape=(60, 60, 40)):
 def test_a_deadline_stops_the_searches_between_slices():
     g = big_open()
     cells = [(0, 0, 0), (59, 59, 39), (0, 59, 0), (59, 0, 39), (30, 30, 20)]
-    base = Problem(g, cells[0], cells[0])
+    base = Space(g)
     flat = base.to_flat(np.array(cells)).reshape(-1)
     jobs = [Job(int(flat[i]), np.unique(flat[i + 1:]), False) for i in range(4)]
     t0 = time.perf_counter()
@@ -305,7 +312,7 @@ def test_cli_tour_time_limit_too_short_for_the_legs_is_one_line(tmp_path, capsys
 def test_leg_matrix_refuses_an_unknown_strategy():
     g = big_open((4, 4, 2))
     with pytest.raises(ValueError, match="leg strategy"):
-        leg_matrix(Problem(g, (0, 0, 0), (0, 0, 0)), [(0, 0, 0), (3, 3, 1)], ["a", "b"],
+        leg_matrix(Space(g), [(0, 0, 0), (3, 3, 1)], ["a", "b"],
                    strategy="bfs")
     assert LegMatrix  # the class is public in the module
 

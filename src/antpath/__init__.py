@@ -1,7 +1,8 @@
 """antpath: indoor UAV path planning in 3D voxel maps with ant colony optimisation.
 
 The library reads one way: a map (:mod:`antpath.io`) gives a :class:`VoxelGrid`; a
-:class:`Problem` is one query on it; a planner (:func:`make_planner`: an
+:class:`Space` makes it ready for queries (cost model, corner rule, shared tables) and a
+:class:`Problem` is one query on it, a start and a goal; a planner (:func:`make_planner`: an
 :class:`AntColony` preset or the exact :class:`AStar` / :class:`Dijkstra`) solves it into
 a :class:`Result`, which :func:`validate_path` checks independently and the smoothers,
 :mod:`antpath.export` and :mod:`antpath.viz` turn into flyable and visible output.
@@ -35,7 +36,7 @@ _EXPORTS = {
     "VoxelGrid": "grid",
     "load_map": "io.maps", "load_scene": "io.maps", "save_map": "io.maps",
     "make_planner": "planners", "planner_names": "planners",
-    "Problem": "problem",
+    "Problem": "problem", "Space": "space",
     "Result": "result",
     "PathInvalid": "validate", "validate_path": "validate",
     "SmoothPath": "smoothing", "shortcut": "smoothing", "smooth": "smoothing",
@@ -70,6 +71,7 @@ if TYPE_CHECKING:  # what the names are, for type checkers and editors
     from .io.maps import load_map, load_scene, save_map
     from .planners import make_planner, planner_names
     from .problem import Problem
+    from .space import Space
     from .result import Result
     from .smoothing import SmoothPath, shortcut, smooth, spline
     from .validate import PathInvalid, validate_path
@@ -90,6 +92,7 @@ __all__ = [
     "Problem",
     "Result",
     "SmoothPath",
+    "Space",
     "VoxelGrid",
     "cost_to_go",
     "io",

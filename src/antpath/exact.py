@@ -9,7 +9,6 @@ plus k times the remaining climb), so both return the optimum W, or the status
 from __future__ import annotations
 
 import math
-import threading
 import time
 
 import numpy as np
@@ -22,41 +21,11 @@ from .result import Result
 __all__ = ["AStar", "Dijkstra", "solve_exact", "cost_to_go"]
 
 
-class _Workspace(threading.local):
-    """Search arrays kept between queries on large maps (one set per thread).
-
-    The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
-    the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
-    the search itself.  Small searches (such as the colony's corridor searches, whose size
-    changes every time) get fresh arrays and leave the kept ones alone.
-    """
-
-    MIN_CELLS = 1 << 20
-
-    def __init__(self):
-        self.arrays = None
-
-    def get(self, n: int):
-        if n < self.MIN_CELLS:
-            return _fresh(n)
-        if self.arrays is None or self.arrays[0].shape[0] != n:
-            self.arrays = _fresh(n)
-        return self.arrays
-
-
-def _fresh(n: int):
-    return np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64)
-
-
-_WORKSPACE = _Workspace()
-
-
 def solve_exact(problem: Problem, *, heuristic: bool = True):
     """Run the exact kernel; return ``(path_cells (n, 3), cost W, expanded)``."""
-    state, g, parent = _WORKSPACE.get(problem.blocked.shape[0])
+    state, g, parent = problem.space.search_arrays()
     flat, cost, expanded = _kernels.best_first_search(
-        problem.tables, problem.grid.cell_size, problem.cost.climb_weight,
-        problem.cost.climb == "abs", heuristic, state, g, parent)
+        problem.tables, *problem.space.bound_terms, heuristic, state, g, parent)
     return problem.from_flat(flat).reshape(-1, 3), float(cost), int(expanded)
 
 

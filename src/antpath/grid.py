@@ -74,7 +74,7 @@ def _check_positive(name: str, value: float) -> float:
     return v
 
 
-def _as_index(cell) -> tuple[int, ...] | None:
+def as_index(cell) -> tuple[int, ...] | None:
     """``cell`` as a tuple of ints, or None if it is not a sequence of whole numbers."""
     if isinstance(cell, str | bytes):
         return None
@@ -177,13 +177,13 @@ class VoxelGrid:
 
     def contains(self, cell) -> bool:
         """Whether the 0-based index ``cell`` lies inside the grid."""
-        c = _as_index(cell)
+        c = as_index(cell)
         return c is not None and len(c) == 3 and \
             all(0 <= v < s for v, s in zip(c, self.shape, strict=True))
 
     def is_free(self, cell) -> bool:
         """Whether ``cell`` lies inside the grid and is not occupied."""
-        return self.contains(cell) and not bool(self._occ[_as_index(cell)])
+        return self.contains(cell) and not bool(self._occ[as_index(cell)])
 
     # -------------------------------------------------- paper numbering (eq. 1-2)
     def cell_to_number(self, cell) -> int:
@@ -222,7 +222,7 @@ class VoxelGrid:
         flat = np.zeros(int(np.prod(shape)), dtype=bool)
         raw = list(numbers)
         for v in raw:
-            if isinstance(v, bool | np.bool_) or _as_index([v]) is None:
+            if isinstance(v, bool | np.bool_) or as_index([v]) is None:
                 raise InvalidProblemError(f"cell number {_number_text(v)} is not a whole "
                                           f"number")
             if not 1 <= v <= flat.size:
@@ -250,20 +250,17 @@ class VoxelGrid:
         return np.floor((p - self.origin) / self.cell_size).astype(np.int64)
 
     def padded_blocked(self) -> np.ndarray:
-        """Occupancy with a one-cell blocked border, flat, x fastest, as ``uint8``.
+        """Occupancy with a one-cell blocked border, flat, x fastest, as ``uint8``, read-only.
 
-        The kernels' view of the map; computed once per grid (grids are immutable) and
-        read-only, so every problem on this grid shares it.
+        The kernels' view of the map; a :class:`~antpath.space.Space` makes it once and every
+        query on the space shares it.
         """
-        cached = getattr(self, "_padded", None)
-        if cached is None:
-            nx, ny, nz = self.shape
-            pad = np.ones((nx + 2, ny + 2, nz + 2), dtype=np.uint8, order="F")
-            pad[1:-1, 1:-1, 1:-1] = self._occ
-            cached = pad.ravel(order="F")  # a view: x varies fastest
-            cached.setflags(write=False)
-            self._padded = cached
-        return cached
+        nx, ny, nz = self.shape
+        pad = np.ones((nx + 2, ny + 2, nz + 2), dtype=np.uint8, order="F")
+        pad[1:-1, 1:-1, 1:-1] = self._occ
+        flat = pad.ravel(order="F")  # a view: x varies fastest
+        flat.setflags(write=False)
+        return flat
 
     # --------------------------------------------------------------- helpers
     def with_occupancy(self, occupancy, *, name: str | None = None) -> VoxelGrid:

@@ -63,7 +63,6 @@ from __future__ import annotations
 
 import math
 import time
-import weakref
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -89,7 +88,7 @@ from .rules import (
     flat_params,
 )
 from .threads import PARALLEL_MIN_S, PRIOR_S_PER_MOVE, borderline, prior_iteration_s, walkers
-from .visibility import visibility_table
+from .visibility import space_visibility
 
 if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
     from .._kernels import Crew, Pheromone, RunRule, TourRule, Tours
@@ -423,8 +422,8 @@ class AntColony:
         """How an ant builds its tour: transition (eqs. 4-5), local update (eq. 6), dead
         ends and step cap, as the kernels take them."""
         transition, local = self.transition, self.local_update
-        eta_pow, log_weights = visibility_table(problem.grid.shape, problem.grid.cell_size,
-                                                transition.alpha, transition.beta)
+        eta_pow, log_weights = space_visibility(problem.space, transition.alpha,
+                                                transition.beta)
         local_tau0 = 0.0
         if local is not None:
             local_tau0 = local.tau0 if local.tau0 is not None else initial_pheromone
@@ -533,19 +532,12 @@ def _check_solve_arguments(problem, callback, threads) -> None:
         raise InvalidParameterError(f"threads must be a whole number >= 1, got {threads!r}")
 
 
-#: the legal-move cache of each problem (:func:`antpath._kernels.candidate_weights`), kept
-#: across runs: zeros until ants arrive, so its pages cost memory only where ants walk
-_MOVE_MASKS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
               crossed: int) -> tuple[Crew, Tours]:
     """The ants' scratch space for ``workers`` threads (a tour stack of ``stack`` cells each,
     room for ``crossed`` edges for the local update) and the store of an iteration's
     tours."""
-    mask = _MOVE_MASKS.get(problem)
-    if mask is None:
-        mask = _MOVE_MASKS[problem] = np.zeros(problem.blocked.shape[0], np.uint32)
+    mask = problem.space.move_mask  # kept with the map, across runs and queries
     size = _kernels.tabu_size(stack, problem.blocked.shape[0])
     crew = _kernels.Crew(tabu_cells=np.empty((workers, size), np.int64),
                 tabu_stamps=np.zeros((workers, size), np.int64), move_mask=mask,

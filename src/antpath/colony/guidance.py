@@ -16,13 +16,12 @@ tour or a corridor optimum, so no result can be below the exact optimum.
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 
 from .. import _kernels
 from ..grid import VoxelGrid
 from ..problem import Problem
+from ..space import Space
 
 __all__ = ["coarse_guide", "coarse_route_path"]
 
@@ -31,43 +30,36 @@ _UNREACHABLE = 1e9
 #: the coarse search settles blocks up to SLACK_FACTOR x the start's cost-to-go plus
 #: SLACK_BLOCKS blocks: enough for every route that can compete with the best
 SLACK_FACTOR, SLACK_BLOCKS = 1.5, 4
-_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-_BLOCKED: dict[int, dict] = {}
 
 
 def coarse_guide(problem: Problem, block: int) -> tuple[np.ndarray, int, int]:
     """The guide table of ``problem`` for blocks of ``block`` cells a side.
 
     Returns ``(guide, nx, ny)``: ``guide[i] = (cost-to-go, anchor x, y, z)`` in cells for
-    block ``i = bx + by * nx + bz * nx * ny``.  Kept per problem (and block size), so the
-    runs of one query share it.
+    block ``i = bx + by * nx + bz * nx * ny``.  Kept with the query (per block size), so
+    the runs of one query share it.
     """
-    per_problem = _CACHE.setdefault(problem, {})
-    if block not in per_problem:
-        per_problem[block] = _build(problem, int(block))
-    return per_problem[block]
+    block = int(block)
+    return problem.derived(("coarse_guide", block), lambda: _build(problem, block))
 
 
-def _coarse_blocked(grid: VoxelGrid, b: int) -> np.ndarray:
-    """Blocks of ``b``³ cells that hold no free cell, kept per grid."""
-    per_grid = _BLOCKED.get(id(grid))
-    if per_grid is None:  # VoxelGrid is not hashable: keyed by id, dropped with the grid
-        per_grid = _BLOCKED[id(grid)] = {}
-        weakref.finalize(grid, _BLOCKED.pop, id(grid), None)
-    if b not in per_grid:
-        occ = grid.occupancy
+def coarse_blocked(space: Space, b: int) -> np.ndarray:
+    """Blocks of ``b``³ cells that hold no free cell, kept with the space (every query on
+    the map shares them)."""
+    def build():
+        occ = space.grid.occupancy
         shape = np.asarray(occ.shape)
         n = -(-shape // b)
         padded = np.ones(tuple(n * b), bool)
         padded[:shape[0], :shape[1], :shape[2]] = occ
-        per_grid[b] = padded.reshape(n[0], b, n[1], b, n[2], b).all(axis=(1, 3, 5))
-    return per_grid[b]
+        return padded.reshape(n[0], b, n[1], b, n[2], b).all(axis=(1, 3, 5))
+    return space.derived(("coarse_blocked", b), build)
 
 
 def _build(problem: Problem, b: int):
     shape = np.asarray(problem.grid.shape)
     n = -(-shape // b)
-    blocked = _coarse_blocked(problem.grid, b)
+    blocked = coarse_blocked(problem.space, b)
     cs = problem.grid.cell_size
     start = tuple(int(c) // b for c in problem.start)
     goal = tuple(int(c) // b for c in problem.goal)
@@ -124,10 +116,9 @@ def coarse_route_path(problem: Problem, block: int, radius: int):
                              guide[here[0] + here[1] * nx + here[2] * nx * ny, 1:]))
     anchors.append(problem.goal)
     path = problem.to_flat(np.asarray(anchors, np.int64))
-    cost = problem.cost
     cells, w = _kernels.corridor_search(
         problem.tables, np.asarray(problem.grid.shape, np.int64), path, int(radius),
-        float(problem.grid.cell_size), float(cost.climb_weight), cost.climb == "abs")
+        *problem.space.bound_terms)
     if cells.shape[0] == 0:
         return None
     return cells, float(w)

@@ -3,11 +3,11 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
-__all__ = ["eta_pow_table", "visibility_table"]
+from ..space import Space
+
+__all__ = ["eta_pow_table", "visibility_table", "space_visibility"]
 
 
 def _log_eta(shape, cell_size: float) -> np.ndarray:
@@ -35,17 +35,18 @@ def eta_pow_table(shape, cell_size: float, beta: float, *, log: bool = False) ->
 def visibility_table(shape, cell_size: float, alpha: float, beta: float):
     """The eta table the colony's kernel needs, and whether it is in log space.
 
-    Log space is chosen when ``tau**alpha * eta**beta`` could leave float range.  Tables are
-    kept for the last few (shape, cell size, alpha, beta), so runs on one map share one (on
-    Moving AI Complex it holds 195 k values: building it took most of a run's set-up).
+    Log space is chosen when ``tau**alpha * eta**beta`` could leave float range.
     """
-    return _visibility_table(tuple(int(s) for s in shape), float(cell_size), float(alpha),
-                             float(beta))
-
-
-@lru_cache(maxsize=8)
-def _visibility_table(shape, cell_size: float, alpha: float, beta: float):
-    logd = _log_eta(shape, cell_size)
+    logd = _log_eta(tuple(int(s) for s in shape), float(cell_size))
     span = beta * float(np.abs(logd[1:]).max()) if logd.size > 1 else 0.0
     log = span > 300 or alpha > 20
-    return _eta_table(logd, beta, log), log
+    return _eta_table(logd, float(beta), log), log
+
+
+def space_visibility(space: Space, alpha: float, beta: float):
+    """:func:`visibility_table` for ``space``'s map, kept with the space so that every run
+    and every query on the map shares it (on Moving AI Complex it holds 195 k values:
+    building it took most of a run's set-up)."""
+    alpha, beta = float(alpha), float(beta)
+    return space.derived(("visibility", alpha, beta), lambda: visibility_table(
+        space.grid.shape, space.grid.cell_size, alpha, beta))

@@ -31,6 +31,7 @@ from ..grid import VoxelGrid
 from ..planners import EXACT_PLANNERS, make_planner, warm_up
 from ..problem import Problem
 from ..result import Result
+from ..space import Space
 from ..validate import PathInvalid, validate_path
 from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
@@ -144,7 +145,9 @@ def build_tasks(spec: StudySpec, keys: dict[str, str]) -> tuple[list[Task], list
 _GRIDS: dict[str, VoxelGrid] = {}
 _PLANNERS: dict[tuple[str, str], object] = {}
 _WARM: set[tuple] = set()
-_PROBLEM: list = [None, None]   # (key, Problem) of the last scenario: batches share one
+#: each map's space under each rule set, built once per worker and shared by every scenario
+_SPACES: dict[tuple, Space] = {}
+_QUERY: list = [None, None]   # (key, Problem) of the last scenario: its seeds share one
 _LOCK = threading.Lock()
 
 
@@ -160,16 +163,22 @@ def clear_worker() -> None:
     _GRIDS.clear()
     _PLANNERS.clear()
     _WARM.clear()
-    _PROBLEM[:] = [None, None]
+    _SPACES.clear()
+    _QUERY[:] = [None, None]
+
+
+def _space(map_key: str, rules: Rules) -> Space:
+    key = (map_key, rules)
+    if key not in _SPACES:
+        _SPACES[key] = Space(_GRIDS[map_key], cost=rules.cost(), corner=rules.corner)
+    return _SPACES[key]
 
 
 def _problem(task: Task) -> Problem:
     key = (task.map_key, task.start, task.goal, task.rules)
-    if _PROBLEM[0] != key:
-        r = task.rules
-        _PROBLEM[:] = [key, Problem(_GRIDS[task.map_key], task.start, task.goal,
-                                    cost=r.cost(), corner=r.corner)]
-    return _PROBLEM[1]
+    if _QUERY[0] != key:
+        _QUERY[:] = [key, Problem(_space(task.map_key, task.rules), task.start, task.goal)]
+    return _QUERY[1]
 
 
 def _planner(task: Task):

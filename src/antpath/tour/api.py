@@ -20,6 +20,7 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
+from ..space import Space
 from ..result import Result, _plain
 from ..smoothing import smooth
 from ..validate import PathInvalid, validate_path
@@ -199,13 +200,13 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
             raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
         node_cells = np.concatenate([s, cells])
         node_names = ["start", *names]
-    check_waypoints(grid, node_cells, node_names)
+    cost = cost if cost is not None else CostModel()
+    space = Space(grid, cost=cost, corner=corner)
+    check_waypoints(space, node_cells, node_names)
     # an ordering this machine or the method cannot do is refused before any leg is searched
     check_order_size(len(node_cells), method=method, closed=closed, what="tour stops")
-    cost = cost if cost is not None else CostModel()
-    base = Problem(grid, node_cells[0], node_cells[0], cost=cost, corner=corner)
     deadline = None if time_limit is None else t0 + float(time_limit)
-    legs = leg_matrix(base, node_cells, node_names, workers=workers, strategy=legs,
+    legs = leg_matrix(space, node_cells, node_names, workers=workers, strategy=legs,
                       deadline=deadline, progress=progress)
     col = colony or TOUR_PRESETS["mmas"]
     if workers is not None and colony is None:
@@ -219,7 +220,7 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     pieces, leg_w, leg_ends = [node_cells[seq[0]][None, :]], [], []
     n_path = 1
     for a, b in flights:
-        p = leg_path(base, node_cells[a], node_cells[b])
+        p = leg_path(space, node_cells[a], node_cells[b])
         if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
             raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
         w = cost.path_cost(p, grid.cell_size).cost
@@ -231,7 +232,7 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
         n_path += len(p) - 1
         leg_ends.append(n_path - 1)
     path = np.concatenate(pieces).astype(np.int64)
-    flight = Problem(grid, tuple(path[0]), tuple(path[-1]), cost=cost, corner=corner)
+    flight = Problem(space, tuple(path[0]), tuple(path[-1]))
     parts = cost.path_cost(path, grid.cell_size)
     params = {"method": ordering.method, "requested_method": method,
               "time_limit": time_limit, "closed": closed, "corner": corner,
@@ -329,8 +330,7 @@ def smooth_tour(tour: TourResult, method: str) -> tuple[np.ndarray, dict]:
         if b == a:
             continue
         cells = tour.path[a:b + 1]
-        leg = Problem(grid, tuple(cells[0]), tuple(cells[-1]), cost=cost,
-                      corner=tour.problem.corner)
+        leg = Problem(tour.problem.space, tuple(cells[0]), tuple(cells[-1]))
         parts = cost.path_cost(cells, grid.cell_size)
         sp = smooth(Result("solved", "tour", leg, cells, parts.cost, parts.length,
                            parts.climb, tour.seed, {}, 0.0), method)

@@ -1,6 +1,6 @@
 """The leg searches of a tour run on threads, a slice at a time.
 
-Each job is one exact search on a problem's tables: a Dijkstra from a waypoint to a set of
+Each job is one exact search on a space's tables: a Dijkstra from a waypoint to a set of
 targets (a row of the leg matrix) or an A* from one waypoint to another (one leg).  The
 compiled kernel (:func:`antpath._kernels.search_slice`) releases the GIL and returns every
 :data:`SLICE` expansions, so between two slices a thread looks at the clock (a time
@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import _kernels
 from ..errors import InvalidParameterError
-from ..problem import Problem
+from ..space import Space
 
 __all__ = ["SLICE", "Job", "LegTimeLimit", "abandon", "begin_search", "octile_bounds",
            "run_jobs"]
@@ -51,7 +51,7 @@ class Job:
 
 
 class _Workspace:
-    """One thread's arrays, as long as the problem's padded grid: ``state`` (all zero
+    """One thread's arrays, as long as the space's padded grid: ``state`` (all zero
     between searches) and ``g``."""
 
     def __init__(self, n: int):
@@ -59,28 +59,28 @@ class _Workspace:
         self.g = np.empty(n, np.float64)
 
 
-def octile_bounds(problem: Problem, flat_a, flat_b) -> np.ndarray:
+def octile_bounds(space: Space, flat_a, flat_b) -> np.ndarray:
     """The consistent lower bound on W from flat cells ``flat_a`` to ``flat_b``
     (broadcast): the octile distance in 26 moves plus the climb it must make -- the bound
     every A* here steers by (``_kernels.grid._lower_bound``, the same operations in the
     same order); it equals the exact leg when nothing is in the way."""
-    t = problem.tables
+    px, ny, _ = space.padded_shape
+    pxy = px * ny
     a, b = np.asarray(flat_a, np.int64), np.asarray(flat_b, np.int64)
-    ny = t.pxy // t.px
 
     def xyz(p):
-        return p % t.px, (p // t.px) % ny, p // t.pxy
+        return p % px, (p // px) % ny, p // pxy
     (ax, ay, az), (bx, by, bz) = xyz(a), xyz(b)
     d = np.sort(np.abs(np.stack(np.broadcast_arrays(ax - bx, ay - by, az - bz))), axis=0)
     c, m, big = d[0].astype(float), d[1].astype(float), d[2].astype(float)
     octile = 1.7320508075688772 * c + 1.4142135623730951 * (m - c) + (big - m)
     dz = (bz - az).astype(float)
-    cost = problem.cost
+    cost = space.cost
     climb = np.abs(dz) if cost.climb == "abs" else np.maximum(dz, 0.0)
-    return (octile + cost.climb_weight * climb) * problem.grid.cell_size
+    return (octile + cost.climb_weight * climb) * space.grid.cell_size
 
 
-def begin_search(problem: Problem, job: Job, ws: _Workspace):
+def begin_search(space: Space, job: Job, ws: _Workspace):
     """A search's own arrays, its start pushed: ``(out, hf, hg, hn, touched, counters)``
     for :func:`antpath._kernels.search_slice`."""
     out = np.full(job.targets.shape[0], np.inf)
@@ -89,7 +89,7 @@ def begin_search(problem: Problem, job: Job, ws: _Workspace):
     ws.g[job.source] = 0.0
     ws.state[job.source] = 1
     touched[0] = job.source
-    hf[0] = float(octile_bounds(problem, job.source, job.targets[0])) if job.heuristic else 0.0
+    hf[0] = float(octile_bounds(space, job.source, job.targets[0])) if job.heuristic else 0.0
     hg[0], hn[0] = 0.0, job.source
     counters = np.array([1, 1, job.targets.shape[0], 0, 0, 0], np.int64)
     return out, hf, hg, hn, touched, counters
@@ -101,12 +101,10 @@ def abandon(state: np.ndarray, touched: np.ndarray, counters: np.ndarray) -> Non
     counters[1] = 0
 
 
-def _search(problem: Problem, job: Job, ws: _Workspace, should_stop) -> tuple[np.ndarray, int]:
-    cost = problem.cost
-    tables = problem.tables._replace(start=job.source, goal=int(job.targets[0]))
-    args = (problem.grid.cell_size, cost.climb_weight, cost.climb == "abs", job.heuristic,
-            job.targets, ws.state, ws.g)
-    out, hf, hg, hn, touched, counters = begin_search(problem, job, ws)
+def _search(space: Space, job: Job, ws: _Workspace, should_stop) -> tuple[np.ndarray, int]:
+    tables = space.tables(job.source, int(job.targets[0]))
+    args = (*space.bound_terms, job.heuristic, job.targets, ws.state, ws.g)
+    out, hf, hg, hn, touched, counters = begin_search(space, job, ws)
     while True:
         hf, hg, hn, touched = _kernels.search_slice(tables, *args, out, hf, hg, hn, touched,
                                                     counters, SLICE)
@@ -117,7 +115,7 @@ def _search(problem: Problem, job: Job, ws: _Workspace, should_stop) -> tuple[np
             raise _Stopped
 
 
-def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
+def run_jobs(space: Space, jobs: Sequence[Job], *, workers: int,
              deadline: float | None = None, progress: Callable[[int], None] | None = None,
              stop_when: Callable[[int, np.ndarray], bool] | None = None,
              ) -> tuple[list, int]:
@@ -141,7 +139,7 @@ def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
     stop = threading.Event()
     state = {"next": 0, "expanded": 0, "late": False}
     errors: list[BaseException] = []
-    n_cells = problem.blocked.shape[0]
+    n_cells = space.blocked.shape[0]
 
     def should_stop() -> bool:
         if stop.is_set():
@@ -163,7 +161,7 @@ def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
             if ws is None:
                 ws = _Workspace(n_cells)
             try:
-                out, expanded = _search(problem, jobs[i], ws, should_stop)
+                out, expanded = _search(space, jobs[i], ws, should_stop)
             except _Stopped:
                 return
             except BaseException as exc:  # noqa: BLE001 - re-raised by the caller

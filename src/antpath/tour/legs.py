@@ -41,8 +41,7 @@ import numpy as np
 
 from .. import _kernels
 from ..errors import InvalidParameterError, InvalidProblemError
-from ..grid import VoxelGrid
-from ..problem import Problem
+from ..space import Space
 from ..validate import PathInvalid
 from .colony import _default_workers
 from .leg_search import Job, LegTimeLimit, octile_bounds, run_jobs
@@ -60,35 +59,20 @@ PROBE = 16
 TIGHT_BOUNDS = 1.25
 
 
-class _Workspace(threading.local):
-    def __init__(self):
-        self.arrays = None
-
-    def get(self, n):
-        if self.arrays is None or self.arrays[0].shape[0] != n:
-            self.arrays = (np.zeros(n, np.uint8), np.empty(n, np.float64),
-                           np.empty(n, np.int64))
-        return self.arrays
-
-
-_WORKSPACE = _Workspace()
-
-
 class LegMatrix:
-    """Leg costs between the nodes of a tour (``costs[a, b]``: a -> b) on one problem's
-    tables, which of them are exact, and the time and work they took.
+    """Leg costs between the nodes of a tour (``costs[a, b]``: a -> b) on one space, which of them are exact, and the time and work they took.
 
     ``exact[a, b]`` is False where ``costs[a, b]`` is still the octile lower bound (only
     with the ``candidates`` strategy); :meth:`make_exact` searches such legs.
     """
 
-    def __init__(self, problem: Problem, cells: np.ndarray, names, *, workers: int,
+    def __init__(self, space: Space, cells: np.ndarray, names, *, workers: int,
                  strategy: str, requested: str, deadline: float | None = None,
                  progress: Callable[[int, int], None] | None = None):
-        self.problem = problem
+        self.space = space
         self.cells = cells
         self.names = list(names)
-        self.flat = problem.to_flat(cells).reshape(-1).astype(np.int64)
+        self.flat = space.to_flat(cells).reshape(-1).astype(np.int64)
         self.workers = workers
         self.strategy = strategy
         self.requested = requested
@@ -101,8 +85,8 @@ class LegMatrix:
         self._done = self._total = 0
         self._lock = threading.Lock()
         n = len(cells)
-        grid, cost = problem.grid, problem.cost
-        self.costs = octile_bounds(problem, self.flat[:, None], self.flat[None, :])
+        grid, cost = space.grid, space.cost
+        self.costs = octile_bounds(space, self.flat[:, None], self.flat[None, :])
         self.exact = self.flat[:, None] == self.flat[None, :]  # a cell to itself: 0
         self.costs[self.exact] = 0.0
         self._z = cells[:, 2].astype(float) * grid.cell_size if n else np.zeros(0)
@@ -156,7 +140,7 @@ class LegMatrix:
 
     def _run(self, jobs, stop_when=None):
         self._grow_total(len(jobs))
-        results, expanded = run_jobs(self.problem, jobs, workers=self.workers,
+        results, expanded = run_jobs(self.space, jobs, workers=self.workers,
                                      deadline=self.deadline, progress=self._advance,
                                      stop_when=stop_when)
         self.expanded += expanded
@@ -247,7 +231,7 @@ class LegMatrix:
         exact = np.array([self.costs[a, b] for a, b in probe])
         tightness = float(exact.sum() / bounds.sum()) if bounds.sum() > 0 else 1.0
         left = int((~self.exact).sum()) // 2
-        grid = self.problem.grid
+        grid = self.space.grid
         free = int(np.prod(grid.shape)) - grid.n_occupied
         rows = [i for i in range(n - 1) if not self.exact[i, i + 1:].all()]
         dijkstra = free * len(rows)
@@ -269,23 +253,17 @@ def _fmt(cell) -> str:
     return ",".join(str(int(v)) for v in cell)
 
 
-def check_waypoints(grid: VoxelGrid, cells, names) -> None:
+def check_waypoints(space: Space, cells, names) -> None:
     """Refuse a cell outside the grid or inside an obstacle, naming it."""
-    g = grid
     for name, c in zip(names, cells, strict=True):
-        c = tuple(int(v) for v in c)
-        if not g.contains(c):
-            raise InvalidProblemError(f"{name} {_fmt(c)} is outside the "
-                                      f"{'x'.join(map(str, g.shape))} grid")
-        if g.occupancy[c]:
-            raise InvalidProblemError(f"{name} {_fmt(c)} is inside an obstacle")
+        space.check_cell(name, tuple(int(v) for v in c))
 
 
-def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
+def leg_matrix(space: Space, cells, names, *, workers: int | None = None,
                strategy: str = "auto", deadline: float | None = None,
                progress: Callable[[int, int], None] | None = None,
                candidates: int = CANDIDATES) -> LegMatrix:
-    """Leg costs between ``cells`` under ``problem``'s moves, corner rule and cost.
+    """Leg costs between ``cells`` under ``space``'s moves, corner rule and cost.
 
     Parameters
     ----------
@@ -309,11 +287,11 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
         raise InvalidParameterError(f"leg strategy must be one of {', '.join(STRATEGIES)}, "
                                     f"got {strategy!r}")
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 3)
-    check_waypoints(problem.grid, cells, names)
+    check_waypoints(space, cells, names)
     n = len(cells)
     workers = max(1, min(workers or _default_workers(), max(1, n * (n - 1) // 2)))
     chosen = strategy
-    legs = LegMatrix(problem, cells, names, workers=workers, strategy=chosen,
+    legs = LegMatrix(space, cells, names, workers=workers, strategy=chosen,
                      requested=strategy, deadline=deadline, progress=progress)
     if n > 1:
         if chosen == "dijkstra":
@@ -332,11 +310,9 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
     return legs
 
 
-def leg_path(problem: Problem, a, b) -> np.ndarray:
+def leg_path(space: Space, a, b) -> np.ndarray:
     """An optimal path from cell ``a`` to cell ``b`` (A*), shape (n, 3)."""
-    state, g, parent = _WORKSPACE.get(problem.blocked.shape[0])
-    tables = problem.tables._replace(start=problem.to_flat(a), goal=problem.to_flat(b))
-    flat, _, _ = _kernels.best_first_search(
-        tables, problem.grid.cell_size, problem.cost.climb_weight,
-        problem.cost.climb == "abs", True, state, g, parent)
-    return problem.from_flat(flat).reshape(-1, 3)
+    tables = space.tables(space.to_flat(a), space.to_flat(b))
+    flat, _, _ = _kernels.best_first_search(tables, *space.bound_terms, True,
+                                            *space.search_arrays())
+    return space.from_flat(flat).reshape(-1, 3)

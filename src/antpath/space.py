@@ -1,0 +1,281 @@
+"""The space: one map made ready for queries.
+
+A :class:`Space` holds what every query on one map shares -- the grid, the cost model, the
+corner rule, the padded flat tables the kernels read, and the state planners derive from the
+map (the colony's legal-move cache, the guided preset's coarse blocks, visibility tables,
+search arrays).  It is built once per map; a query, ``Problem(space, start, goal)``
+(:class:`antpath.problem.Problem`), is a space plus a start and a goal and costs next to
+nothing to make, so a study of a thousand
+scenarios on one map, the legs of a tour and the replans of a flight all share one space.
+
+The space is also the map that changes: :meth:`Space.update` marks cells occupied or free in
+place, returns the cells whose state really changed and bumps :attr:`Space.version`; the state
+derived from the old map is dropped or repaired, never served stale.  This is the design of
+OMPL, whose ``SpaceInformation`` (the space, its validity checker) is kept apart from the
+``ProblemDefinition`` (start and goal), and of scikit-image's ``MCP``, built once from a cost
+array and asked ``find_costs(starts, ends)`` per query.
+"""
+
+from __future__ import annotations
+
+import itertools
+import threading
+from collections.abc import Callable, Hashable
+
+import numpy as np
+
+from . import _kernels
+from .cost import CostModel
+from .errors import InvalidParameterError, InvalidProblemError
+from .grid import VoxelGrid, as_index
+
+__all__ = ["Space", "CORNER_RULES", "MOVES", "SearchArrays"]
+
+CORNER_RULES = ("strict", "loose")
+
+#: The 26 unit moves (dx, dy, dz), in a fixed order shared by every planner.
+MOVES = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if d != (0, 0, 0)],
+                 dtype=np.int64)
+MOVES.setflags(write=False)
+
+
+def box_cells(d) -> list[tuple[int, int, int]]:
+    """Cells other than the source in the box spanned by a move ``d`` (target included):
+    the cells a move must find free under the strict corner rule."""
+    axes = [(0, v) if v else (0,) for v in d]
+    return [c for c in itertools.product(*axes) if c != (0, 0, 0)]
+
+
+class SearchArrays(threading.local):
+    """The exact search's arrays (``state``, ``g``, ``parent``), one set per thread.
+
+    The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
+    the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
+    the search itself.  They live as long as the space.
+    """
+
+    def __init__(self, n: int):
+        self.n = n
+        self.arrays = None
+
+    def get(self):
+        if self.arrays is None:
+            self.arrays = fresh_search_arrays(self.n)
+        return self.arrays
+
+
+def fresh_search_arrays(n: int):
+    """New ``(state, g, parent)`` arrays for an exact search over ``n`` flat cells."""
+    return np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64)
+
+
+class Space:
+    """A voxel map ready for path queries: grid, cost model, corner rule and shared tables.
+
+    Parameters
+    ----------
+    grid : VoxelGrid
+        The map.  It is not modified: :meth:`update` works on the space's own copy.
+    cost : CostModel, optional
+        Path cost W = L + k·h (paper eq. 10); default ``CostModel()`` (k = 1, ascent).
+    corner : {"strict", "loose"}, default "strict"
+        ``"strict"``: a move is legal only when every cell of the box spanned by source and
+        target is free (2, 4 or 8 cells) -- no cutting of corners or edges, as a real UAV
+        needs and as the Moving AI 3D benchmark assumes.  ``"loose"``: any free neighbour is
+        reachable (the paper as written).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath import AStar, Problem, Space, VoxelGrid
+    >>> space = Space(VoxelGrid(np.zeros((4, 4, 1), bool)))
+    >>> [round(AStar().solve(Problem(space, (0, 0, 0), (x, y, 0))).cost, 3)
+    ...  for x, y in [(3, 0), (3, 3)]]
+    [3.0, 4.243]
+    >>> space.update(occupied=[(1, 1, 0)]).tolist()
+    [[1, 1, 0]]
+    >>> round(AStar().solve(Problem(space, (0, 0, 0), (3, 3, 0))).cost, 3)
+    5.414
+    """
+
+    def __init__(self, grid: VoxelGrid, *, cost: CostModel | None = None,
+                 corner: str = "strict"):
+        if not isinstance(grid, VoxelGrid):
+            raise InvalidParameterError("grid must be a VoxelGrid")
+        if corner not in CORNER_RULES:
+            raise InvalidParameterError(
+                f"corner rule must be one of {', '.join(CORNER_RULES)}, got {corner!r}")
+        if cost is not None and not isinstance(cost, CostModel):
+            raise InvalidParameterError(f"cost must be a CostModel, got {type(cost).__name__}")
+        self.grid = grid
+        self.cost = cost if cost is not None else CostModel()
+        self.corner = corner
+        #: bumped by every :meth:`update` that changed a cell
+        self.version = 0
+        self._derived: dict = {}
+        self._build_tables()
+        self._search = SearchArrays(self.blocked.shape[0])
+
+    # ----------------------------------------------------------- kernel tables
+    def _build_tables(self) -> None:
+        nx, ny, nz = self.grid.shape
+        self.padded_shape = (nx + 2, ny + 2, nz + 2)
+        px, py, _ = self.padded_shape
+        self.strides = np.array([1, px, px * py], dtype=np.int64)
+        # Blocked border: anything outside the grid counts as occupied.  The grid's own
+        # read-only array until the first update, then the space's copy.
+        self.blocked = self.grid.padded_blocked()
+        self.move_offsets = MOVES @ self.strides
+        checks = np.zeros((26, 7), dtype=np.int64)
+        counts = np.zeros(26, dtype=np.int64)
+        for i, d in enumerate(MOVES):
+            cells = box_cells(tuple(d)) if self.corner == "strict" else [tuple(d)]
+            counts[i] = len(cells)
+            checks[i, :len(cells)] = np.asarray(cells, dtype=np.int64) @ self.strides
+        self.check_offsets = checks
+        self.check_counts = counts
+        cs = self.grid.cell_size
+        self.move_lengths = np.sqrt((MOVES * MOVES).sum(axis=1).astype(float)) * cs
+        self.move_climbs = self.cost.step_climb(MOVES[:, 2]) * cs
+        self.move_costs = self.cost.edge_costs(MOVES, cs)
+        # queries share a space: none may change its tables
+        for table in (self.strides, self.move_offsets, self.check_offsets,
+                      self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
+            table.setflags(write=False)
+
+    def tables(self, start_flat: int, goal_flat: int) -> _kernels.Tables:
+        """The kernels' tables for one query between two flat cells: ``blocked``, the flat
+        strides ``px`` (of y) and ``pxy`` (of z), ``start``, ``goal``, ``move_offsets``,
+        ``check_offsets``, ``check_counts`` and ``move_costs``."""
+        px, py, _ = self.padded_shape
+        return _kernels.Tables(self.blocked, px, px * py, int(start_flat), int(goal_flat),
+                               self.move_offsets, self.check_offsets, self.check_counts,
+                               self.move_costs)
+
+    @property
+    def bound_terms(self) -> tuple[float, float, bool]:
+        """``(cell_size, climb_weight, climb_abs)``: the cost model as the kernels' lower
+        bound and search take it."""
+        return (float(self.grid.cell_size), float(self.cost.climb_weight),
+                self.cost.climb == "abs")
+
+    # ----------------------------------------------------------------- cells
+    def to_flat(self, cells):
+        """Flat index in the padded kernel layout of one 0-based cell (an int) or of an
+        ``(n, 3)`` array of cells (an array)."""
+        flat = (np.asarray(cells, dtype=np.int64) + 1) @ self.strides
+        return int(flat) if flat.ndim == 0 else flat
+
+    def from_flat(self, flat) -> np.ndarray:
+        """0-based cell indices ``(n, 3)`` of flat padded indices."""
+        f = np.asarray(flat, dtype=np.int64)
+        px, py, _ = self.padded_shape
+        return np.stack([f % px, (f // px) % py, f // (px * py)], axis=-1) - 1
+
+    def check_cell(self, what: str, cell) -> tuple[int, int, int]:
+        """``cell`` as a tuple when it lies inside the grid in a free cell; otherwise an
+        :class:`InvalidProblemError` naming ``what`` (``"start"``, ``"waypoint 3"``...)."""
+        c = as_index(cell)
+        if c is None or len(c) != 3:
+            raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}")
+        grid = self.grid
+        if not grid.contains(c):
+            raise InvalidProblemError(
+                f"{what} {c[0]},{c[1]},{c[2]} is outside the {'x'.join(map(str, grid.shape))} "
+                f"grid (valid x 0..{grid.shape[0] - 1}, y 0..{grid.shape[1] - 1}, "
+                f"z 0..{grid.shape[2] - 1})")
+        if grid.occupancy[c]:
+            raise InvalidProblemError(
+                f"{what} {c[0]},{c[1]},{c[2]} (cell number {grid.cell_to_number(c)}) "
+                f"is inside an obstacle")
+        return c  # type: ignore[return-value]
+
+    def is_legal_move(self, a, b) -> bool:
+        """Whether the single move from cell ``a`` to cell ``b`` is legal (plain Python)."""
+        if not (self.grid.is_free(a) and self.grid.is_free(b)):
+            return False
+        a = np.asarray(a, dtype=np.int64)
+        d = np.asarray(b, dtype=np.int64) - a
+        if np.abs(d).max() != 1:
+            return False
+        boxes = box_cells(tuple(d)) if self.corner == "strict" else [tuple(d)]
+        return all(self.grid.is_free(a + np.asarray(c)) for c in boxes)
+
+    # ---------------------------------------------------------------- search
+    def search_arrays(self):
+        """The exact search's ``(state, g, parent)`` arrays for this thread, kept with the
+        space (see :class:`SearchArrays`)."""
+        return self._search.get()
+
+    # --------------------------------------------------------- derived state
+    def derived(self, key: Hashable, build: Callable[[], object]):
+        """The state derived from this map under ``key``, built by ``build()`` the first
+        time it is asked for and kept until an :meth:`update` changes the map.
+
+        Planners keep here what every query on the map can share: the colony's legal-move
+        cache, the guided preset's coarse blocks, visibility tables.
+        """
+        try:
+            return self._derived[key]
+        except KeyError:
+            value = self._derived[key] = build()
+            return value
+
+    @property
+    def move_mask(self) -> np.ndarray:
+        """The colony's cache of each cell's legal moves (:func:`antpath._kernels
+        .candidate_weights`): zeros until ants arrive, so its pages cost memory only where
+        ants walk; :meth:`update` clears the entries a change can reach."""
+        return self.derived("move_mask", lambda: np.zeros(self.blocked.shape[0], np.uint32))
+
+    # ----------------------------------------------------------------- change
+    def update(self, *, occupied=(), free=()) -> np.ndarray:
+        """Mark ``occupied`` cells occupied and ``free`` cells free (each an ``(n, 3)``
+        array-like of 0-based cells); return the cells whose state changed, ``(m, 3)``.
+
+        The grid, the kernels' ``blocked`` table (in place: queries made before see the new
+        map) and :attr:`version` change; derived state is repaired where the change can
+        reach it (the legal-move cache) or dropped (the rest).  A cell named in both lists
+        ends free.  Raises :class:`InvalidProblemError` for cells outside the grid.
+        """
+        occ_cells = self._cells_inside(occupied, "occupied")
+        free_cells = self._cells_inside(free, "free")
+        new = self.grid.occupancy.copy()
+        new[tuple(occ_cells.T)] = True
+        new[tuple(free_cells.T)] = False
+        changed = np.argwhere(new != self.grid.occupancy).astype(np.int64)
+        if len(changed) == 0:
+            return changed
+        self.grid = self.grid.with_occupancy(new)
+        if not self.blocked.flags.writeable:  # still the grid's shared array: copy on write
+            self.blocked = self.blocked.copy()
+        flat = self.to_flat(changed)
+        self.blocked[flat] = new[tuple(changed.T)].astype(np.uint8)
+        mask = self._derived.get("move_mask")
+        self._derived = {}
+        if mask is not None:  # a cell's legal moves depend on its 26 neighbours only
+            mask[(flat[:, None] + np.append(self.move_offsets, 0)[None, :]).ravel()] = 0
+            self._derived["move_mask"] = mask
+        self.version += 1
+        return changed
+
+    def _cells_inside(self, cells, what: str) -> np.ndarray:
+        arr = np.asarray(cells, dtype=np.int64).reshape(-1, 3) if len(cells) else \
+            np.zeros((0, 3), np.int64)
+        shape = np.asarray(self.grid.shape)
+        bad = ((arr < 0) | (arr >= shape)).any(axis=1)
+        if bad.any():
+            c = arr[np.argmax(bad)]
+            raise InvalidProblemError(
+                f"{what} cell {c[0]},{c[1]},{c[2]} is outside the "
+                f"{'x'.join(map(str, self.grid.shape))} grid")
+        return arr
+
+    def to_dict(self) -> dict:
+        """The space as plain data (recorded in every result with its query)."""
+        g = self.grid
+        return {"map": g.name, "shape": list(g.shape), "cell_size": g.cell_size,
+                "origin": g.origin.tolist(), "corner": self.corner, **self.cost.to_dict()}
+
+    def __repr__(self) -> str:
+        return f"Space({self.grid!r}, corner={self.corner!r}, {self.cost})"
