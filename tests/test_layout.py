@@ -155,8 +155,8 @@ PUBLIC = [
     "AStar", "AntColony", "AntpathError", "CostModel", "Dijkstra", "InvalidParameterError",
     "InvalidProblemError", "MapFormatError", "PathCost", "PathInvalid", "Problem", "Result",
     "SmoothPath", "Space", "VoxelGrid", "cost_to_go", "io", "load_map", "load_scene",
-    "make_planner", "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth", "spline",
-    "validate_path",
+    "make_planner", "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth",
+    "spline", "validate_path",
 ]
 
 

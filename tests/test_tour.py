@@ -199,7 +199,8 @@ def test_walled_in_and_inside_obstacle_waypoints_are_named():
     assert "unreachable" in str(e.value) and "waypoint 1 " not in str(e.value)
     with pytest.raises(InvalidProblemError, match=r"waypoint 2 \(4,4,0\)"):
         plan_tour(g, [(0, 0, 0), (1, 1, 0), (4, 4, 0)])
-    with pytest.raises(InvalidProblemError, match=r"waypoint 1 3,3,0 \(cell number \d+\) is inside an obstacle"):
+    with pytest.raises(InvalidProblemError,
+                       match=r"waypoint 1 3,3,0 \(cell number \d+\) is inside an obstacle"):
         plan_tour(g, [(0, 0, 0), (3, 3, 0)])
     with pytest.raises(InvalidProblemError, match="outside"):
         plan_tour(g, [(0, 0, 0), (9, 0, 0)])

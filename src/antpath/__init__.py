@@ -71,9 +71,9 @@ if TYPE_CHECKING:  # what the names are, for type checkers and editors
     from .io.maps import load_map, load_scene, save_map
     from .planners import make_planner, planner_names
     from .problem import Problem
-    from .space import Space
     from .result import Result
     from .smoothing import SmoothPath, shortcut, smooth, spline
+    from .space import Space
     from .validate import PathInvalid, validate_path
 
 __version__ = "0.1.0"

@@ -20,9 +20,9 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
-from ..space import Space
 from ..result import Result, _plain
 from ..smoothing import smooth
+from ..space import Space
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path

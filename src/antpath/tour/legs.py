@@ -60,7 +60,8 @@ TIGHT_BOUNDS = 1.25
 
 
 class LegMatrix:
-    """Leg costs between the nodes of a tour (``costs[a, b]``: a -> b) on one space, which of them are exact, and the time and work they took.
+    """Leg costs between the nodes of a tour (``costs[a, b]``: a -> b) on one space, which
+    of them are exact, and the time and work they took.
 
     ``exact[a, b]`` is False where ``costs[a, b]`` is still the octile lower bound (only
     with the ``candidates`` strategy); :meth:`make_exact` searches such legs.
