@@ -37,6 +37,8 @@ _HOME = {
     "local_update": "colony", "new_pheromone": "colony", "reset_pheromone": "colony",
     "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
     "corridor_search": "corridor",
+    "DStar": "dstar", "dstar_cost": "dstar", "dstar_init": "dstar", "dstar_move_start": "dstar",
+    "dstar_path": "dstar", "dstar_replan": "dstar", "grow_heap": "dstar", "new_dstar": "dstar",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
     "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
@@ -69,4 +71,8 @@ __all__ += [
     "Crew", "HISTORY", "Progress", "RunRule", "bounded_cost_to_go", "corridor_search",
     "launch_threads", "new_pheromone", "new_progress", "on_threads", "reset_pheromone", "row_of",
     "run_colony", "seed_pheromone", "tabu_size", "worker_count",
+]
+__all__ += [
+    "DStar", "dstar_cost", "dstar_init", "dstar_move_start", "dstar_path", "dstar_replan",
+    "grow_heap", "new_dstar",
 ]

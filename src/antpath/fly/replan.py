@@ -1,0 +1,101 @@
+"""The exact replanners of a flight: D* Lite (incremental) and A* repeated from scratch.
+
+Both answer ``plan(start, changed)``: the UAV is at ``start`` and the cells ``changed``
+(``(n, 3)``) changed their blocked state in the :class:`~antpath.fly.known.KnownMap` since
+the previous call; the answer is a :class:`Plan` from ``start`` to the goal on the known map
+as it is now.  :class:`DStarLite` keeps its search between calls and repairs it; the
+:class:`RepeatedAStar` baseline ignores ``changed`` and searches again.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import _kernels
+from .known import KnownMap
+
+__all__ = ["Plan", "DStarLite", "RepeatedAStar"]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """One replan's answer: the path (``(n, 3)`` cells, empty if none), its cost W on the
+    known map (``inf`` if none), the cells the search expanded and its wall time."""
+
+    path: np.ndarray
+    cost: float
+    expanded: int
+    seconds: float
+
+    @property
+    def found(self) -> bool:
+        return len(self.path) > 0
+
+
+class DStarLite:
+    """D* Lite on the known map, searching from the goal (see :mod:`antpath._kernels.dstar`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath import VoxelGrid
+    >>> from antpath.fly import KnownMap
+    >>> grid = VoxelGrid(np.zeros((5, 5, 1), bool))
+    >>> known = KnownMap(grid, (0, 0, 0), (4, 0, 0))
+    >>> d = DStarLite(known)
+    >>> round(d.plan((0, 0, 0), np.empty((0, 3), int)).cost, 6)
+    4.0
+    >>> wall = known.set_cells([(2, 0, 0), (2, 1, 0), (2, 2, 0), (2, 3, 0)], occupied=True)
+    >>> round(d.plan((0, 0, 0), wall).cost, 6)    # around the wall's end at y = 4
+    10.828427
+    """
+
+    name = "dstar"
+
+    def __init__(self, known: KnownMap):
+        self.known = known
+        k = known.cost
+        self._tables = known.tables(known.start)
+        self._state = _kernels.new_dstar(known.blocked.shape[0], self._tables.start,
+                                         self._tables.goal, known.grid.cell_size,
+                                         k.climb_weight, k.climb == "abs")
+        _kernels.dstar_init(self._tables, self._state)
+
+    def plan(self, start, changed: np.ndarray) -> Plan:
+        t0 = time.perf_counter()
+        flat = self.known.to_flat(start)
+        if flat != int(self._state.ints[1]):
+            _kernels.dstar_move_start(self._tables, self._state, flat)
+        cells = np.unique(self.known.to_flat(np.asarray(changed, np.int64).reshape(-1, 3)))
+        self._state, _ = _kernels.dstar_replan(self._tables, self._state,
+                                               cells.astype(np.int64))
+        path, cost = _kernels.dstar_path(self._tables, self._state)
+        expanded = int(self._state.ints[4])
+        seconds = time.perf_counter() - t0
+        return Plan(self.known.from_flat(path).reshape(-1, 3), float(cost), expanded, seconds)
+
+
+class RepeatedAStar:
+    """A* from scratch on the known map at every replan: the yardstick D* Lite must match
+    (in cost) and beat (in time)."""
+
+    name = "astar"
+
+    def __init__(self, known: KnownMap):
+        self.known = known
+        n = known.blocked.shape[0]
+        self._work = (np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64))
+
+    def plan(self, start, changed: np.ndarray) -> Plan:
+        t0 = time.perf_counter()
+        k = self.known.cost
+        flat, cost, expanded = _kernels.best_first_search(
+            self.known.tables(start), self.known.grid.cell_size, k.climb_weight,
+            k.climb == "abs", True, *self._work)
+        seconds = time.perf_counter() - t0
+        cost = float(cost) if len(flat) else math.inf
+        return Plan(self.known.from_flat(flat).reshape(-1, 3), cost, int(expanded), seconds)

@@ -1,0 +1,113 @@
+"""D* Lite against A* from scratch: after every change of the known map and every move of
+the start, its plan costs what A* finds on the same map (to 1e-9) and is a valid path."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from graph_oracle import distances_to
+
+from antpath import AStar, CostModel, VoxelGrid, validate_path
+from antpath.fly import DStarLite, KnownMap, RepeatedAStar
+
+SHAPES = [(6, 6, 3), (5, 5, 5), (8, 4, 2), (4, 4, 4), (7, 7, 1)]
+
+
+def _free_cell(rng, occ, avoid=()):
+    free = np.argwhere(~occ)
+    free = [tuple(int(v) for v in c) for c in free if tuple(c) not in avoid]
+    return free[rng.integers(len(free))] if free else None
+
+
+def _sequence(seed: int, *, oracle: bool = False, steps: int = 8):
+    """One random change sequence: a map, a query, then ``steps`` rounds of (move the start
+    along the plan or jump it, flip some cells), D* Lite checked after each round."""
+    rng = np.random.default_rng(seed)
+    shape = SHAPES[seed % len(SHAPES)]
+    corner = ("strict", "loose")[seed // len(SHAPES) % 2]
+    k = (0.0, 1.0, 2.5)[seed // (2 * len(SHAPES)) % 3]
+    climb = ("ascent", "abs")[seed // (6 * len(SHAPES)) % 2]
+    occ = rng.random(shape) < rng.uniform(0.1, 0.4)
+    start = _free_cell(rng, occ)
+    goal = _free_cell(rng, occ, avoid={start})
+    if start is None or goal is None:
+        return 0
+    cost = CostModel(climb_weight=k, climb=climb)
+    known = KnownMap(VoxelGrid(occ), start, goal, prior=occ, cost=cost, corner=corner)
+    dstar = DStarLite(known)
+    changed = np.empty((0, 3), np.int64)
+    checks = 0
+    for step in range(steps + 1):
+        plan = dstar.plan(start, changed)
+        problem = known.problem(start)
+        best = AStar().solve(problem)
+        if best.solved:
+            assert plan.found, (seed, step)
+            assert math.isclose(plan.cost, best.cost, rel_tol=0, abs_tol=1e-9), (seed, step)
+            validate_path(problem, plan.path, plan.cost)
+        else:
+            assert not plan.found and plan.cost == math.inf, (seed, step)
+        if oracle:
+            d = distances_to(known.occupancy(), goal, corner=corner, climb_weight=k,
+                             climb=climb)
+            assert math.isclose(d[start], plan.cost, abs_tol=1e-9) or \
+                (d[start] == math.inf and plan.cost == math.inf), (seed, step)
+        checks += 1
+        # the UAV moves: one or two cells along the plan, or (sometimes) anywhere free
+        occ_now = known.occupancy()
+        if plan.found and len(plan.path) > 1 and rng.random() < 0.8:
+            start = tuple(int(v) for v in plan.path[min(len(plan.path) - 1,
+                                                         int(rng.integers(1, 3)))])
+        else:
+            start = _free_cell(rng, occ_now) or start
+        # the map changes: a few cells flip, never the start or the goal
+        n_flip = int(rng.integers(0, 6))
+        cells = [tuple(int(v) for v in rng.integers(0, shape)) for _ in range(n_flip)]
+        cells = [c for c in cells if c not in (start, goal)]
+        block = [c for c in cells if not occ_now[c]]
+        clear = [c for c in cells if occ_now[c]]
+        changed = np.concatenate([known.set_cells(np.reshape(block, (-1, 3)), True),
+                                  known.set_cells(np.reshape(clear, (-1, 3)), False)])
+    return checks
+
+
+def test_dstar_matches_astar_on_random_change_sequences():
+    checks = sum(_sequence(seed) for seed in range(1200))
+    assert checks > 9000
+
+
+def test_dstar_matches_the_scipy_free_oracle():
+    assert sum(_sequence(10_000 + seed, oracle=True, steps=5) for seed in range(60)) > 300
+
+
+@pytest.mark.slow
+def test_dstar_matches_astar_on_many_more_sequences():
+    assert sum(_sequence(100_000 + seed, steps=20) for seed in range(5000)) > 90_000
+
+
+def test_dstar_repairs_instead_of_restarting():
+    """A change far from the plan costs D* Lite few expansions; A* starts over."""
+    occ = np.zeros((30, 30, 3), bool)
+    known = KnownMap(VoxelGrid(occ), (0, 0, 0), (29, 29, 0), prior=occ)
+    dstar, astar = DStarLite(known), RepeatedAStar(known)
+    first = dstar.plan((0, 0, 0), np.empty((0, 3), int))
+    changed = known.set_cells([(29, 0, 2)], True)          # a corner far from the diagonal
+    again = dstar.plan((1, 1, 0), changed)
+    scratch = astar.plan((1, 1, 0), changed)
+    assert again.cost == pytest.approx(scratch.cost, abs=1e-9)
+    assert again.expanded < 10 < scratch.expanded
+    assert first.expanded > again.expanded
+
+
+def test_unreachable_then_reachable_again():
+    occ = np.zeros((5, 5, 1), bool)
+    known = KnownMap(VoxelGrid(occ), (0, 2, 0), (4, 2, 0), prior=occ)
+    dstar = DStarLite(known)
+    wall = [(2, y, 0) for y in range(5)]
+    cut = dstar.plan((0, 2, 0), known.set_cells(wall, True))
+    assert not cut.found and cut.cost == math.inf
+    door = dstar.plan((1, 2, 0), known.set_cells([(2, 2, 0)], False))
+    assert door.found and door.cost == pytest.approx(3.0, abs=1e-12)
+    assert [tuple(c) for c in door.path] == [(1, 2, 0), (2, 2, 0), (3, 2, 0), (4, 2, 0)]
