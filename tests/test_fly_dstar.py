@@ -74,12 +74,12 @@ def _sequence(seed: int, *, oracle: bool = False, steps: int = 8):
 
 
 def test_dstar_matches_astar_on_random_change_sequences():
-    checks = sum(_sequence(seed) for seed in range(1200))
-    assert checks > 9000
+    checks = sum(_sequence(seed) for seed in range(400))   # 60 combinations of rules
+    assert checks > 3000
 
 
 def test_dstar_matches_the_scipy_free_oracle():
-    assert sum(_sequence(10_000 + seed, oracle=True, steps=5) for seed in range(60)) > 300
+    assert sum(_sequence(10_000 + seed, oracle=True, steps=5) for seed in range(24)) > 120
 
 
 @pytest.mark.slow

@@ -1,10 +1,19 @@
 """Flying into the unknown: replanning while the map is discovered or changes.
 
-:class:`KnownMap` is what the UAV knows, :class:`DStarLite` and :class:`RepeatedAStar` the
-exact replanners over it.
+:func:`fly` simulates one flight: the true map, what the UAV knows (:class:`KnownMap`),
+its :class:`Sensor`, scripted :class:`Event` changes (:func:`read_events`) and a replanner
+-- :class:`DStarLite` (incremental), :class:`RepeatedAStar` (from scratch) or a colony
+preset (:class:`ColonyReplanner` with a :class:`Repair` rule).  It returns a
+:class:`Flight` record, every step of which was checked on the true map.
 """
 
-from .known import KnownMap
+from .colony import REPAIRS, ColonyReplanner, Repair
+from .events import Event, read_events
+from .flight import FLY_PLANNERS, REPLAN_RULES, STATUSES, Flight, fly
+from .known import UNKNOWN_RULES, KnownMap
 from .replan import DStarLite, Plan, RepeatedAStar
+from .sensor import Sensor
 
-__all__ = ["DStarLite", "KnownMap", "Plan", "RepeatedAStar"]
+__all__ = ["FLY_PLANNERS", "REPAIRS", "REPLAN_RULES", "STATUSES", "UNKNOWN_RULES",
+           "ColonyReplanner", "DStarLite", "Event", "Flight", "KnownMap", "Plan", "Repair",
+           "RepeatedAStar", "Sensor", "fly", "read_events"]
