@@ -258,7 +258,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
     start, goal = truth.start, truth.goal
     known = KnownMap(grid, start, goal, unknown=unknown, cost=cost, corner=corner,
                      prior=None if prior is None else prior.occupancy)
-    optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events)), start, goal,
+    optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)), start, goal,
                                     cost=cost, corner=corner))
     pilot = _make_replanner(planner, known, seed, colony, repair)
     world = _World(grid, events)
@@ -317,10 +317,11 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
                   frames)
 
 
-def _initial(grid: VoxelGrid, events) -> np.ndarray:
-    """The true map at take-off: ``grid`` after the events of step 0."""
+def _initial(grid: VoxelGrid, events, start) -> np.ndarray:
+    """The true map at take-off: ``grid`` after the events of step 0 (but the ones that
+    would occupy the start, which the flight ignores)."""
     occ = grid.occupancy.copy()
     for e in events:
-        if e.step == 0:
+        if e.step == 0 and not (e.occupied and tuple(e.cell) == tuple(start)):
             occ[e.cell] = e.occupied
     return occ
