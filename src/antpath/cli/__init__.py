@@ -10,6 +10,7 @@ voxelize       :mod:`antpath.cli.maps`          io.load_scene(resolution=, unkno
 scenes         :mod:`antpath.cli.maps`          io.scenes
 compare        :mod:`antpath.cli.compare`       study.compare, viz
 experiment     :mod:`antpath.cli.experiment`    study.paper, study.report
+fly            :mod:`antpath.cli.fly`           io.load_scene, fly.fly, viz.fly_plots
 =============  ===============================  =========================================
 
 Exit codes (:func:`main` is the one place that maps outcomes to them): 0 solved (or a
@@ -34,7 +35,7 @@ from .. import __version__
 from ..errors import AntpathError, ExecutorLost, plain_message
 from ..io.atomic import abort_writes, allow_writes, undo_new_writes
 from ..validate import PathInvalid
-from . import compare, experiment, maps, plan, study, tour
+from . import compare, experiment, fly, maps, plan, study, tour
 from .args import Parser, join_negative_values, note, take_notes
 
 __all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_EXECUTOR_LOST", "EXIT_INTERNAL",
@@ -54,6 +55,7 @@ COMMANDS = {
     "experiment": experiment.run,
     "study": study.run,
     "tour": tour.run,
+    "fly": fly.run,
 }
 
 
@@ -71,6 +73,7 @@ def build_parser() -> Parser:
     compare.add_parser(sub)
     study.add_parser(sub)
     tour.add_parser(sub)
+    fly.add_parser(sub)
     return parser
 
 

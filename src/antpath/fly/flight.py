@@ -29,7 +29,7 @@ from ..validate import PathInvalid, validate_path
 from .colony import COLONY_PLANNERS, ColonyReplanner, Repair
 from .events import Event
 from .known import KnownMap
-from .replan import DStarLite, RepeatedAStar
+from .replan import DStarLite, RepeatedAStar, warm_up
 from .sensor import Sensor
 
 __all__ = ["fly", "Flight", "FLY_PLANNERS", "REPLAN_RULES", "STATUSES"]
@@ -51,7 +51,8 @@ class Flight:
     ``path`` holds the flown cells; ``replans`` one dict per replan (``step``,
     ``cells_changed`` since the previous replan, ``seconds``, ``expanded``, ``cost`` of the
     new plan on the known map, ``None`` if it found none); ``optimum`` is A* on the true map
-    at take-off and ``ratio`` the flown cost over it.  ``frames`` (not in the JSON) keeps,
+    at take-off (its path in ``optimum_path``) and ``ratio`` the flown cost over it.
+    ``frames`` (not in the JSON) keeps,
     per step, the position, the plan being flown and the cells first seen occupied then,
     for the figures."""
 
@@ -67,6 +68,7 @@ class Flight:
     params: dict
     problem: dict
     ignored_events: list = field(default_factory=list)
+    optimum_path: np.ndarray | None = field(default=None, repr=False)
     frames: list = field(default_factory=list, repr=False)
 
     @property
@@ -260,6 +262,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
                      prior=None if prior is None else prior.occupancy)
     optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)), start, goal,
                                     cost=cost, corner=corner))
+    warm_up()
     pilot = _make_replanner(planner, known, seed, colony, repair)
     world = _World(grid, events)
     limit = max_steps if max_steps is not None else 4 * grid.n_cells
@@ -314,7 +317,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
                   optimum.cost if optimum.solved else None,
                   float(sum(r["seconds"] for r in replans)), int(seed), params,
                   Problem(grid, start, goal, cost=cost, corner=corner).to_dict(), ignored,
-                  frames)
+                  optimum.path if optimum.solved else None, frames)
 
 
 def _initial(grid: VoxelGrid, events, start) -> np.ndarray:

@@ -18,7 +18,9 @@ import numpy as np
 from .. import _kernels
 from .known import KnownMap
 
-__all__ = ["Plan", "DStarLite", "RepeatedAStar"]
+__all__ = ["Plan", "DStarLite", "RepeatedAStar", "warm_up"]
+
+_WARM = []
 
 
 @dataclass(frozen=True)
@@ -99,3 +101,20 @@ class RepeatedAStar:
         seconds = time.perf_counter() - t0
         cost = float(cost) if len(flat) else math.inf
         return Plan(self.known.from_flat(flat).reshape(-1, 3), cost, int(expanded), seconds)
+
+
+def warm_up() -> None:
+    """Load (or compile) the replanners' and the sensor's kernels once, on a 3x3x1 map, so
+    that a flight's recorded planner times do not include it."""
+    if _WARM:
+        return
+    from ..grid import VoxelGrid
+    from .sensor import Sensor
+    grid = VoxelGrid(np.zeros((3, 3, 1), bool))
+    known = KnownMap(grid, (0, 0, 0), (2, 2, 0))
+    d = DStarLite(known)
+    d.plan((0, 0, 0), np.empty((0, 3), np.int64))
+    d.plan((1, 1, 0), known.set_cells([(1, 0, 0)], True))
+    RepeatedAStar(known).plan((0, 0, 0), np.empty((0, 3), np.int64))
+    Sensor(2.0).sense(grid.padded_blocked(), 5, 25, 31, (1.0, 0.0), 1.0)
+    _WARM.append(True)
