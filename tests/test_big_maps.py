@@ -1,4 +1,4 @@
-"""Big maps stay readable (issue 9): on Moving AI Complex (246x154x205) the figures and the
+"""Big maps stay readable: on Moving AI Complex (246x154x205) the figures and the
 HTML view stay small and quick, and the path is drawn on top of the obstacles."""
 
 from __future__ import annotations

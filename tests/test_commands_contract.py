@@ -1,4 +1,4 @@
-"""docs/contract.md for the commands besides ``plan`` (issue 19): ``compare`` on a start that
+"""docs/contract.md for the commands besides ``plan``: ``compare`` on a start that
 is its goal, a closed reader of ``--out /dev/stdout``, a failure after the work removing
 what the run wrote, ``--workers`` capped."""
 

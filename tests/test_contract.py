@@ -1,4 +1,4 @@
-"""The CLI contract (docs/contract.md), issue 9: output targets, signals and pipes,
+"""The CLI contract (docs/contract.md): output targets, signals and pipes,
 messages and options.  In-process where possible; real processes for signals and pipes."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The committed paper report (docs/paper-experiment) is what a rerun gives (issue 19): its
+"""The committed paper report (docs/paper-experiment) is what a rerun gives: its
 seeded numbers are rerun and compared exactly, and report.md is checked to be the text its
 results.json makes.  Wall times are measured, not seeded: they (and the claim about time)
 are left out of the comparison."""

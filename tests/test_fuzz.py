@@ -1,4 +1,4 @@
-"""Property-based fuzzing of the contract (issue 9): every reader's input mutated, random
+"""Property-based fuzzing of the contract: every reader's input mutated, random
 ``plan`` flag sets; only the contract is asserted -- exits 0/1/2, one stderr line on 2, no
 file on 2, bounded time and memory."""
 

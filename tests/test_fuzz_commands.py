@@ -1,4 +1,4 @@
-"""Property-based fuzzing of the contract for the commands besides ``plan`` (issue 19):
+"""Property-based fuzzing of the contract for the commands besides ``plan``:
 mutated TSPLIB files and waypoint files for ``tour``, mutated study specs, random flag sets
 of ``compare``, ``convert``, ``study`` and ``experiment``.  Beside the contract (exit 0/1/2,
 one line on 2, no file on 2) the answers at exit 0 are checked: a tour's length is the sum

@@ -1,4 +1,4 @@
-"""Hostile and absurd map files (issue 9): every reader turns every malformed input into
+"""Hostile and absurd map files: every reader turns every malformed input into
 one line naming the file; numbers that overflow are refused; geometry outside the grid is
 clipped exactly, never mapped onto wrong cells."""
 

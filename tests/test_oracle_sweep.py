@@ -1,5 +1,5 @@
-"""A sweep of 10,000 random problems, every planner against the SciPy graph oracle
-(issue 9): exact planners match the oracle's optimum (or its proof that none exists);
+"""A sweep of 10,000 random problems, every planner against the SciPy graph oracle:
+exact planners match the oracle's optimum (or its proof that none exists);
 colonies return valid paths never below it, and never "solved" where none exists.
 Marked slow: a few minutes."""
 

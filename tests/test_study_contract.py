@@ -1,5 +1,5 @@
 """``antpath study`` (and the engine options ``compare``/``experiment`` share) keep the
-contract (issue 19): one line on exit 2, nothing created on exit 2, a task bound checked
+contract: one line on exit 2, nothing created on exit 2, a task bound checked
 before anything is built, corrupt parts rerun, Dask addresses checked before connecting, a
 lost cluster one line with exit 4."""
 

@@ -1,4 +1,4 @@
-"""``antpath tour``'s inputs (issue 19): TSPLIB weights and coordinates, waypoint files,
+"""``antpath tour``'s inputs: TSPLIB weights and coordinates, waypoint files,
 degenerate instances -- an answer or one line at exit 2, never a wrong answer at exit 0."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The tour's leg strategies (issue 20): A* per pair, candidate legs with lazy exact
+"""The tour's leg strategies: A* per pair, candidate legs with lazy exact
 evaluation and the automatic choice give the exact costs of the multi-target Dijkstra
 matrix; the sliced searches are the same searches; a time limit and a stop end them."""
 
@@ -342,7 +342,7 @@ def test_sigint_during_the_leg_searches_exits_130_within_a_second(tmp_path):
     _, err = p.communicate(timeout=30)
     # the contract's second, with slack for a shared machine (at load 7 on 2 cores the
     # exit once took 1.55 s, the searches' own threads competing for the cores); the
-    # legs before issue 20 held the exit for 27 s and more, so this still tells them apart
+    # the all-pairs legs of old held the exit for 27 s and more, so this still tells them apart
     assert time.monotonic() - sent < 3.0
     assert p.returncode == 130 and err == "antpath: interrupted\n"
     assert not out.exists()
