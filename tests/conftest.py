@@ -38,3 +38,21 @@ def pytest_collection_finish(session):
         said = "; ".join(f"{n} {reason}" for reason, n in sorted(reasons.items()))
         reporter.write_line(f"antpath: {total} test{'s' * (total != 1)} will skip: {said} "
                             f"(-rs lists them)")
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Say once, at the end, which tests skipped for a reason found only while running (a
+    browser, a file system's limits), beside the skips said up front."""
+    up_front = set(getattr(terminalreporter.config, "_antpath_skips", None) or ())
+    reasons: dict[str, int] = {}
+    for report in terminalreporter.stats.get("skipped", []):
+        if not isinstance(report.longrepr, tuple):
+            continue
+        reason = str(report.longrepr[2]).removeprefix("Skipped: ")
+        if reason not in up_front:
+            reasons[reason] = reasons.get(reason, 0) + 1
+    if reasons:
+        total = sum(reasons.values())
+        said = "; ".join(f"{n} {reason}" for reason, n in sorted(reasons.items()))
+        terminalreporter.write_line(f"antpath: {total} more test{'s' * (total != 1)} skipped "
+                                    f"while running: {said}")

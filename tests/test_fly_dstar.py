@@ -7,10 +7,10 @@ import math
 
 import numpy as np
 import pytest
-from graph_oracle import distances_to
 
 from antpath import AStar, CostModel, VoxelGrid, validate_path
 from antpath.fly import DStarLite, KnownMap, RepeatedAStar
+from graph_oracle import distances_to
 
 SHAPES = [(6, 6, 3), (5, 5, 5), (8, 4, 2), (4, 4, 4), (7, 7, 1)]
 

@@ -496,11 +496,10 @@ def test_the_optimum_is_computed_once_per_scenario_without_an_astar_planner(tmp_
         assert len({r["optimum"] for r in rows if r["scenario"] == case}) == 1
 
 
+@pytest.mark.skipif(not (MAI / "DA1.3dmap").exists(), reason="needs the Moving AI data")
 def test_a_batch_carries_no_map(tmp_path):
     import pickle
 
-    if not (MAI / "DA1.3dmap").exists():
-        pytest.skip("needs the Moving AI data")
     spec = load_spec(spec_file(tmp_path, f"""
 [[maps]]
 path = "{MAI / 'DA1.3dmap'}"

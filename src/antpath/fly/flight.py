@@ -14,8 +14,6 @@ colony found no path where one exists.
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
