@@ -35,8 +35,9 @@ class Cheat:
     def solve(self, problem, *, seed=None, callback=None):
         path = np.array([problem.start, problem.goal])        # one giant leap: not a move
         c = problem.cost.path_cost(path)
-        return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed,
-                      {}, 0.0)
+        return Result(status="solved", planner="cheat", problem=problem, path=path,
+                      cost=c.cost, length=c.length, climb=c.climb, seed=seed, params={},
+                      elapsed_s=0.0)
 
 
 # ------------------------------------------------------------------ plan
@@ -206,7 +207,9 @@ class Cheat:
     def solve(self, problem, *, seed=None, callback=None):
         path = np.array([problem.start, problem.goal])
         c = problem.cost.path_cost(path)
-        return Result("solved", "cheat", problem, path, c.cost, c.length, c.climb, seed, {}, 0.0)
+        return Result(status="solved", planner="cheat", problem=problem, path=path,
+                      cost=c.cost, length=c.length, climb=c.climb, seed=seed, params={},
+                      elapsed_s=0.0)
 
 PLANNERS["cheat"] = Cheat
 sys.exit(cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat"]))

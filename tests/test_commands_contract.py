@@ -44,8 +44,8 @@ def test_out_dev_stdout_to_a_closed_reader_keeps_the_exit_code(tmp_path, cmd):
 
 
 @pytest.mark.parametrize("cmd, late", [
-    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "antpath.cli.plan.to_json"),
-    (["tour", "lab", *WPS], "antpath.cli.tour.to_json"),
+    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "antpath.mission.record.to_json"),
+    (["tour", "lab", *WPS], "antpath.mission.record.to_json"),
 ])
 def test_a_failure_after_the_work_removes_what_the_run_wrote(capsys, tmp_path, monkeypatch,
                                                              cmd, late):

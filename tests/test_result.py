@@ -60,9 +60,10 @@ def test_no_path_record_has_nulls_not_nans():
 def test_history_arrays_become_lists():
     g = VoxelGrid(np.zeros((2, 1, 1), bool))
     p = Problem(g, (0, 0, 0), (1, 0, 0))
-    r = Result("not_found", "fake", p, np.empty((0, 3), np.int64), math.nan, math.nan,
-               math.nan, None, {"ants": np.int64(3), "rho": np.float32(0.5)}, 0.1,
-               history={"best_cost": np.array([np.inf, 2.0, 1.5]),
+    r = Result(status="not_found", planner="fake", problem=p,
+               path=np.empty((0, 3), np.int64), cost=math.nan, length=math.nan,
+               climb=math.nan, seed=None, params={"ants": np.int64(3), "rho": np.float32(0.5)},
+               elapsed_s=0.1, history={"best_cost": np.array([np.inf, 2.0, 1.5]),
                         "n_reached": np.array([0, 1, 3])},
                stats={"stop_reason": "iterations"})
     d = r.to_dict()
@@ -96,3 +97,27 @@ def test_to_json_round_trips_plain_data(data):
 def test_to_json_keeps_strings_with_brackets(text):
     data = {"map": text, "pair": ["x", text], "n": [1, 2]}
     assert json.loads(to_json(data)) == data
+
+
+def test_a_result_is_frozen_and_built_by_keyword(solved):
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        solved.cost = 0.0
+    with pytest.raises(TypeError):
+        Result("solved", "astar", solved.problem, solved.path, 1.0, 1.0, 0.0, 0, {}, 0.0)
+    other = dataclasses.replace(solved, stats={"note": 1})
+    assert other.stats == {"note": 1} and solved.stats != {"note": 1}
+    assert other.cost == solved.cost and other.leg_ends == ()
+
+
+@pytest.mark.parametrize("cost, optimum, gap", [
+    (11.0, 10.0, 0.1), (10.0, 10.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, math.inf),
+    (math.nan, 10.0, math.nan), (10.0, math.nan, math.nan)])
+def test_the_gap_to_the_optimum_and_its_edge_cases(cost, optimum, gap):
+    from antpath.result import gap_to_optimum
+
+    got = gap_to_optimum(cost, optimum)
+    assert (math.isnan(got) and math.isnan(gap)) or got == pytest.approx(gap)
+    if optimum > 0 and math.isfinite(cost):  # the formula the reports always used
+        assert got == (cost - optimum) / optimum

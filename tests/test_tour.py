@@ -88,11 +88,11 @@ def test_each_preset_solves_a_small_instance_reproducibly(name):
     d = random_matrix(30, 7)
     col = TOUR_PRESETS[name].with_stop(iterations=60, patience=None)
     a, b = col.solve(d, seed=3), col.solve(d, seed=3)
-    assert np.array_equal(a.tour, b.tour) and a.cost == b.cost
-    assert sorted(a.tour.tolist()) == list(range(30))
+    assert np.array_equal(a.sequence, b.sequence) and a.cost == b.cost
+    assert sorted(a.sequence.tolist()) == list(range(30))
     one = TourColony(workers=1).with_stop(iterations=60, patience=None).solve(d, seed=3)
     two = TourColony(workers=2).with_stop(iterations=60, patience=None).solve(d, seed=3)
-    assert np.array_equal(one.tour, two.tour)   # the threads do not change the run
+    assert np.array_equal(one.sequence, two.sequence)   # the threads do not change the run
 
 
 def test_colony_rejects_bad_parameters():
@@ -105,7 +105,7 @@ def test_the_colony_solves_eil51_to_within_one_percent():
     from antpath.io.tsplib import read_tsplib, tour_length
     inst = read_tsplib(TSPLIB / "eil51.tsp")
     r = TOUR_PRESETS["mmas"].with_stop(time_limit=10).solve(inst.matrix, seed=0)
-    assert tour_length(inst.matrix, r.tour) <= 426 * 1.01
+    assert tour_length(inst.matrix, r.sequence) <= 426 * 1.01
 
 
 # ------------------------------------------------------------------ tours on maps
@@ -124,10 +124,10 @@ WAYPOINTS = [(0, 0, 0), (6, 0, 2), (1, 6, 1), (5, 6, 0), (6, 3, 1), (0, 3, 2)]
 def check_flight(t, grid_, waypoints, cost):
     """The flown path is valid, visits the waypoints in order, and its cost is the sum of
     its legs and the recomputed cost."""
-    problem = Problem(grid_, tuple(t.path[0]), tuple(t.path[-1]), cost=cost)
-    w = validate_path(problem, t.path, t.cost)
+    problem = Problem(grid_, tuple(t.flight.path[0]), tuple(t.flight.path[-1]), cost=cost)
+    w = validate_path(problem, t.flight.path, t.flight.cost)
     assert w == pytest.approx(sum(t.legs), rel=1e-12)
-    assert validate_tour(t) == pytest.approx(t.cost)
+    assert validate_tour(t) == pytest.approx(t.flight.cost)
     assert sorted(t.order) == list(range(len(waypoints)))
     stops = [tuple(c) for c in t.stops]
     want = [tuple(waypoints[i]) for i in t.order]
@@ -140,7 +140,7 @@ def check_flight(t, grid_, waypoints, cost):
     from antpath import AStar
     ends = [0, *t.leg_ends]
     for i, (a, b) in enumerate(zip(ends[:-1], ends[1:], strict=True)):
-        leg = t.path[a:b + 1]
+        leg = t.flight.path[a:b + 1]
         opt = AStar().solve(Problem(grid_, tuple(leg[0]), tuple(leg[-1]), cost=cost))
         assert t.legs[i] == pytest.approx(opt.cost, rel=1e-12)
 
@@ -152,12 +152,12 @@ def test_a_tour_on_a_map_is_valid_and_optimal(k, closed):
     cost = CostModel(climb_weight=k)
     t = plan_tour(g, WAYPOINTS, cost=cost, closed=closed)
     check_flight(t, g, WAYPOINTS, cost)
-    assert t.params["method"] == "held_karp"
+    assert t.flight.params["method"] == "held_karp"
     assert t.leg_costs.shape == (6, 6)
     assert (k > 0) == (not np.allclose(t.leg_costs, t.leg_costs.T))  # climbing: asymmetric
     d = t.leg_costs
     best = brute_force(d)[1] if closed else brute_open(d)
-    assert t.cost == pytest.approx(best)
+    assert t.flight.cost == pytest.approx(best)
 
 
 def test_asymmetric_tour_by_brute_force_with_a_start_and_the_colony():
@@ -166,11 +166,11 @@ def test_asymmetric_tour_by_brute_force_with_a_start_and_the_colony():
     start = (2, 2, 0)
     t = plan_tour(g, WAYPOINTS, start=start, cost=cost, closed=False, method="colony", seed=1)
     check_flight(t, g, WAYPOINTS, cost)
-    assert t.params["method"] == "colony" and tuple(t.path[0]) == start
+    assert t.flight.params["method"] == "colony" and tuple(t.flight.path[0]) == start
     exact = plan_tour(g, WAYPOINTS, start=start, cost=cost, closed=False)
     d = exact.leg_costs
-    assert exact.cost == pytest.approx(brute_open(d, start=0))
-    assert t.cost >= exact.cost - 1e-9 and t.cost == pytest.approx(exact.cost)
+    assert exact.flight.cost == pytest.approx(brute_open(d, start=0))
+    assert t.flight.cost >= exact.flight.cost - 1e-9 and t.flight.cost == pytest.approx(exact.flight.cost)
 
 
 def test_a_colony_tour_on_lab_is_valid():
@@ -179,14 +179,14 @@ def test_a_colony_tour_on_lab_is_valid():
     rng = np.random.default_rng(5)
     wps = [tuple(int(v) for v in free[i]) for i in rng.choice(len(free), 20, replace=False)]
     t = plan_tour(scene.grid, wps, seed=2, time_limit=5)
-    assert t.params["method"] == "colony"
+    assert t.flight.params["method"] == "colony"
     check_flight(t, scene.grid, wps, CostModel())
 
 
 def test_one_waypoint_and_duplicates():
     g = room()
     t = plan_tour(g, [(0, 0, 0)])
-    assert t.order == [0] and t.cost == 0 and len(t.path) == 1
+    assert t.order == [0] and t.flight.cost == 0 and len(t.flight.path) == 1
     t = plan_tour(g, [(0, 0, 0), (0, 0, 0), (6, 6, 0)])
     check_flight(t, g, [(0, 0, 0), (0, 0, 0), (6, 6, 0)], CostModel())
 

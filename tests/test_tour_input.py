@@ -9,7 +9,7 @@ import os
 import numpy as np
 import pytest
 
-from antpath.cli.tour import read_waypoints
+from antpath.mission import read_waypoints
 from antpath.errors import AntpathError, InvalidParameterError
 from antpath.io.tsplib import MAX_TOUR_TOTAL, max_weight, parse_tsplib
 from antpath.tour import plan_tour, solve_order
@@ -166,9 +166,9 @@ def test_more_stops_than_memory_holds_are_refused_before_any_leg(monkeypatch):
 
 
 def test_a_dimension_beyond_memory_is_refused_by_the_reader(capsys, tmp_path, monkeypatch):
-    import antpath.cli.tour as cli_tour
+    import antpath.mission.tour as mission_tour
 
-    monkeypatch.setattr(cli_tour, "max_order_nodes", lambda: 3)
+    monkeypatch.setattr(mission_tour, "max_order_nodes", lambda: 3)
     f = tmp_path / "four.tsp"
     f.write_text(coords("EUC_2D", [(0, 0), (1, 0), (1, 1), (0, 1)]))
     code, out, err = run(capsys, "tour", f)

@@ -194,9 +194,9 @@ def test_candidate_tours_fly_exact_legs_and_match_the_full_matrix_under_held_kar
                 continue
             full = plan_tour(g, cells_ok, cost=cost, legs="dijkstra")
             cand = plan_tour(g, cells_ok, cost=cost, legs="candidates")
-            assert cand.params["method"] == "held_karp"
-            assert cand.cost == pytest.approx(full.cost, rel=1e-9)
-            legs = cand.stats["legs"]
+            assert cand.flight.params["method"] == "held_karp"
+            assert cand.flight.cost == pytest.approx(full.flight.cost, rel=1e-9)
+            legs = cand.flight.stats["legs"]
             assert legs["strategy"] == "candidates" and legs["lower_bound_legs"] > 0
             seq = list(cand.order)                 # closed: from waypoint 0
             flown = list(zip(seq, seq[1:] + seq[:1], strict=True))
@@ -204,7 +204,7 @@ def test_candidate_tours_fly_exact_legs_and_match_the_full_matrix_under_held_kar
             ref = full.leg_costs
             for (a, b), w in zip(flown, cand.legs, strict=True):
                 assert w == pytest.approx(ref[a, b], rel=1e-9)
-            assert cand.cost == pytest.approx(sequence_cost(ref, seq, True), rel=1e-9)
+            assert cand.flight.cost == pytest.approx(sequence_cost(ref, seq, True), rel=1e-9)
             rec = cand.to_dict()
             assert np.array_equal(np.array(rec["leg_exact"]), cand.leg_exact)
             checked += 1
@@ -222,9 +222,9 @@ def test_a_colony_tour_on_candidate_legs_is_valid_and_close_to_the_full_matrix()
     cells = free[rng.choice(len(free), 30, replace=False)]
     full = plan_tour(g, cells, legs="astar", seed=1)
     cand = plan_tour(g, cells, legs="candidates", seed=1)
-    assert cand.params["method"] == "colony" and cand.stats["legs"]["lower_bound_legs"] > 0
-    assert cand.cost <= full.cost * 1.005
-    assert validate_path(cand.problem, cand.path, cand.cost) == pytest.approx(cand.cost)
+    assert cand.flight.params["method"] == "colony" and cand.flight.stats["legs"]["lower_bound_legs"] > 0
+    assert cand.flight.cost <= full.flight.cost * 1.005
+    assert validate_path(cand.flight.problem, cand.flight.path, cand.flight.cost) == pytest.approx(cand.flight.cost)
 
 
 @pytest.mark.parametrize("strategy", STRATEGIES)
@@ -266,7 +266,7 @@ def test_plan_tour_time_limit_bounds_the_legs_and_progress_counts_them():
         plan_tour(g, cells, legs="dijkstra", time_limit=1e-3)
     seen = []
     t = plan_tour(g, cells, legs="astar", progress=lambda d, n: seen.append((d, n)))
-    assert seen[-1] == (66, 66) == (t.stats["legs"]["searches"],) * 2
+    assert seen[-1] == (66, 66) == (t.flight.stats["legs"]["searches"],) * 2
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
 
 
@@ -350,7 +350,7 @@ def test_a_tour_figure_on_a_big_grid_with_few_obstacles_draws_their_faces():
     occ[30:34, 20:40, 0:10] = True     # one block: 4 x 20 x 10 cells
     g = VoxelGrid(occ, name="sparse")
     t = plan_tour(g, [(0, 0, 0), (79, 59, 5), (10, 50, 20)], seed=0)
-    fig = plot_tour(t.as_result(), t.stops, ["a", "b", "c", ""])
+    fig = plot_tour(t.flight, t.stops, ["a", "b", "c", ""])
     ax3 = fig.axes[0]
     polys = [c for c in ax3.collections
              if isinstance(c, Poly3DCollection) and c.get_gid() == "obstacles"]

@@ -90,12 +90,15 @@ class _ExactPlanner:
         path, cost, expanded = solve_exact(problem, heuristic=self._heuristic)
         elapsed = time.perf_counter() - t0
         if len(path) == 0:
-            return Result("no_path", self.name, problem, np.empty((0, 3), np.int64),
-                          math.nan, math.nan, math.nan, seed, self.get_params(), elapsed,
-                          stats={"expanded": expanded})
+            return Result(status="no_path", planner=self.name, problem=problem,
+                          path=np.empty((0, 3), np.int64), cost=math.nan, length=math.nan,
+                          climb=math.nan, seed=seed, params=self.get_params(),
+                          elapsed_s=elapsed, stats={"expanded": expanded})
         parts = problem.cost.path_cost(path, problem.grid.cell_size)
-        return Result("solved", self.name, problem, path, cost, parts.length, parts.climb,
-                      seed, self.get_params(), elapsed, stats={"expanded": expanded})
+        return Result(status="solved", planner=self.name, problem=problem, path=path,
+                      cost=cost, length=parts.length, climb=parts.climb, seed=seed,
+                      params=self.get_params(), elapsed_s=elapsed,
+                      stats={"expanded": expanded})
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"

@@ -34,7 +34,6 @@ import numpy as np
 
 from .errors import InvalidParameterError, MapFormatError
 from .io.atomic import atomic_write, write_text_atomic
-from .io.movingai import _read_text
 
 __all__ = ["EXPORT_SUFFIXES", "GeoReference", "check_export_target", "export_waypoints",
            "waypoints_of",
@@ -255,6 +254,20 @@ def export_waypoints(obj, path, *, geo: GeoReference | None = None,
 
 
 # ------------------------------------------------------------------ readers (round trip)
+def _read_text(path: Path) -> str:
+    """The UTF-8 text of an exported file, or a MapFormatError naming it in one line."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MapFormatError("no such file", path=str(path)) from None
+    except IsADirectoryError:
+        raise MapFormatError("is a folder, not a file", path=str(path)) from None
+    except UnicodeDecodeError:
+        raise MapFormatError("not a text file", path=str(path)) from None
+    except OSError as exc:
+        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None
+
+
 def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
     """Home ``(lat, lon, alt)`` and the (lat, lon, rel_alt) of every takeoff/waypoint item."""
     path = Path(path)

@@ -11,7 +11,7 @@ import numpy as np
 
 from .problem import Problem
 
-__all__ = ["Result", "STATUSES", "to_json"]
+__all__ = ["Result", "STATUSES", "gap_to_optimum", "to_json", "to_plain"]
 
 #: ``solved``: a path was found.  ``no_path``: an exact planner proved that none exists.
 #: ``not_found``: a heuristic planner found none within its budget (proves nothing).
@@ -20,7 +20,7 @@ STATUSES = ("solved", "no_path", "not_found")
 
 def to_json(data) -> str:
     """JSON text with one key per line but lists of scalars kept on one line."""
-    return _dump(_plain(data), 0) + "\n"
+    return _dump(to_plain(data), 0) + "\n"
 
 
 def _dump(value, depth: int) -> str:
@@ -36,24 +36,51 @@ def _dump(value, depth: int) -> str:
     return json.dumps(value, separators=(", ", ": "))
 
 
-def _plain(value):
-    """Convert numpy scalars/arrays inside ``value`` to JSON-ready Python values."""
+def to_plain(value):
+    """``value`` with numpy scalars and arrays turned into JSON-ready Python values (dict
+    keys as text, tuples as lists, non-finite floats as ``None``)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): to_plain(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
+        return [to_plain(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return to_plain(value.tolist())
     if isinstance(value, np.generic):
-        return _plain(value.item())
+        return to_plain(value.item())
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
 
 
-@dataclass
+def gap_to_optimum(cost: float, optimum: float) -> float:
+    """The gap of a cost W to the exact optimum W*, as a fraction: ``(W - W*) / W*``.
+
+    The one formula every report uses (a study's ``gap`` column, ``compare``'s percent,
+    the paper experiment, a Moving AI line's listed optimum).  A start that is its goal has
+    W* = 0: the gap is 0 for W = 0 and infinite above.  No path (W is NaN) or no known
+    optimum (W* NaN) gives NaN.
+
+    Examples
+    --------
+    >>> gap_to_optimum(11.0, 10.0) == (11.0 - 10.0) / 10.0
+    True
+    >>> gap_to_optimum(0.0, 0.0), gap_to_optimum(1.0, 0.0)
+    (0.0, inf)
+    >>> math.isnan(gap_to_optimum(math.nan, 10.0))
+    True
+    """
+    cost, optimum = float(cost), float(optimum)
+    if math.isnan(cost) or math.isnan(optimum):
+        return math.nan
+    if optimum > 0:
+        return (cost - optimum) / optimum
+    return 0.0 if cost <= optimum else math.inf
+
+
+@dataclass(frozen=True, kw_only=True)
 class Result:
-    """The outcome of one planner run on one problem.
+    """The outcome of one planner run on one problem: a record, built by keyword and never
+    edited (compose a new one with :func:`dataclasses.replace`).
 
     Attributes
     ----------
@@ -77,6 +104,9 @@ class Result:
         Per-iteration records (colony planners); empty for exact planners.
     stats : dict
         Other counters (expanded nodes, iterations run, stop reason...).
+    leg_ends : tuple of int
+        Index in ``path`` where each leg of a flight through several stops ends (a tour's
+        waypoints); empty for a path of one leg.  Smoothing keeps every one of these cells.
     """
 
     status: str
@@ -91,6 +121,7 @@ class Result:
     elapsed_s: float
     history: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     stats: dict[str, Any] = field(default_factory=dict)
+    leg_ends: tuple[int, ...] = ()
 
     @property
     def solved(self) -> bool:
@@ -109,7 +140,7 @@ class Result:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready data: everything needed to audit or rerun this result."""
-        return _plain({
+        return to_plain({
             "status": self.status,
             "planner": self.planner,
             "cost": self.cost,

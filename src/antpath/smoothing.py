@@ -34,7 +34,8 @@ from .cost import CostModel
 from .errors import InvalidParameterError
 from .grid import VoxelGrid
 
-__all__ = ["SMOOTHERS", "SmoothPath", "cell_centres", "shortcut", "smooth", "spline",
+__all__ = ["SMOOTHERS", "SmoothPath", "cell_centres", "shortcut", "smooth", "smooth_tour",
+           "spline",
            "segment_cells", "segment_is_free",
            "polyline_length", "polyline_climb"]
 
@@ -149,10 +150,10 @@ class SmoothPath:
                 "cost_before": self.cost_before, "stats": dict(self.stats)}
 
 
-def _make(result, method: str, points: np.ndarray, stats: dict) -> SmoothPath:
-    cost = result.problem.cost
-    before = result.path_m
-    lb, hb = polyline_length(before), polyline_climb(before, cost.climb)
+def _make(before_m: np.ndarray, cost: CostModel, method: str, points: np.ndarray,
+          stats: dict) -> SmoothPath:
+    """The SmoothPath of ``points``, measured against the cell centres ``before_m``."""
+    lb, hb = polyline_length(before_m), polyline_climb(before_m, cost.climb)
     la, ha = polyline_length(points), polyline_climb(points, cost.climb)
     pts = np.array(points, dtype=float).reshape(-1, 3)
     pts.setflags(write=False)
@@ -171,10 +172,64 @@ def _checked(result, grid: VoxelGrid | None) -> VoxelGrid:
     return g
 
 
+def _centres_of(path, g: VoxelGrid, cost: CostModel, before_m: np.ndarray) -> SmoothPath:
+    return _make(before_m, cost, "none", before_m, {"waypoints": len(path)})
+
+
 def cell_centres(result, *, grid: VoxelGrid | None = None) -> SmoothPath:
-    """The planner's cell path as a :class:`SmoothPath` (no smoothing)."""
-    _checked(result, grid)
-    return _make(result, "none", result.path_m, {"waypoints": len(result.path)})
+    """The planner's cell path as a :class:`SmoothPath` (no smoothing); a flight through
+    several stops (``result.leg_ends``) leg by leg, as :func:`smooth_tour`."""
+    return _one_or_legs(result, grid, "none", _centres_of)
+
+
+def _one_or_legs(result, grid, method: str, fn, **kw) -> SmoothPath:
+    """``fn(path, grid, cost, before_m)`` over the whole path, or leg by leg when the result
+    records where its legs end (a tour's flight): a smoother never cuts a waypoint off.
+    ``before_m``: the cells' centres where the result's own grid places them."""
+    result = getattr(result, "flight", result)  # a TourResult: its flight
+    g = _checked(result, grid)
+    if getattr(result, "leg_ends", ()):
+        return _by_legs(result, g, method, fn, **kw)
+    return fn(np.asarray(result.path), g, result.problem.cost, result.path_m, **kw)
+
+
+def _by_legs(result, g: VoxelGrid, method: str, fn, **kw) -> SmoothPath:
+    """Each leg smoothed alone, joined at the stops (a leg's waypoints after its first);
+    length and climb summed leg by leg and measured against the flight's own L, h, W.
+    ``stats["stop_index"]``: where each stop is in ``waypoints_m``."""
+    home, cost = result.problem.grid, result.problem.cost
+    path = np.asarray(result.path)
+    ends = [0, *(int(e) for e in result.leg_ends)]
+    pieces = [home.cell_to_world(path[:1]).reshape(-1, 3)]
+    length = climb = 0.0
+    n_points, stop_index = 1, [0]
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
+        if b > a:
+            cells = path[a:b + 1]
+            sp = fn(cells, g, cost, home.cell_to_world(cells).reshape(-1, 3), **kw)
+            pieces.append(sp.waypoints_m[1:])
+            n_points += len(sp.waypoints_m) - 1
+            length += sp.length
+            climb += sp.climb
+        stop_index.append(n_points - 1)
+    pts = np.concatenate(pieces)
+    pts.setflags(write=False)
+    return SmoothPath(method=method, waypoints_m=pts, length=length, climb=climb,
+                      cost=length + cost.climb_weight * climb, length_before=result.length,
+                      climb_before=result.climb, cost_before=result.cost,
+                      stats={"legs": len(ends) - 1, "waypoints": len(pts),
+                             "stop_index": stop_index})
+
+
+def smooth_tour(tour, method: str, *, grid: VoxelGrid | None = None) -> SmoothPath:
+    """A flight through several stops -- a :class:`~antpath.tour.TourResult` or its
+    ``flight`` -- smoothed leg by leg by the smoother named ``method``, so that every stop
+    stays a waypoint (``stats["stop_index"]`` says where each is).  Length and climb are
+    summed leg by leg; the measures before are the flight's own L, h and W.
+
+    :func:`smooth` does the same when handed a tour; this is its explicit name.
+    """
+    return smooth(getattr(tour, "flight", tour), method, grid=grid)
 
 
 # ------------------------------------------------------------------ shortcut
@@ -209,7 +264,8 @@ def shortcut(result, *, grid: VoxelGrid | None = None) -> SmoothPath:
     Parameters
     ----------
     result : Result
-        A solved result; not modified.
+        A solved result; not modified.  A flight through several stops (a tour's,
+        ``result.leg_ends``) is shortcut leg by leg, so every stop stays a waypoint.
     grid : VoxelGrid, optional
         The occupancy to respect (default: the result's problem grid).
 
@@ -219,12 +275,15 @@ def shortcut(result, *, grid: VoxelGrid | None = None) -> SmoothPath:
         Waypoints (a subset of the path's cell centres, in metres) whose segments touch no
         occupied cube; start and goal kept; never longer and never more climb than before.
     """
-    g = _checked(result, grid)
-    idx = shortcut_cells(result.path, g.occupancy)
-    pts = g.cell_to_world(np.asarray(result.path)[idx]).reshape(-1, 3)
-    return _make(result, "shortcut", pts, {"waypoints_before": len(result.path),
-                                           "waypoints": len(idx),
-                                           "path_index": idx.tolist()})
+    return _one_or_legs(result, grid, "shortcut", _shortcut_of)
+
+
+def _shortcut_of(path, g: VoxelGrid, cost: CostModel, before_m: np.ndarray) -> SmoothPath:
+    idx = shortcut_cells(path, g.occupancy)
+    pts = g.cell_to_world(np.asarray(path)[idx]).reshape(-1, 3)
+    return _make(before_m, cost, "shortcut", pts,
+                 {"waypoints_before": len(path), "waypoints": len(idx),
+                  "path_index": idx.tolist()})
 
 
 # ------------------------------------------------------------------ spline
@@ -301,19 +360,24 @@ def spline(result, *, grid: VoxelGrid | None = None, step: float | None = None,
         triangle inequality keeps within the cell path).  Curvature is continuous except at
         the joins of straightened or fallback intervals.
     """
-    g = _checked(result, grid)
+    g = _checked(getattr(result, "flight", result), grid)
     cs = g.cell_size
     step = cs / 4 if step is None else float(step)
     if not (math.isfinite(step) and 0 < step <= cs / 2):
         raise InvalidParameterError(f"spline step must be in (0, {cs / 2:g}] m, got {step!r}")
-    sc = shortcut(result, grid=g)
+    return _one_or_legs(result, grid, "spline", _spline_of, step=step, max_rounds=max_rounds)
+
+
+def _spline_of(path, g: VoxelGrid, cost: CostModel, before_m: np.ndarray, *, step: float,
+               max_rounds: int) -> SmoothPath:
+    sc = _shortcut_of(path, g, cost, before_m)
     pts = np.array(sc.waypoints_m, dtype=float)
     stats: dict[str, Any] = {"shortcut_waypoints": len(pts), "rounds": 0,
                              "fallback_intervals": 0}
     if len(pts) < 3:  # a straight line is already as smooth as it gets
         samples = _line_samples(pts, step)
         stats["samples"] = len(samples)
-        return _make(result, "spline", samples, stats)
+        return _make(before_m, cost, "spline", samples, stats)
     for rnd in range(max_rounds + 1):
         samples, owner = _fit(pts, step)
         bad_chord = ~_chords_free(g, samples)
@@ -327,12 +391,20 @@ def spline(result, *, grid: VoxelGrid | None = None, step: float | None = None,
     curve = [samples[1:][owner == k] for k in range(len(pts) - 1)]
     straight = set(bad.tolist())
     stats["fallback_intervals"] = len(straight)
-    # never longer than the planner's cell path: a curve through a waypoint where the path
-    # turns is longer than the two segments meeting there, and around a single corner the
-    # shortcut can be as long as the cell path itself.  Straighten the intervals whose curve
-    # exceeds its chord the most until the whole path fits (all straight is the shortcut,
-    # which the triangle inequality keeps within the cell path).
-    limit = sc.length_before
+    samples, tightened = _within_length(pts, curve, straight, step, sc.length_before)
+    stats.update(tightened_intervals=tightened, samples=len(samples), waypoints=len(pts))
+    return _make(before_m, cost, "spline", samples, stats)
+
+
+def _within_length(pts, curve, straight: set, step: float, limit: float):
+    """The samples, never longer than the planner's cell path (``limit``), and how many
+    intervals were straightened for it.
+
+    A curve through a waypoint where the path turns is longer than the two segments meeting
+    there, and around a single corner the shortcut can be as long as the cell path itself.
+    The intervals whose curve exceeds its chord the most are straightened until the whole
+    path fits (all straight is the shortcut, which the triangle inequality keeps within the
+    cell path); ``straight`` starts with the fallback intervals."""
     n = len(pts) - 1
     lines = [_line_samples(pts[k:k + 2], step)[1:] for k in range(n)]
     curve_len = [_piece_length(pts[k], curve[k]) for k in range(n)]
@@ -348,8 +420,7 @@ def spline(result, *, grid: VoxelGrid | None = None, step: float | None = None,
             tightened += 1
     samples = np.concatenate([pts[:1]] + [lines[k] if k in straight else curve[k]
                                           for k in range(n)], axis=0)
-    stats.update(tightened_intervals=tightened, samples=len(samples), waypoints=len(pts))
-    return _make(result, "spline", samples, stats)
+    return samples, tightened
 
 
 def _piece_length(first: np.ndarray, piece: np.ndarray) -> float:
@@ -368,7 +439,12 @@ def _line_samples(pts: np.ndarray, step: float) -> np.ndarray:
 
 
 def smooth(result, method: str, *, grid: VoxelGrid | None = None) -> SmoothPath:
-    """Apply the smoother named ``method`` (one of :data:`SMOOTHERS`)."""
+    """Apply the smoother named ``method`` (one of :data:`SMOOTHERS`).
+
+    A flight through several stops -- a tour, or its ``flight`` Result, whose
+    ``leg_ends`` say where each leg ends -- is smoothed leg by leg (:func:`smooth_tour`):
+    every waypoint stays a point of the smoothed path.
+    """
     if method not in SMOOTHERS:
         raise InvalidParameterError(
             f"smoothing must be one of {', '.join(SMOOTHERS)}, got {method!r}")

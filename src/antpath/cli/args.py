@@ -6,26 +6,31 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 import sys
-from pathlib import Path
 
 from ..colony.rules import COLONY_PARAMS, OPTIONAL_RULES, Param, flat_params
 from ..cost import CLIMB_MODES
-from ..errors import AntpathError, InvalidParameterError
-from ..export import check_export_target
-from ..io.atomic import check_writable_folder, is_stream
+from ..errors import AntpathError
+from ..export import GeoReference
+from ..mission.options import Endpoints, MissionOptions
+from ..mission.path import colony_flag
+from ..mission.targets import (
+    check_distinct_targets,
+    check_folder_apart,
+    check_output_folder,
+    check_output_path,
+)
 from ..problem import CORNER_RULES
-from ..viz.style import FIGURE_FORMATS, figure_files
+from ..viz.style import FIGURE_FORMATS
 
 __all__ = [
     "Given", "Parser", "UsageError", "add_colony_arguments", "add_problem_arguments",
-    "any_float", "check_distinct_targets", "check_folder_apart", "check_modifiers",
-    "check_output_folder",
-    "check_output_path", "colony_params", "drop_notes", "figure_formats",
-    "join_negative_values", "nonneg_float", "nonneg_int", "note", "planner_list",
-    "positive_float", "positive_int", "resolve_endpoints", "take_notes", "triple",
+    "any_float", "check_distinct_targets", "check_folder_apart", "check_output_folder",
+    "check_output_path", "colony_given", "drop_notes", "endpoints", "figure_formats",
+    "given", "home", "join_negative_values", "nonneg_float", "nonneg_int", "note",
+    "planner_list", "positive_float", "positive_int", "take_notes", "triple", "typed",
+    "warning",
 ]
 
 
@@ -56,18 +61,6 @@ class Given(argparse._StoreAction):
         given = set(getattr(namespace, "given", None) or ())
         given.add(option_string or self.dest)
         namespace.given = given
-
-
-def check_modifiers(args, rules) -> None:
-    """Refuse an option that modifies another one when that other one is off.
-
-    ``rules`` maps a modifier flag to ``(is_on, base flag text)``; a modifier counts as
-    given only when the user typed it (see :class:`Given`).
-    """
-    given = getattr(args, "given", None) or set()
-    for flag, (on, base) in rules.items():
-        if flag in given and not on:
-            raise UsageError(f"{flag} needs {base}")
 
 
 # ------------------------------------------------------------------ notes
@@ -234,36 +227,7 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
                    help="climb height h: total ascent (default) or total |dz|")
 
 
-def resolve_endpoints(args, scene) -> tuple[tuple, tuple]:
-    """Start and goal from ``--pair`` and ``--start…``/``--goal…`` (the latter win)."""
-    grid = scene.grid
-    start = goal = None
-    if args.pair:
-        if args.pair not in scene.pairs:
-            known = ", ".join(scene.pairs) or "none"
-            raise InvalidParameterError(f"no pair {args.pair!r} in map {args.map!r} "
-                                        f"(pairs: {known})")
-        start, goal = scene.pairs[args.pair]
-    if args.start is not None:
-        start = args.start
-    elif args.start_cell is not None:
-        start = grid.number_to_cell(args.start_cell)
-    if args.goal is not None:
-        goal = args.goal
-    elif args.goal_cell is not None:
-        goal = grid.number_to_cell(args.goal_cell)
-    if start is None or goal is None:
-        missing = "start" if start is None else "goal"
-        raise UsageError(f"antpath {args.command}: a {missing} is needed: --{missing} X,Y,Z, "
-                         f"--{missing}-cell G or --pair NAME")
-    return start, goal
-
-
 # ------------------------------------------------------------------ colony flags
-def _flag_of(flat: str, p: Param | None = None) -> str:
-    return (p.flag if p is not None and p.flag else None) or "--" + flat.replace("_", "-")
-
-
 def _value_type(p: Param):
     """The CLI value type of a declared parameter: the sign check argparse makes (the rule
     checks the full range when the colony is built)."""
@@ -285,10 +249,10 @@ def add_colony_arguments(group, preset_names) -> None:
                        help="colony preset for --planner aco (default paper)")
     for flat, p in _colony_flags().items():
         if p.kind == "choice":
-            group.add_argument(_flag_of(flat, p), dest=f"aco_{flat}", choices=p.choices,
+            group.add_argument(colony_flag(flat), dest=f"aco_{flat}", choices=p.choices,
                                default=None, help=p.help)
         else:
-            group.add_argument(_flag_of(flat, p), dest=f"aco_{flat}", type=_value_type(p),
+            group.add_argument(colony_flag(flat), dest=f"aco_{flat}", type=_value_type(p),
                                default=None, metavar="V", help=p.help)
     group.add_argument("--bounds", dest="aco_bounds", action="store_true", default=None,
                        help="turn MAX-MIN bounds on")
@@ -299,138 +263,54 @@ def add_colony_arguments(group, preset_names) -> None:
     assert set(OPTIONAL_RULES) >= {"bounds", "local_update"}
 
 
-def colony_params(args, planner: str, *, is_colony: bool) -> dict:
-    """The colony parameters the user gave, by flat name (``preset_name`` for ``aco``);
-    refused for a planner that is not a colony."""
-    given = {k[4:]: v for k, v in vars(args).items()
-             if k.startswith("aco_") and v is not None}
-    # ranges are checked by the rule objects themselves when the colony is built
-    if not is_colony:
-        if given or args.preset:
-            flags = ", ".join(sorted(_flag_of(k, _colony_flags().get(k)) for k in given)) \
-                or "--preset"
-            raise InvalidParameterError(f"{flags}: colony options need --planner aco or a "
-                                        f"colony preset, not {planner!r}")
-        return {}
-    if args.preset and planner != "aco":
-        raise InvalidParameterError(f"--preset needs --planner aco, not {planner!r}")
-    if planner == "aco":
-        given["preset_name"] = args.preset or "paper"
-    return given
+def colony_given(args) -> dict:
+    """The colony parameters the user typed, by flat name (the ``aco_*`` options);
+    :func:`antpath.mission.path.mission_planner` refuses them for an exact planner."""
+    return {k[4:]: v for k, v in vars(args).items() if k.startswith("aco_") and v is not None}
 
 
-# ------------------------------------------------------------------ output targets
-def _check_creatable(p: Path) -> None:
-    parent = p.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not parent.is_dir():
-        raise InvalidParameterError(f"{p}: cannot be created, {parent} is not a folder")
-    if parent == p.parent:  # the folder exists: make sure a file can really be made in it
-        try:
-            check_writable_folder(parent)
-        except OSError as exc:
-            raise InvalidParameterError(f"{p}: cannot be written ({exc.strerror})") from None
+# ------------------------------------------------------------------ to the library
+def given(args) -> set[str]:
+    """The flags of :class:`Given` options the user typed."""
+    return set(getattr(args, "given", None) or ())
 
 
-def check_output_path(path) -> None:
-    """Fail before a long run, not after it, when the file ``path`` cannot be written.
-
-    A FIFO or character device is written as a stream; a link is checked at its target."""
-    if is_stream(path):
-        if not os.access(path, os.W_OK):
-            raise InvalidParameterError(f"{path}: cannot be written (permission denied)")
-        return
-    p = Path(path)
-    if p.is_symlink():
-        p = Path(os.path.realpath(p))
-    if p.is_dir():
-        raise InvalidParameterError(f"{p}: is a folder, not a file")
-    _check_creatable(p)
+def typed(args, flag: str, value):
+    """``value`` when the user typed ``flag``, else None (the library's "not given")."""
+    return value if flag in given(args) else None
 
 
-def check_mission_targets(args, inputs: dict, figures: tuple[str, ...] = ()) -> None:
-    """The ``--out``/``--export``/``--plot``/``--html`` of a command that flies a path (plan,
-    tour): each can be written, no two name one file, none is one of ``inputs``, none is a
-    file the ``--plot`` folder receives (``figures``: their names without the format)."""
-    check_distinct_targets({"--out": args.out, "--export": args.export, "--plot": args.plot,
-                            "--html": args.html}, inputs)
-    if args.plot:
-        check_folder_apart("--plot", args.plot, figure_files(figures, args.plot_formats),
-                           {"--out": args.out, "--export": args.export, "--html": args.html})
-    if args.out and args.out != "-":
-        check_output_path(args.out)
-    if args.export:
-        check_export_target(args.export, args.home)
-        check_output_path(args.export)
-    if args.plot:
-        check_output_folder(args.plot)
-    if args.html:
-        check_output_path(args.html)
-
-
-def check_output_folder(path) -> None:
-    """Fail before a long run, not after it, when the folder ``path`` cannot be created
-    (a file stands where it or one of its parents should be)."""
-    p = Path(path)
-    if p.exists() and not p.is_dir():
-        raise InvalidParameterError(f"{p}: is a file, not a folder")
-    _check_creatable(p)
-
-
-def _real(path) -> str:
-    return os.path.realpath(os.path.abspath(os.fspath(path)))
-
-
-def check_folder_apart(option: str, folder, names, files: dict) -> None:
-    """Refuse, before any work, a file output (``files``: option -> path) that is one of
-    the files ``names`` the output folder ``folder`` receives, the folder itself, or a
-    folder above it: one would overwrite the other."""
-    root = _real(folder)
-    taken = {os.path.join(root, n) for n in names}
-    for other, path in files.items():
-        if not path or str(path) == "-" or is_stream(path):
-            continue
-        p = _real(path)
-        if p in taken:
-            raise InvalidParameterError(f"{other} {path} is a file that {option} {folder} "
-                                        f"writes; give it another name")
-        if p == root or root.startswith(p.rstrip(os.sep) + os.sep):
-            raise InvalidParameterError(f"{other} {path} would be a file where {option} "
-                                        f"{folder} needs a folder")
-
-
-def _identity(path):
-    """What makes two names the same file: device and inode when it exists, else the
-    resolved path."""
+def home(text: str) -> GeoReference:
+    """``LAT,LON,ALT``: the geodetic position of the map origin (``--home``)."""
     try:
-        st = os.stat(path)
-        return ("inode", st.st_dev, st.st_ino)
-    except (OSError, ValueError):
-        return ("path", os.path.realpath(path))
+        return GeoReference.parse(text)
+    except Exception as exc:  # an InvalidParameterError, shown as argparse's one line
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-def check_distinct_targets(outputs: dict, inputs: dict | None = None) -> None:
-    """Refuse, before any work, two options naming one file, or an output onto an input.
+def warning(message: str) -> None:
+    """Queue a library warning as the command's ``antpath: warning:`` line."""
+    note(f"antpath: warning: {message}")
 
-    ``outputs`` and ``inputs`` map an option name (``--out``, ``MAP``) to a path or None;
-    streams (``-``, FIFOs, character devices) are never replaced and may repeat.
-    """
-    seen: dict = {}
-    for option, path in outputs.items():
-        if not path or str(path) == "-" or is_stream(path):
-            continue
-        key = _identity(path)
-        if key in seen:
-            other, other_path = seen[key]
-            raise InvalidParameterError(f"{other} {other_path} and {option} {path} name the "
-                                        f"same file; give each its own")
-        seen[key] = (option, path)
-    for option, path in (inputs or {}).items():
-        if not path or is_stream(path) or not os.path.isfile(path):
-            continue
-        key = _identity(path)
-        if key in seen:
-            out, out_path = seen[key]
-            raise InvalidParameterError(f"{out} {out_path} would overwrite the input "
-                                        f"{option} {path}")
+
+def mission_options(args) -> MissionOptions:
+    """The mission options of ``plan`` or ``tour`` (the Namespace goes no further): an
+    option with a default counts as given only when typed (see :class:`Given`)."""
+    return MissionOptions(
+        corner=typed(args, "--corner", args.corner),
+        climb_weight=typed(args, "--climb-weight", args.climb_weight), climb=args.climb,
+        uav_radius=args.uav_radius, margin=args.margin,
+        clearance_measure=typed(args, "--clearance-measure", args.clearance_measure),
+        smooth=args.smooth, export=args.export, home=args.home,
+        heading_deg=typed(args, "--heading", args.heading),
+        firmware=typed(args, "--firmware", args.firmware), out=args.out, plot=args.plot,
+        plot_formats=typed(args, "--plot-formats", args.plot_formats), html=args.html,
+        resolution=args.resolution, unknown=args.unknown)
+
+
+def endpoints(args) -> Endpoints:
+    """The query's ends as the user named them (``--scen``/``--line`` where the command
+    takes them)."""
+    return Endpoints(start=args.start, goal=args.goal, start_cell=args.start_cell,
+                     goal_cell=args.goal_cell, pair=args.pair,
+                     scen=getattr(args, "scen", None), line=getattr(args, "line", None))

@@ -4,20 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..cost import CostModel
-from ..exact import AStar
-from ..io.maps import load_scene
-from ..planners import EXACT_PLANNERS
-from ..problem import Problem
+from ..mission import compare_on_map
 from ..progress import Progress
-from ..study.compare import (
-    COMPARE_FILES,
-    compare,
-    compare_rows,
-    compare_table,
-    write_compare,
-)
-from ..validate import validate_path
+from ..study.compare import COMPARE_FILES, compare_table, write_compare
 from ..viz.style import COMPARE_FIGURES, DEFAULT_FIGURE_FORMATS, figure_files
 from .args import (
     add_problem_arguments,
@@ -25,11 +14,11 @@ from .args import (
     check_folder_apart,
     check_output_folder,
     check_output_path,
+    endpoints,
     figure_formats,
     nonneg_int,
     planner_list,
     positive_int,
-    resolve_endpoints,
 )
 from .study import add_engine_arguments, executor_from_args
 
@@ -60,7 +49,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> bool:
-    """Run ``antpath compare``; returns whether every planner found a path."""
+    """Run ``antpath compare`` (:func:`antpath.mission.compare_on_map`, then the table and
+    files); returns whether every planner found a path."""
     executor = executor_from_args(args, in_process=True)  # a bad --scheduler fails first
     check_distinct_targets({"--html": args.html}, {"MAP": args.map})
     if args.out:
@@ -70,35 +60,22 @@ def run(args) -> bool:
                            {"--html": args.html})
     if args.html:
         check_output_path(args.html)
-    scene = load_scene(args.map)
-    start, goal = resolve_endpoints(args, scene)
-    problem = Problem(scene.grid, start, goal, corner=args.corner,
-                      cost=CostModel(climb_weight=args.climb_weight, climb=args.climb))
     params = {k: v for k, v in (("ants", args.ants), ("iterations", args.iterations))
               if v is not None}
     with Progress(len(args.planners), "compare", quiet=args.quiet) as bar:
-        results = compare(problem, args.planners, seed=args.seed, params=params, progress=bar,
-                          executor=executor)
-    ref = next((r for r in results if r.planner in EXACT_PLANNERS), None)
-    checked = list(results)
-    if ref is None:
-        ref = AStar().solve(problem)
-        checked.append(ref)
-    # never hand out a path that breaks the rules, whoever produced it (main() exits 3)
-    for r in checked:
-        if r.solved:
-            validate_path(problem, r.path, r.cost)
-    optimum = ref.cost if ref.solved else None
-    rows = compare_rows(results, optimum)
+        # never hands out a path that breaks the rules, whoever produced it (main() exits 3)
+        c = compare_on_map(args.map, endpoints(args), args.planners, corner=args.corner,
+                           climb_weight=args.climb_weight, climb=args.climb, seed=args.seed,
+                           params=params, progress=bar, executor=executor)
     if args.out:
-        write_compare(results, rows, args.out, optimum=optimum, formats=args.formats)
+        write_compare(c.results, c.rows, args.out, optimum=c.optimum, formats=args.formats)
     if args.html:
         from ..viz.view3d import scene_figure, write_html
-        write_html(scene_figure(problem.grid, results), args.html)
+        write_html(scene_figure(c.problem.grid, c.results), args.html)
     if not args.quiet:
-        print(compare_table(rows, markdown=False))
-        if optimum is not None:
-            print(f"exact optimum W* = {optimum:.4f}")
+        print(compare_table(c.rows, markdown=False))
+        if c.optimum is not None:
+            print(f"exact optimum W* = {c.optimum:.4f}")
         if args.out:
             print(f"wrote {Path(args.out) / 'compare.md'} and figures")
-    return all(r.solved for r in results)
+    return c.all_solved

@@ -1,65 +1,54 @@
-"""``antpath plan``: one query, from the command line to the JSON record, in one pipeline.
+"""``antpath plan``: one query, from the command line to the JSON record.
 
-:func:`run` reads top to bottom: check every output target, build the planner, load and
-voxelise the map, inflate it for the UAV, make the Problem, solve, validate, smooth,
-export, draw, write the record.  Each step is a call into the library; the JSON record is
-composed here from the planner's :class:`~antpath.result.Result` (never edited) and what
-the pipeline's own steps did (:func:`plan_record`, documented in ``docs/record.md``).
+:func:`run` turns the arguments into mission options at once (the Namespace goes no
+further), makes one library call -- :func:`antpath.mission.plan_mission`: the output
+targets checked, the map, the UAV's clearance, the query, the planner, validation,
+smoothing -- and prints; the library's writers write the export, the figures and the
+record (:class:`antpath.mission.Mission`, its keys in ``docs/record.md``).
 """
 
 from __future__ import annotations
 
-import argparse
-import math
 import sys
-from dataclasses import replace
 
 from ..colony.presets import preset_names
-from ..cost import CostModel
-from ..errors import InvalidParameterError
-from ..export import (
-    EXPORT_SUFFIXES,
-    FIRMWARE_TYPES,
-    GeoReference,
-    export_waypoints,
+from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES
+from ..inflate import MEASURES
+from ..io.maps import UNKNOWN_MODES
+from ..mission import (
+    DEFAULT_PLANNER,
+    export_mission,
+    plan_mission,
+    write_figures,
+    write_record,
 )
-from ..inflate import MEASURES, blocks_no_cell, check_endpoints_clear, inflate
-from ..io.atomic import write_text_atomic
-from ..io.maps import UNKNOWN_MODES, load_scene
-from ..io.movingai import load_scenarios
-from ..planners import is_colony, make_planner, planner_names, warm_up
-from ..problem import Problem
-from ..progress import Progress
-from ..result import Result, to_json
-from ..smoothing import SMOOTHERS, smooth
-from ..validate import validate_path
-from ..viz.style import DEFAULT_FIGURE_FORMATS, PLAN_FIGURES
+from ..planners import planner_names
+from ..result import Result, gap_to_optimum
+from ..smoothing import SMOOTHERS
+from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     Given,
-    UsageError,
     add_colony_arguments,
     add_problem_arguments,
     any_float,
-    check_mission_targets,
-    check_modifiers,
-    colony_params,
+    colony_given,
     compiling_note,
+    endpoints,
     figure_formats,
+    home,
+    mission_options,
     nonneg_float,
     nonneg_int,
     note,
     positive_float,
-    resolve_endpoints,
+    warning,
 )
 
 __all__ = ["BIG_MAP_CELLS", "DEFAULT_PLANNER", "add_map_options", "add_parser",
-           "benchmark_line", "plan_record", "run", "scenario_query", "summary"]
+           "benchmark_line", "run", "smoothing_line", "summary"]
 
 #: above this many cells the summary shows x,y,z coordinates instead of the paper's numbers
 BIG_MAP_CELLS = 99_999
-
-#: the planner ``plan`` runs without ``--planner``: the paper's modified colony
-DEFAULT_PLANNER = "paper"
 
 
 def add_map_options(p) -> None:
@@ -70,13 +59,6 @@ def add_map_options(p) -> None:
                         "comment, else 0.1)")
     p.add_argument("--unknown", choices=UNKNOWN_MODES, default="free",
                    help="OctoMap space no leaf covers: free (default) or occupied")
-
-
-def _home(text: str) -> GeoReference:
-    try:
-        return GeoReference.parse(text)
-    except Exception as exc:  # an InvalidParameterError, shown as argparse's one line
-        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def add_parser(sub) -> None:
@@ -118,7 +100,7 @@ def add_parser(sub) -> None:
                         "(curvature-continuous); default none")
     g.add_argument("--export", metavar="FILE",
                    help=f"write the waypoints; format by suffix: {', '.join(EXPORT_SUFFIXES)}")
-    g.add_argument("--home", action=Given, type=_home, metavar="LAT,LON,ALT",
+    g.add_argument("--home", action=Given, type=home, metavar="LAT,LON,ALT",
                    help="geodetic position of the map origin (degrees, degrees, metres AMSL), "
                         "needed for .plan and .waypoints")
     g.add_argument("--heading", action=Given, type=any_float, default=0.0, metavar="DEG",
@@ -137,150 +119,46 @@ def add_parser(sub) -> None:
                    help="figure formats for --plot (default png,svg)")
 
 
-#: options that modify another option: flag -> (whether its base is on, what it needs)
-def _modifier_rules(args) -> dict:
-    clearance = args.uav_radius + args.margin > 0
-    return {"--home": (bool(args.export), "--export"),
-            "--heading": (bool(args.export), "--export"),
-            "--firmware": (bool(args.export), "--export"),
-            "--plot-formats": (bool(args.plot), "--plot"),
-            "--clearance-measure": (clearance, "--uav-radius (or --margin) above 0")}
-
-
-def _check_targets(args) -> None:
-    """Step 1: every output target can be written, no two name one file, none is the map."""
-    check_modifiers(args, _modifier_rules(args))
-    inputs = {"MAP": args.map}
-    if getattr(args, "scen", None):
-        inputs["--scen"] = args.scen
-    check_mission_targets(args, inputs, PLAN_FIGURES)
-
-
-def _check_cost_range(grid, climb_weight: float) -> None:
-    """Refuse a climb weight for which a path's cost W = L + k·h could overflow."""
-    bound = grid.n_cells * grid.cell_size * 2.0 * (1.0 + climb_weight)
-    if not math.isfinite(bound):
-        raise InvalidParameterError(f"--climb-weight {climb_weight:g} on this map makes path "
-                                    f"costs overflow; choose a smaller weight")
-
-
 def run(args) -> bool:
-    """Run ``antpath plan``; returns whether a path was found."""
-    # 1. every output target, before any time is spent on the map or the search
-    _check_targets(args)
+    """Run ``antpath plan``: the mission (:func:`antpath.mission.plan_mission`), then its
+    lines and files; returns whether a path was found."""
+    quiet, options = args.quiet, mission_options(args)
     # human lines go to stdout, unless stdout carries the JSON record (--out -)
     human = sys.stderr if args.out == "-" else sys.stdout
-
-    # 2. the map, voxelised with the user's options, and the query's ends
-    scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
-    benchmark = None
-    if getattr(args, "scen", None) is not None or getattr(args, "line", None) is not None:
-        benchmark = scenario_query(args, scene)
-        start, goal = benchmark.start, benchmark.goal
-    else:
-        start, goal = resolve_endpoints(args, scene)
-
-    # 3. the UAV's size: obstacles grown by its clearance
-    grid, inflation = scene.grid, None
-    clearance = args.uav_radius + args.margin
-    if clearance > 0:
-        if blocks_no_cell(grid, clearance, measure=args.clearance_measure):
-            note(f"antpath: warning: clearance {clearance:g} m blocks no extra cell at "
-                 f"{grid.cell_size:g} m cells with --clearance-measure centre; use "
-                 f"--clearance-measure cell for a guarantee at every point")
-        grid = inflate(scene.grid, args.uav_radius, margin=args.margin,
-                       measure=args.clearance_measure)
-        check_endpoints_clear(scene.grid, grid, {"start": start, "goal": goal},
-                              radius=args.uav_radius, margin=args.margin,
-                              measure=args.clearance_measure)
-        inflation = {"uav_radius": args.uav_radius, "margin": args.margin,
-                     "clearance": clearance, "measure": args.clearance_measure,
-                     "cells_blocked": grid.n_occupied - scene.grid.n_occupied}
-
-    # 4. the query and the planner
-    _check_cost_range(grid, args.climb_weight)
-    problem = Problem(grid, start, goal, corner=args.corner,
-                      cost=CostModel(climb_weight=args.climb_weight, climb=args.climb))
-    planner = make_planner(args.planner, **colony_params(
-        args, args.planner, is_colony=is_colony(args.planner)))
-
-    # 5. solve (compiling the kernels is not timed), and never hand out a broken path
-    warm_up(planner, problem, on_compile=None if args.quiet else compiling_note)
-    with Progress(1, f"plan {args.planner}", quiet=args.quiet) as bar:
-        result = planner.solve(problem, seed=args.seed, callback=bar.colony_callback())
-        bar.advance()
-    if result.solved:
-        validate_path(problem, result.path, result.cost)
-    if not args.quiet or not result.solved:
+    mission = plan_mission(args.map, endpoints(args), options, planner=args.planner,
+                           colony=colony_given(args), preset=args.preset, seed=args.seed,
+                           on_compile=None if quiet else compiling_note,
+                           on_warning=warning, show_progress=not quiet)
+    result, flyable = mission.flight, mission.flyable
+    if not quiet or not result.solved:
         print(summary(result), file=human)
-        if benchmark is not None:
-            print(benchmark_line(result, benchmark), file=human)
-
-    # 6. the flyable path: smoothed, then exported
-    smoothing = None
-    if result.solved:
-        path = smooth(result, args.smooth)
-        if args.smooth != "none":
-            smoothing = path.to_dict()
-            if not args.quiet:
-                print(f"smoothed ({args.smooth}): {len(result.path)} cells -> "
-                      f"{len(path.waypoints_m)} waypoints, L {path.length_before:.3f} -> "
-                      f"{path.length:.3f} m, h {path.climb_before:.3f} -> {path.climb:.3f} m, "
-                      f"W {path.cost_before:.4f} -> {path.cost:.4f}", file=human)
-        if args.export:
-            geo = replace(args.home, heading_deg=args.heading) if args.home else None
-            export_waypoints(path, args.export, geo=geo, firmware=args.firmware)
-            if not args.quiet:
-                print(f"exported {len(path.waypoints_m)} waypoints to {args.export}",
-                      file=human)
-    elif args.export:
-        note(f"antpath: no path, nothing exported to {args.export}")
-
-    # 7. figures and the interactive view
-    written = []
-    if args.plot:
-        from ..viz.plot import save_result_figures
-        written += save_result_figures(result, args.plot, formats=args.plot_formats)
-    if args.html:
-        from ..viz.view3d import scene_figure, write_html
-        written.append(write_html(scene_figure(problem.grid, [result]), args.html))
-
-    # 8. the record
+        if mission.scenario is not None:
+            print(benchmark_line(result, mission.scenario), file=human)
+    if flyable is not None and options.smooth != "none" and not quiet:
+        print(smoothing_line(result, flyable), file=human)
+    if options.export and flyable is not None:
+        export_mission(mission)
+        if not quiet:
+            print(f"exported {len(flyable.waypoints_m)} waypoints to {options.export}",
+                  file=human)
+    elif options.export:
+        note(f"antpath: no path, nothing exported to {options.export}")
+    written = write_figures(mission)
     if args.out:
-        record = plan_record(result, map_source=args.map, inflation=inflation,
-                             smoothing=smoothing)
-        if args.out == "-":
-            sys.stdout.write(to_json(record).rstrip("\n") + "\n")
-        else:
-            written.append(write_text_atomic(args.out, to_json(record)))
-    if not args.quiet:
+        written.append(write_record(mission.record(), args.out))
+    if not quiet:
         for p in written:
-            print(f"wrote {p}", file=human)
+            if p is not None:
+                print(f"wrote {p}", file=human)
     return result.solved
 
 
-def scenario_query(args, scene):
-    """The ``--scen FILE --line N`` query: the N-th (0-based) scenario of a Moving AI
-    ``.3dscen`` file, run under the benchmark's rules (strict corners, climb weight 0)."""
-    if args.scen is None or args.line is None:
-        raise UsageError("--scen and --line go together: --scen FILE.3dscen --line N")
-    clash = [f for f in ("--start", "--start-cell", "--goal", "--goal-cell", "--pair")
-             if getattr(args, f[2:].replace("-", "_"), None) is not None]
-    if clash:
-        raise UsageError(f"{clash[0]} cannot be combined with --scen: the scenario gives "
-                         f"the start and goal")
-    given = getattr(args, "given", None) or set()
-    for flag, value, rule in (("--climb-weight", args.climb_weight, 0.0),
-                              ("--corner", args.corner, "strict")):
-        if flag in given and value != rule:
-            raise UsageError(f"{flag} {value} differs from the Moving AI rules "
-                             f"(--corner strict, --climb-weight 0) --scen runs under")
-    args.climb_weight, args.corner = 0.0, "strict"
-    scens = load_scenarios(args.scen)
-    if not 0 <= args.line < len(scens):
-        raise InvalidParameterError(f"--line {args.line}: {args.scen} has scenarios "
-                                    f"0..{len(scens) - 1}")
-    return scens[args.line]
+def smoothing_line(result: Result, path) -> str:
+    """What smoothing did, in one line."""
+    return (f"smoothed ({path.method}): {len(result.path)} cells -> "
+            f"{len(path.waypoints_m)} waypoints, L {path.length_before:.3f} -> "
+            f"{path.length:.3f} m, h {path.climb_before:.3f} -> {path.climb:.3f} m, "
+            f"W {path.cost_before:.4f} -> {path.cost:.4f}")
 
 
 def benchmark_line(result: Result, scenario) -> str:
@@ -288,26 +166,8 @@ def benchmark_line(result: Result, scenario) -> str:
     if not result.solved:
         return f"  listed optimum {scenario.optimal:.4f}; ours: {result.status}"
     ours = result.cost / result.problem.grid.cell_size
-    gap = round(ours / scenario.optimal - 1, 6) + 0.0 if scenario.optimal > 0 else 0.0
+    gap = round(gap_to_optimum(ours, scenario.optimal), 6) + 0.0
     return f"  listed optimum {scenario.optimal:.4f}, ours {ours:.4f} (gap {gap:+.2%})"
-
-
-def plan_record(result: Result, *, map_source, inflation: dict | None = None,
-                smoothing: dict | None = None) -> dict:
-    """The JSON record of one ``plan``: the Result's own data, with what the pipeline did
-    added under ``stats`` (``map_source``; ``inflation`` and ``smoothing`` when they ran).
-
-    The keys are documented in ``docs/record.md``; outside tools read them.
-    """
-    record = result.to_dict()
-    stats = dict(record["stats"])
-    stats["map_source"] = str(map_source)
-    if inflation is not None:
-        stats["inflation"] = inflation
-    if smoothing is not None:
-        stats["smoothing"] = smoothing
-    record["stats"] = stats
-    return record
 
 
 def summary(result: Result) -> str:

@@ -1,53 +1,47 @@
 """``antpath tour``: one flight through many waypoints, or a TSPLIB instance, in one pipeline.
 
-On a map :func:`run` reads top to bottom: check every output target, load the map, read
-the waypoints, inflate for the UAV, plan the tour (:func:`antpath.tour.plan_tour`: exact
-legs, the order, validated flight), smooth leg by leg, export, draw, write the record.
-On a ``.tsp``/``.atsp`` file it orders the instance's cities
-(:func:`antpath.tour.solve_order`) and records ``order`` and TSPLIB's integer ``length``.
-The record's keys are listed in ``docs/tour.md``.
+On a map :func:`run` turns the arguments into the mission options shared with ``plan`` and
+makes one library call, :func:`antpath.mission.fly_tour` (output targets, the map, the
+waypoints, the UAV's clearance, the tour, smoothing leg by leg), then prints; the
+library's writers write the export, the figures and the record.  On a ``.tsp``/``.atsp``
+file it orders the instance's cities (:func:`antpath.mission.order_tsplib`) and records
+``order`` and TSPLIB's integer ``length``.  The record's keys are listed in
+``docs/tour.md``.
 """
 
 from __future__ import annotations
 
-import re
 import sys
-from dataclasses import replace
 from pathlib import Path
 
-from ..cores import usable_cores
-from ..cost import CLIMB_MODES, CostModel
+from ..cost import CLIMB_MODES
 from ..errors import InvalidParameterError
-from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES, export_waypoints
-from ..inflate import MEASURES, blocks_no_cell, check_endpoints_clear, inflate
-from ..io.atomic import write_text_atomic
-from ..io.maps import load_scene
-from ..io.text import read_text_limited
-from ..io.tsplib import read_tsplib, tour_length
+from ..export import EXPORT_SUFFIXES, FIRMWARE_TYPES
+from ..inflate import MEASURES
+from ..mission import export_mission, fly_tour, order_tsplib, write_figures, write_record
+from ..mission.tour import cap_workers, read_waypoints
 from ..problem import CORNER_RULES
 from ..progress import Progress
-from ..result import to_json
 from ..smoothing import SMOOTHERS
-from ..tour import TOUR_PRESETS, plan_tour, solve_order
-from ..tour.api import smooth_tour
+from ..tour import TOUR_PRESETS
 from ..tour.legs import STRATEGIES
-from ..tour.order import METHODS, check_order_size, max_order_nodes
-from ..viz.style import DEFAULT_FIGURE_FORMATS, TOUR_FIGURES
+from ..tour.order import METHODS
+from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     Given,
     any_float,
     check_distinct_targets,
-    check_mission_targets,
-    check_modifiers,
     check_output_path,
     figure_formats,
+    home,
+    mission_options,
     nonneg_float,
     nonneg_int,
-    note,
     positive_float,
     triple,
+    warning,
 )
-from .plan import _home, _modifier_rules, add_map_options
+from .plan import add_map_options
 
 __all__ = ["TSPLIB_SUFFIXES", "add_parser", "read_waypoints", "run"]
 
@@ -106,7 +100,7 @@ def add_parser(sub) -> None:
                    help="smooth each leg: shortcut or spline (default none)")
     g.add_argument("--export", metavar="FILE",
                    help=f"write the flight's waypoints: {', '.join(EXPORT_SUFFIXES)}")
-    g.add_argument("--home", action=Given, type=_home, metavar="LAT,LON,ALT",
+    g.add_argument("--home", action=Given, type=home, metavar="LAT,LON,ALT",
                    help="geodetic position of the map origin, needed for .plan/.waypoints")
     g.add_argument("--heading", action=Given, type=any_float, default=0.0, metavar="DEG",
                    help="bearing of the map's +x axis, degrees clockwise from north")
@@ -121,148 +115,34 @@ def add_parser(sub) -> None:
                    help="figure formats for --plot (default png,svg)")
 
 
-#: the largest waypoint file read (10,000 waypoints take about 150 KB)
-MAX_WAYPOINT_BYTES = 16 << 20
-_INTEGER = re.compile(r"[+-]?[0-9]+")
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_ .()/-]*")
-
-
-def _is_name(token: str) -> bool:
-    """A header field: a name (``x``, ``y_cell``), never a number (``nan``, ``1e3``)."""
-    try:
-        float(token)
-    except ValueError:
-        return bool(_NAME.fullmatch(token))
-    return False
-
-
-def read_waypoints(path) -> list[tuple[int, int, int]]:
-    """``x,y,z`` per line, whole numbers (``;`` also separates; ``#`` starts a comment;
-    blank lines skipped).  The first row is a header only when every field is a name
-    (``x,y,z``); every other row is a waypoint or an error naming its line.  At most
-    :data:`MAX_WAYPOINT_BYTES`; a FIFO or ``<(…)`` is read like a file."""
-    p = Path(path)
-    lines = read_text_limited(p, limit=MAX_WAYPOINT_BYTES, what="a waypoint file") \
-        .splitlines()
-    out: list[tuple[int, int, int]] = []
-    first = True
-    for i, line in enumerate(lines, 1):
-        text = line.split("#", 1)[0].strip()
-        if not text:
-            continue
-        parts = [t.strip() for t in text.replace(";", ",").split(",")]
-        if first and all(_is_name(t) for t in parts):
-            first = False
-            continue  # the header
-        first = False
-        if len(parts) != 3 or not all(_INTEGER.fullmatch(t) for t in parts):
-            shown = line.strip()
-            shown = shown if len(shown) <= 60 else shown[:57] + "..."
-            raise InvalidParameterError(f"{p}, line {i}: expected x,y,z as three whole "
-                                        f"numbers, got {shown!r}")
-        out.append(tuple(int(t) for t in parts))
-    return out
-
-
-def _cap_workers(args) -> None:
-    """``--workers`` beyond this machine's cores is capped (with a warning): more threads
-    than cores only wait for each other."""
-    cores = usable_cores()
-    if args.workers > cores:
-        note(f"antpath: warning: --workers {args.workers} is more than this machine's "
-             f"{cores} cores; using {cores}")
-        args.workers = cores
-
-
-def _check_outputs(args) -> None:
-    """Options that modify another need it; every output target can be written, no two
-    name one file, none is an input."""
-    check_modifiers(args, _modifier_rules(args))
-    check_mission_targets(args, {"MAP": args.map, "--waypoints": args.waypoints},
-                          TOUR_FIGURES)
-
-
 def run(args) -> bool:
-    """Run ``antpath tour``; returns True (bad input raises)."""
-    _cap_workers(args)
+    """Run ``antpath tour`` (:func:`antpath.mission.fly_tour`, or
+    :func:`antpath.mission.order_tsplib` on a TSPLIB file, then its lines and files);
+    returns True (bad input raises)."""
+    workers = cap_workers(args.workers, on_warning=warning)
     if Path(str(args.map)).suffix.lower() in TSPLIB_SUFFIXES:
-        return _run_tsplib(args)
-    # 1. every output target, before any time is spent
-    _check_outputs(args)
-    # 2. the map and the waypoints
-    scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
-    waypoints = (read_waypoints(args.waypoints) if args.waypoints else []) + args.waypoint
-    if not waypoints:
-        raise InvalidParameterError("antpath tour: no waypoints: give --waypoints W.csv or "
-                                    "--waypoint X,Y,Z")
-    # 3. the UAV's size
-    grid, inflation = scene.grid, None
-    if args.uav_radius + args.margin > 0:
-        clearance = args.uav_radius + args.margin
-        if blocks_no_cell(grid, clearance, measure=args.clearance_measure):
-            note(f"antpath: warning: clearance {clearance:g} m blocks no extra cell at "
-                 f"{grid.cell_size:g} m cells with --clearance-measure centre; use "
-                 f"--clearance-measure cell for a guarantee at every point")
-        grid = inflate(scene.grid, args.uav_radius, margin=args.margin,
-                       measure=args.clearance_measure)
-        ends = {f"waypoint {i}": c for i, c in enumerate(waypoints)}
-        if args.start is not None:
-            ends = {"start": args.start, **ends}
-        check_endpoints_clear(scene.grid, grid, ends, radius=args.uav_radius,
-                              margin=args.margin, measure=args.clearance_measure)
-        inflation = {"uav_radius": args.uav_radius, "margin": args.margin,
-                     "clearance": args.uav_radius + args.margin,
-                     "measure": args.clearance_measure,
-                     "cells_blocked": grid.n_occupied - scene.grid.n_occupied}
-    # 4. the tour: exact legs, the order, the validated flight
-    colony = TOUR_PRESETS[args.preset]
-    if args.workers:
-        colony = replace(colony, workers=args.workers)
-    with Progress(0, "legs", quiet=args.quiet, unit="search") as bar:
-        tour = plan_tour(grid, waypoints, start=args.start, closed=not args.open,
-                         cost=CostModel(climb_weight=args.climb_weight, climb=args.climb),
-                         corner=args.corner, seed=args.seed, time_limit=args.time_limit,
-                         method=args.method, colony=colony, workers=args.workers or None,
-                         legs=args.legs, progress=bar.update_to)
+        return _run_tsplib(args, workers)
+    quiet, options = args.quiet, mission_options(args)
+    mission = fly_tour(args.map, options, waypoints=args.waypoint,
+                       waypoints_file=args.waypoints, start=args.start,
+                       closed=not args.open, seed=args.seed, time_limit=args.time_limit,
+                       method=args.method, legs=args.legs, preset=args.preset,
+                       workers=workers, on_warning=warning, show_progress=not quiet)
     human = _human(args)
-    if not args.quiet:
-        print(summary(tour, grid), file=human)
-    # 5. smoothing leg by leg, export
-    points, smoothing = None, None
-    if args.smooth != "none" or args.export:
-        points, smoothing = smooth_tour(tour, args.smooth)
-    if args.export:
-        geo = replace(args.home, heading_deg=args.heading) if args.home else None
-        export_waypoints(points, args.export, geo=geo, firmware=args.firmware)
-        if not args.quiet:
-            print(f"exported {len(points)} waypoints to {args.export}", file=human)
-    # 6. figures
-    written = []
-    labels = _stop_labels(tour)
-    if args.plot:
-        from ..viz.tour_plots import save_tour_figures
-        with Progress(0, "figures", quiet=args.quiet, unit="file") as bar:
-            written += save_tour_figures(tour.as_result(), tour.stops, labels, args.plot,
-                                         formats=args.plot_formats, progress=bar.update_to)
-    if args.html:
-        from ..viz.view3d import scene_figure, write_html
-        fig = scene_figure(grid, [tour.as_result()], labels=["tour"], stops=tour.stops,
-                           stop_labels=labels)
-        written.append(write_html(fig, args.html))
-    if not args.quiet:
+    if not quiet:
+        print(summary(mission.tour, mission.flight.problem.grid), file=human)
+    if options.export:
+        export_mission(mission)
+        if not quiet:
+            print(f"exported {len(mission.flyable.waypoints_m)} waypoints to "
+                  f"{options.export}", file=human)
+    with Progress(0, "figures", quiet=quiet or not options.plot, unit="file") as bar:
+        written = write_figures(mission, progress=bar.update_to)
+    if not quiet:
         for p in written:
             print(f"wrote {p}", file=human)
-    # 7. the record
     if args.out:
-        record = tour.to_dict()
-        stats = dict(record["stats"])
-        stats["map_source"] = str(args.map)
-        if inflation is not None:
-            stats["inflation"] = inflation
-        if smoothing is not None and args.smooth != "none":
-            stats["smoothing"] = {**smoothing, "waypoints_m": points.tolist()}
-        record["stats"] = stats
-        _write_record(args.out, record)
+        write_record(mission.record(), args.out)
     return True
 
 
@@ -272,32 +152,15 @@ def _human(args):
     return sys.stderr if args.out == "-" else sys.stdout
 
 
-def _write_record(out, record) -> None:
-    """The JSON record to ``out``: a file written whole or not at all, or stdout (``-``)."""
-    if out == "-":
-        sys.stdout.write(to_json(record).rstrip("\n") + "\n")
-    else:
-        write_text_atomic(out, to_json(record))
-
-
-def _stop_labels(tour) -> list[str]:
-    names = [f"wp {i}" for i in tour.order]
-    if tour.start is not None:
-        names = ["start", *names]
-    labels = [f"{k}: {n}" for k, n in enumerate(names)]
-    if tour.closed and len(labels) > 1:
-        labels.append("")  # back at the first stop, already labelled
-    return labels
-
-
 def summary(tour, grid) -> str:
     """The lines ``tour`` prints."""
-    s = tour.stats
-    return (f"tour: {tour.status} on {grid.name or 'map'}, {len(tour.waypoints)} waypoints, "
-            f"{'closed' if tour.closed else 'open'}, order by {tour.params['method']}\n"
-            f"  W = {tour.cost:.4f}  (L = {tour.length:.4f} m, h = {tour.climb:.4f} m), "
-            f"{len(tour.path)} cells, {tour.elapsed_s:.3f} s (legs {s['legs_s']:.3f} s, "
-            f"order {s['order_s']:.3f} s), seed {tour.seed}\n"
+    f = tour.flight
+    s = f.stats
+    return (f"tour: {f.status} on {grid.name or 'map'}, {len(tour.waypoints)} waypoints, "
+            f"{'closed' if tour.closed else 'open'}, order by {f.params['method']}\n"
+            f"  W = {f.cost:.4f}  (L = {f.length:.4f} m, h = {f.climb:.4f} m), "
+            f"{len(f.path)} cells, {f.elapsed_s:.3f} s (legs {s['legs_s']:.3f} s, "
+            f"order {s['order_s']:.3f} s), seed {f.seed}\n"
             f"  legs: {_legs_line(s)}\n"
             f"  order: {' '.join(map(str, tour.order))}")
 
@@ -316,7 +179,7 @@ def _legs_line(stats) -> str:
     return line
 
 
-def _run_tsplib(args) -> bool:
+def _run_tsplib(args, workers: int) -> bool:
     check_distinct_targets({"--out": args.out}, {"MAP": args.map})
     if args.out and args.out != "-":
         check_output_path(args.out)
@@ -330,29 +193,11 @@ def _run_tsplib(args) -> bool:
     if given:
         raise InvalidParameterError(f"antpath tour: {', '.join(given)} apply to maps, not "
                                     f"to a TSPLIB file")
-    inst = read_tsplib(args.map, max_dimension=max_order_nodes())
-    check_order_size(inst.dimension, method=args.method, closed=not args.open,
-                           what="cities")
-    colony = TOUR_PRESETS[args.preset]
-    if args.workers:
-        colony = replace(colony, workers=args.workers)
-    o = solve_order(inst.matrix, closed=not args.open, seed=args.seed, method=args.method,
-                    colony=colony, time_limit=args.time_limit)
-    order = [int(v) for v in o.sequence]
-    length = tour_length(inst.matrix, order, closed=not args.open)
+    record, line = order_tsplib(args.map, closed=not args.open, seed=args.seed,
+                                method=args.method, preset=args.preset, workers=workers,
+                                time_limit=args.time_limit)
     if not args.quiet:
-        print(f"tour: {inst.name} ({inst.dimension} cities, {inst.edge_weight_type}): "
-              f"length {length} by {o.method} in {o.elapsed_s:.3f} s, seed {args.seed}",
-              file=_human(args))
+        print(line, file=_human(args))
     if args.out:
-        record = {"status": "solved", "name": inst.name, "dimension": inst.dimension,
-                  "edge_weight_type": inst.edge_weight_type, "order": order,
-                  "length": length, "cost": float(length), "closed": not args.open,
-                  "seed": args.seed,
-                  "params": {"method": o.method, "requested_method": args.method,
-                             "time_limit": args.time_limit, "preset": args.preset,
-                             "colony": colony.get_params()},
-                  "elapsed_s": o.elapsed_s, "stats": o.stats,
-                  "history": {k: v for k, v in o.history.items()}}
-        _write_record(args.out, record)
+        write_record(record, args.out)
     return True

@@ -295,8 +295,10 @@ class AntColony:
         seed = resolve_seed(seed)
         params = self.get_params()
         if problem.start == problem.goal:
-            return Result("solved", self.name, problem, np.asarray([problem.start], np.int64),
-                          0.0, 0.0, 0.0, seed, params, time.perf_counter() - started,
+            return Result(status="solved", planner=self.name, problem=problem,
+                          path=np.asarray([problem.start], np.int64), cost=0.0, length=0.0,
+                          climb=0.0, seed=seed, params=params,
+                          elapsed_s=time.perf_counter() - started,
                           stats={"iterations": 0, "best_iteration": 0,
                                  "stop_reason": "start_is_goal"})
 
@@ -487,14 +489,16 @@ class AntColony:
         ``"not_found"``."""
         elapsed = time.perf_counter() - started
         if best is None:
-            return Result("not_found", self.name, problem, np.empty((0, 3), np.int64),
-                          math.nan, math.nan, math.nan, seed, params, elapsed,
+            return Result(status="not_found", planner=self.name, problem=problem,
+                          path=np.empty((0, 3), np.int64), cost=math.nan, length=math.nan,
+                          climb=math.nan, seed=seed, params=params, elapsed_s=elapsed,
                           history=history, stats=stats)
         cost, cells = best
         path = problem.from_flat(cells).reshape(-1, 3)
         parts = problem.cost.path_cost(path, problem.grid.cell_size)
-        return Result("solved", self.name, problem, path, cost, parts.length,
-                      parts.climb, seed, params, elapsed, history=history, stats=stats)
+        return Result(status="solved", planner=self.name, problem=problem, path=path,
+                      cost=cost, length=parts.length, climb=parts.climb, seed=seed,
+                      params=params, elapsed_s=elapsed, history=history, stats=stats)
 
 
 MAX_ANTS = 1_000_000

@@ -11,16 +11,20 @@ module          owns
                 with 2-opt / Or-opt on every ant's tour
 ``order``       open / closed / fixed-start tours reduced to one closed tour, the
                 choice between Held-Karp and the colony
-``api``         :func:`plan_tour`, :class:`TourResult`, :func:`validate_tour`
+``ordering``    :class:`Ordering`, the record of a visiting order (every method's)
+``api``         :func:`plan_tour`, :class:`TourResult` (its flight a Result),
+                :func:`validate_tour`, :func:`smooth_tour` (leg by leg)
 ==============  ===================================================================
 """
 
+from ..smoothing import smooth_tour
 from .api import TourResult, plan_tour, validate_tour
-from .colony import TOUR_PRESETS, OrderResult, TourColony
+from .colony import TOUR_PRESETS, TourColony
 from .heldkarp import brute_force, held_karp
 from .legs import LegMatrix, leg_matrix
-from .order import Ordering, solve_order
+from .order import solve_order
+from .ordering import Ordering
 
-__all__ = ["LegMatrix", "OrderResult", "Ordering", "TOUR_PRESETS", "TourColony", "TourResult",
-           "brute_force", "held_karp", "leg_matrix", "plan_tour", "solve_order",
-           "validate_tour"]
+__all__ = ["LegMatrix", "Ordering", "TOUR_PRESETS", "TourColony", "TourResult",
+           "brute_force", "held_karp", "leg_matrix", "plan_tour", "smooth_tour",
+           "solve_order", "validate_tour"]

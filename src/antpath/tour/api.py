@@ -20,89 +20,86 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
-from ..result import Result, _plain
-from ..smoothing import smooth
+from ..result import Result, to_plain
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path
 from .order import check_order_size, solve_order
 
-__all__ = ["RECORD_LEG_COSTS_MAX", "TourResult", "plan_tour", "smooth_tour", "validate_tour"]
+__all__ = ["RECORD_LEG_COSTS_MAX", "TourResult", "plan_tour", "validate_tour"]
 
 #: the record holds the leg matrix up to this many stops (a million numbers, ~20 MB of
 #: JSON); beyond, its n x n numbers would dwarf the flight, and it is left out (null)
 RECORD_LEG_COSTS_MAX = 1000
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class TourResult:
-    """One inspection tour: the visiting order, the flown path and its cost.
+    """One inspection tour: its flight as a :class:`~antpath.result.Result`, the visiting
+    order and the legs.
 
     Attributes
     ----------
+    flight : Result
+        The whole flight (planner ``"tour"``): its path of cells from the start (or the
+        first waypoint) through every waypoint in ``order`` (and back when ``closed``), W,
+        L and h (paper eq. 10), the seed, every parameter, the time, the ordering colony's
+        history and the tour's counters; its ``leg_ends`` say where each leg ends, so
+        smoothing it keeps every waypoint.
     order : list of int
         Waypoint indices (0-based, in input order) in visiting order.
-    path : ndarray (n, 3)
-        Cells of the whole flight, from the start (or the first waypoint) through every
-        waypoint in ``order`` (and back when ``closed``).
-    cost, length, climb : float
-        W = L + k·h of the flight (paper eq. 10), its length L and climb h in metres.
     legs : list of float
-        W of each leg in flying order; they sum to ``cost``.
-    leg_ends : list of int
-        Index in ``path`` where each leg ends (the waypoint it reaches).
+        W of each leg in flying order; they sum to ``flight.cost``.
+    waypoints : ndarray (n, 3)
+        The waypoints as given.
+    start : cell or None
+        The fixed start, when one was given.
+    closed : bool
+        The flight returns to its first stop.
+    leg_costs : ndarray (m, m)
+        The leg matrix the order was found on (start first, when given).
+    leg_exact : ndarray of bool, optional
+        Where ``leg_costs`` is exact; False: a lower bound the order saw for a leg it never
+        flies (candidate legs only).
     """
 
-    status: str
+    flight: Result
     order: list[int]
-    path: np.ndarray
-    cost: float
-    length: float
-    climb: float
     legs: list[float]
-    leg_ends: list[int]
     waypoints: np.ndarray
     start: tuple[int, int, int] | None
     closed: bool
-    problem: Problem = field(repr=False)
-    seed: int | None
-    params: dict[str, Any]
-    elapsed_s: float
     leg_costs: np.ndarray = field(repr=False)
-    stats: dict[str, Any] = field(default_factory=dict)
-    history: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
-    #: where ``leg_costs`` is exact; False: a lower bound the order saw for a leg it never
-    #: flies (candidate legs only)
     leg_exact: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def solved(self) -> bool:
-        return self.status == "solved"
+        return self.flight.solved
+
+    @property
+    def leg_ends(self) -> list[int]:
+        """Index in ``flight.path`` where each leg ends (the waypoint it reaches)."""
+        return list(self.flight.leg_ends)
 
     @property
     def stops(self) -> np.ndarray:
         """The cells the flight stops at, in order (start, waypoints, end)."""
-        return self.path[[0, *self.leg_ends]] if self.leg_ends else self.path[:1]
-
-    def as_result(self) -> Result:
-        """The flight as a plain :class:`~antpath.result.Result` (start = first cell, goal =
-        last), for smoothing, export and figures."""
-        return Result(self.status, "tour", self.problem, self.path, self.cost, self.length,
-                      self.climb, self.seed, self.params, self.elapsed_s,
-                      history=self.history, stats=self.stats)
+        path = self.flight.path
+        return path[[0, *self.flight.leg_ends]] if self.flight.leg_ends else path[:1]
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON record (keys in ``docs/tour.md``)."""
-        return _plain({
-            "status": self.status, "order": self.order, "path": self.path,
-            "cost": self.cost, "length": self.length, "climb": self.climb,
-            "legs": self.legs, "leg_ends": self.leg_ends, "seed": self.seed,
-            "params": self.params, "elapsed_s": self.elapsed_s,
+        f = self.flight
+        small = len(self.leg_costs) <= RECORD_LEG_COSTS_MAX
+        return to_plain({
+            "status": f.status, "order": self.order, "path": f.path,
+            "cost": f.cost, "length": f.length, "climb": f.climb,
+            "legs": self.legs, "leg_ends": self.leg_ends, "seed": f.seed,
+            "params": f.params, "elapsed_s": f.elapsed_s,
             "waypoints": self.waypoints, "start": list(self.start) if self.start else None,
-            "closed": self.closed, "problem": self.problem.to_dict(),
-            "leg_costs": (self.leg_costs if len(self.leg_costs) <= RECORD_LEG_COSTS_MAX
-                          else None), "stats": self.stats,
-            "leg_exact": (None if len(self.leg_costs) > RECORD_LEG_COSTS_MAX
+            "closed": self.closed, "problem": f.problem.to_dict(),
+            "leg_costs": self.leg_costs if small else None, "stats": f.stats,
+            "leg_exact": (None if not small
                           else self.leg_exact if self.leg_exact is not None
                           else np.ones(np.shape(self.leg_costs), bool)),
         })
@@ -231,7 +228,7 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
         n_path += len(p) - 1
         leg_ends.append(n_path - 1)
     path = np.concatenate(pieces).astype(np.int64)
-    flight = Problem(grid, tuple(path[0]), tuple(path[-1]), cost=cost, corner=corner)
+    flight_problem = Problem(grid, tuple(path[0]), tuple(path[-1]), cost=cost, corner=corner)
     parts = cost.path_cost(path, grid.cell_size)
     params = {"method": ordering.method, "requested_method": method,
               "time_limit": time_limit, "closed": closed, "corner": corner,
@@ -241,11 +238,15 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
              "workers": legs.workers, "leg_matrix_symmetric": legs.symmetric,
              "legs": {**legs.stats(), "lazy_rounds": rounds},
              "order_cost": ordering.cost, **ordering.stats}
+    flight = Result(
+        status="solved", planner="tour", problem=flight_problem, path=path,
+        cost=float(sum(leg_w)), length=parts.length, climb=parts.climb, seed=seed,
+        params=params, elapsed_s=time.perf_counter() - t0, history=ordering.history,
+        stats=stats, leg_ends=tuple(leg_ends))
     result = TourResult(
-        "solved", order, path, float(sum(leg_w)), parts.length, parts.climb, leg_w,
-        leg_ends, cells, tuple(int(v) for v in node_cells[0]) if start is not None else None,
-        closed, flight, seed, params, time.perf_counter() - t0, legs.costs, stats,
-        ordering.history, leg_exact=legs.exact.copy())
+        flight=flight, order=order, legs=leg_w, waypoints=cells,
+        start=tuple(int(v) for v in node_cells[0]) if start is not None else None,
+        closed=closed, leg_costs=legs.costs, leg_exact=legs.exact.copy())
     validate_tour(result)
     return result
 
@@ -296,7 +297,8 @@ def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
     ------
     PathInvalid
     """
-    w = validate_path(tour.problem, tour.path, tour.cost, rel_tol=rel_tol)
+    f = tour.flight
+    w = validate_path(f.problem, f.path, f.cost, rel_tol=rel_tol)
     n = len(tour.waypoints)
     if sorted(tour.order) != list(range(n)):
         raise PathInvalid(f"order {tour.order} does not visit each of {n} waypoints once")
@@ -314,31 +316,3 @@ def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
     if len(tour.legs) != len(tour.leg_ends):
         raise InvalidParameterError("one leg end per leg")
     return w
-
-
-def smooth_tour(tour: TourResult, method: str) -> tuple[np.ndarray, dict]:
-    """The flight smoothed leg by leg (so no waypoint is cut), as waypoints in metres.
-
-    Returns ``(points (m, 3), record)``; every stop stays a point of the smoothed flight.
-    """
-    grid, cost = tour.problem.grid, tour.problem.cost
-    ends = [0, *tour.leg_ends]
-    pieces = [grid.cell_to_world(tour.path[:1]).reshape(-1, 3)]
-    length = climb = 0.0
-    for a, b in zip(ends[:-1], ends[1:], strict=True):
-        if b == a:
-            continue
-        cells = tour.path[a:b + 1]
-        leg = Problem(grid, tuple(cells[0]), tuple(cells[-1]), cost=cost,
-                      corner=tour.problem.corner)
-        parts = cost.path_cost(cells, grid.cell_size)
-        sp = smooth(Result("solved", "tour", leg, cells, parts.cost, parts.length,
-                           parts.climb, tour.seed, {}, 0.0), method)
-        pieces.append(sp.waypoints_m[1:])
-        length += sp.length
-        climb += sp.climb
-    pts = np.concatenate(pieces)
-    record = {"method": method, "waypoints": len(pts), "length": length, "climb": climb,
-              "cost": length + cost.climb_weight * climb, "length_before": tour.length,
-              "climb_before": tour.climb, "cost_before": tour.cost}
-    return pts, record

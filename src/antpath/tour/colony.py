@@ -33,21 +33,10 @@ from .. import _kernels
 from ..colony.rules import GlobalUpdate, LocalUpdate, MaxMinBounds, StopRule, Transition
 from ..cores import Pace, free_cores, usable_cores
 from ..errors import InvalidParameterError
-from .heldkarp import _matrix, held_karp
+from .heldkarp import cost_matrix, held_karp
+from .ordering import Ordering
 
-__all__ = ["TourColony", "OrderResult", "TOUR_PRESETS", "candidate_lists"]
-
-
-@dataclass(frozen=True)
-class OrderResult:
-    """A closed tour over the nodes of a cost matrix and how it was found."""
-
-    tour: np.ndarray          #: node order, read as a cycle
-    cost: float               #: sum of the legs of the cycle
-    method: str               #: "held_karp", "colony" or "trivial"
-    elapsed_s: float
-    stats: dict = field(default_factory=dict)
-    history: dict = field(default_factory=dict)
+__all__ = ["TourColony", "TOUR_PRESETS", "candidate_lists"]
 
 
 def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
@@ -141,7 +130,7 @@ class TourColony:
             raise InvalidParameterError("tour colony: deposit model ant_quantity is not "
                                         "supported (use ant_cycle or ant_density)")
 
-    def solve(self, dist, *, seed: int | None = None, callback=None) -> OrderResult:
+    def solve(self, dist, *, seed: int | None = None, callback=None) -> Ordering:
         """Find a short closed tour of the cost matrix ``dist``.
 
         ``callback(iteration, best_cost)`` is called after every iteration; returning
@@ -149,12 +138,12 @@ class TourColony:
         """
         self._check()
         t0 = time.perf_counter()
-        d = _matrix(dist)
+        d = cost_matrix(dist)
         n = d.shape[0]
         if n <= 3:
             tour, _ = held_karp(d)
-            return OrderResult(tour, float(_kernels.tour_cost(d, tour)), "trivial",
-                               time.perf_counter() - t0)
+            return Ordering(sequence=tour, cost=float(_kernels.tour_cost(d, tour)),
+                            closed=True, method="trivial", elapsed_s=time.perf_counter() - t0)
         symmetric = bool(np.array_equal(d, d.T))
         nn = candidate_lists(d, self.candidates)
         tr, gu, bounds, lu = self.transition, self.global_update, self.bounds, self.local_update
@@ -253,15 +242,15 @@ class TourColony:
             if pool is not None:
                 pool.shutdown()
         elapsed = time.perf_counter() - t0
-        return OrderResult(best_tour, float(_kernels.tour_cost(d, best_tour)), "colony",
-                           elapsed,
-                           stats={"iterations": it, "stop_reason": stop_reason,
-                                  "symmetric": symmetric, "workers": workers,
-                                  "nearest_neighbour_cost": nn_cost,
-                                  "best_iteration": last_improved},
-                           history={"iteration_best_cost": np.array(hist_ib),
-                                    "best_cost": np.array(hist_best),
-                                    "time_s": np.array(hist_t)})
+        return Ordering(sequence=best_tour, cost=float(_kernels.tour_cost(d, best_tour)),
+                        closed=True, method="colony", elapsed_s=elapsed,
+                        stats={"iterations": it, "stop_reason": stop_reason,
+                               "symmetric": symmetric, "workers": workers,
+                               "nearest_neighbour_cost": nn_cost,
+                               "best_iteration": last_improved},
+                        history={"iteration_best_cost": np.array(hist_ib),
+                                 "best_cost": np.array(hist_best),
+                                 "time_s": np.array(hist_t)})
 
     def _depositors(self, it, tours, costs, ib, best_tour, best_cost):
         who = self.global_update.depositors

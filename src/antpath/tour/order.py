@@ -19,14 +19,14 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import _kernels
 from ..errors import InvalidParameterError
 from .colony import TOUR_PRESETS, TourColony
-from .heldkarp import HELD_KARP_MAX_NODES, _matrix, held_karp
+from .heldkarp import HELD_KARP_MAX_NODES, cost_matrix, held_karp
+from .ordering import Ordering
 
 __all__ = ["Ordering", "solve_order", "EXACT_MAX_NODES", "METHODS", "check_order_size",
            "max_order_nodes"]
@@ -80,19 +80,6 @@ def check_order_size(n: int, *, method: str = "auto", closed: bool = True,
         raise InvalidParameterError(
             f"--method exact: Held-Karp takes up to {HELD_KARP_MAX_NODES} nodes, this tour "
             f"has {m}{extra}; use --method auto or colony")
-
-
-@dataclass(frozen=True)
-class Ordering:
-    """The nodes in visiting order (``sequence[0]`` first; a closed tour returns to it)."""
-
-    sequence: np.ndarray
-    cost: float               #: the legs of the sequence (and the way back when closed)
-    closed: bool
-    method: str               #: "held_karp", "colony" or "trivial"
-    elapsed_s: float
-    stats: dict = field(default_factory=dict)
-    history: dict = field(default_factory=dict)
 
 
 def sequence_cost(costs: np.ndarray, sequence, closed: bool) -> float:
@@ -155,15 +142,15 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
     ([1, 0, 3, 2], 3.0)
     """
     t0 = time.perf_counter()
-    d = _matrix(costs)
+    d = cost_matrix(costs)
     n = d.shape[0]
     check_order_size(n, method=method, closed=closed)
     if start is not None and not 0 <= int(start) < n:
         raise InvalidParameterError(f"start node {start!r} is not in 0..{n - 1}")
     symmetric = bool(np.array_equal(d, d.T))
     if n == 1:
-        return Ordering(np.zeros(1, np.int64), 0.0, closed, "trivial",
-                        time.perf_counter() - t0)
+        return Ordering(sequence=np.zeros(1, np.int64), cost=0.0, closed=closed,
+                        method="trivial", elapsed_s=time.perf_counter() - t0)
     work = d if closed else _with_dummy(d, start, symmetric)
     m = work.shape[0]
     exact = method == "exact" or (method == "auto" and m <= EXACT_MAX_NODES)
@@ -177,7 +164,7 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
         if time_limit is not None:
             col = col.with_stop(time_limit=time_limit)
         r = col.solve(work, seed=seed, callback=callback)
-        cycle, used, history = r.tour, r.method, r.history
+        cycle, used, history = r.sequence, r.method, r.history
         stats.update(r.stats)
     if closed:
         seq = _rotate(cycle, 0 if start is None else int(start))
@@ -189,10 +176,11 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
             else:  # a colony tour that leaves the dummy elsewhere: still a valid order
                 seq = _rotate(seq, int(start))
     seq = np.ascontiguousarray(seq, dtype=np.int64)
-    return Ordering(seq, sequence_cost(d, seq, closed), closed, used,
-                    time.perf_counter() - t0, stats=stats, history=history)
+    return Ordering(sequence=seq, cost=sequence_cost(d, seq, closed), closed=closed,
+                    method=used, elapsed_s=time.perf_counter() - t0, stats=stats,
+                    history=history)
 
 
 def closed_tour_cost(costs, tour) -> float:
     """The compiled cost of a closed tour (for tests and benchmarks)."""
-    return float(_kernels.tour_cost(_matrix(costs), np.asarray(tour, dtype=np.int64)))
+    return float(_kernels.tour_cost(cost_matrix(costs), np.asarray(tour, dtype=np.int64)))
