@@ -92,7 +92,7 @@ def test_the_import_graph_is_read():
     g = import_graph()
     assert "antpath.io.maps" in g["antpath.cli.plan"]
     assert "antpath._kernels" in g["antpath.exact"]
-    assert "antpath.viz.plot" in g["antpath.cli.plan"]   # a function-level import counts
+    assert "antpath.viz.plot" in g["antpath.mission.record"]   # a function-level import counts
 
 
 def test_no_import_cycle():
@@ -103,12 +103,14 @@ def test_the_cycle_finder_finds_one():
     assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
 
 
-#: who may import a room: the CLI is a client only, studies and figures serve the CLI
+#: who may import a room: the CLI is a client only; the missions (the commands' pipelines)
+#: serve the CLI; studies, figures and tours serve the missions and the CLI
 ALLOWED_IMPORTERS = {
     "antpath.cli": ("antpath.cli", "antpath.__main__"),
-    "antpath.study": ("antpath.cli", "antpath.study"),
-    "antpath.viz": ("antpath.cli", "antpath.study", "antpath.viz"),
-    "antpath.tour": ("antpath.cli", "antpath.tour"),
+    "antpath.mission": ("antpath.cli", "antpath.mission"),
+    "antpath.study": ("antpath.cli", "antpath.mission", "antpath.study"),
+    "antpath.viz": ("antpath.cli", "antpath.mission", "antpath.study", "antpath.viz"),
+    "antpath.tour": ("antpath.cli", "antpath.mission", "antpath.tour"),
 }
 
 
@@ -155,8 +157,8 @@ PUBLIC = [
     "AStar", "AntColony", "AntpathError", "CostModel", "Dijkstra", "InvalidParameterError",
     "InvalidProblemError", "MapFormatError", "PathCost", "PathInvalid", "Problem", "Result",
     "SmoothPath", "VoxelGrid", "cost_to_go", "io", "load_map", "load_scene", "make_planner",
-    "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth", "spline",
-    "validate_path",
+    "planner_names", "preset", "preset_names", "save_map", "shortcut", "smooth", "smooth_tour",
+    "spline", "validate_path",
 ]
 
 

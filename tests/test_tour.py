@@ -3,6 +3,7 @@ path checked leg by leg, asymmetric legs under the climb weight, and the CLI."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -216,7 +217,7 @@ def test_a_walled_in_first_waypoint_names_itself():
 def test_a_tampered_tour_fails_validation():
     g = room()
     t = plan_tour(g, WAYPOINTS)
-    t.order = t.order[::-1]
+    t = dataclasses.replace(t, order=t.order[::-1])
     with pytest.raises(PathInvalid):
         validate_tour(t)
 
@@ -358,3 +359,42 @@ def test_cli_tour_refuses_two_outputs_on_one_file_and_an_output_onto_its_input(t
     code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", wp)
     assert code == 2 and "input" in err
     assert wp.read_text() == "x,y,z\n7,1,0\n2,6,1\n5,2,0\n"
+
+
+# ------------------------------------------------------------------ the flight as a record
+@pytest.mark.parametrize("method", ["none", "shortcut", "spline"])
+def test_smoothing_a_tour_keeps_every_waypoint(method):
+    from antpath import smooth, smooth_tour
+
+    g = room()
+    t = plan_tour(g, WAYPOINTS)
+    assert len(t.flight.leg_ends) == len(WAYPOINTS) and t.leg_ends == list(t.flight.leg_ends)
+    stops_m = g.cell_to_world(t.stops).reshape(-1, 3)
+    for sp in (smooth(t, method), smooth(t.flight, method), smooth_tour(t, method)):
+        pts = np.asarray(sp.waypoints_m)
+        # every stop, in flying order, is a point of the smoothed flight
+        assert np.array_equal(pts[sp.stats["stop_index"]], stops_m)
+        at = 0
+        for stop in stops_m:  # found again by a plain search, in order
+            at = next(i for i in range(at, len(pts)) if np.array_equal(pts[i], stop))
+        assert sp.length <= t.flight.length + 1e-9
+        assert sp.length_before == t.flight.length and sp.cost_before == t.flight.cost
+    # a leg smoothed alone is what the tour's smoothing holds between two stops
+    if method == "shortcut":
+        a, b = 0, t.leg_ends[0]
+        leg = Problem(g, tuple(t.flight.path[a]), tuple(t.flight.path[b]))
+        one = smooth(dataclasses.replace(t.flight, problem=leg, path=t.flight.path[a:b + 1],
+                                         leg_ends=()), method)
+        sp = smooth(t, method)
+        i = sp.stats["stop_index"][1]
+        assert np.array_equal(sp.waypoints_m[:i + 1], one.waypoints_m)
+
+
+def test_a_tour_and_its_flight_are_frozen_records():
+    t = plan_tour(room(), WAYPOINTS[:3])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        t.legs = []
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        t.flight.cost = 0.0
+    assert t.flight.planner == "tour" and t.flight.cost == pytest.approx(sum(t.legs))
+    assert t.to_dict()["leg_ends"] == t.leg_ends

@@ -5,6 +5,8 @@ The library reads one way: a map (:mod:`antpath.io`) gives a :class:`VoxelGrid`;
 :class:`AntColony` preset or the exact :class:`AStar` / :class:`Dijkstra`) solves it into
 a :class:`Result`, which :func:`validate_path` checks independently and the smoothers,
 :mod:`antpath.export` and :mod:`antpath.viz` turn into flyable and visible output.
+:mod:`antpath.mission` runs those steps as one call (what ``antpath plan`` and ``antpath
+tour`` do), and :mod:`antpath.tour` plans flights through many waypoints.
 
 Examples
 --------
@@ -39,7 +41,7 @@ _EXPORTS = {
     "Result": "result",
     "PathInvalid": "validate", "validate_path": "validate",
     "SmoothPath": "smoothing", "shortcut": "smoothing", "smooth": "smoothing",
-    "spline": "smoothing",
+    "smooth_tour": "smoothing", "spline": "smoothing",
 }
 
 
@@ -71,7 +73,7 @@ if TYPE_CHECKING:  # what the names are, for type checkers and editors
     from .planners import make_planner, planner_names
     from .problem import Problem
     from .result import Result
-    from .smoothing import SmoothPath, shortcut, smooth, spline
+    from .smoothing import SmoothPath, shortcut, smooth, smooth_tour, spline
     from .validate import PathInvalid, validate_path
 
 __version__ = "0.1.0"
@@ -102,6 +104,7 @@ __all__ = [
     "save_map",
     "shortcut",
     "smooth",
+    "smooth_tour",
     "spline",
     "validate_path",
 ]

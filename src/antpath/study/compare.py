@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from pathlib import Path
 
 from ..io.atomic import make_folders, write_text_atomic
 from ..planners import EXACT_PLANNERS
 from ..problem import Problem
-from ..result import Result, to_json
+from ..result import Result, gap_to_optimum, to_json
 from ..viz.style import COMPARE_FIGURES
 from .engine import run_results
 from .paper import distinct_planners
@@ -42,13 +41,6 @@ def compare(problem: Problem, planners: Sequence[str], *, seed: int = 0,
     return run_results(tasks, [problem] * len(tasks), [payload], executor, progress=progress)
 
 
-def _gap_pct(cost: float, optimum: float) -> float:
-    """The gap to W* in percent; a start that is its goal has W* = 0 (and every path 0)."""
-    if optimum > 0:
-        return (cost - optimum) / optimum * 100
-    return 0.0 if cost <= optimum else math.inf
-
-
 def compare_rows(results: Sequence[Result], optimum: float | None) -> list[dict]:
     """One plain row per result: status, W, L, h, cells, gap to W*, iterations, time."""
     rows = []
@@ -57,7 +49,7 @@ def compare_rows(results: Sequence[Result], optimum: float | None) -> list[dict]
             "planner": r.planner, "status": r.status, "cost": r.cost, "length": r.length,
             "climb": r.climb, "cells": len(r.path),
             "optimal": is_optimal(r.cost, optimum) if optimum is not None else None,
-            "gap_pct": (_gap_pct(r.cost, optimum)
+            "gap_pct": (gap_to_optimum(r.cost, optimum) * 100
                         if optimum is not None and r.solved else None),
             "best_iteration": r.stats.get("best_iteration"),
             "elapsed_s": r.elapsed_s, "seed": r.seed})

@@ -25,7 +25,7 @@ from ..exact import AStar
 from ..io.maps import load_scene
 from ..planners import EXACT_PLANNERS, planner_names
 from ..problem import Problem
-from ..result import Result
+from ..result import Result, gap_to_optimum
 from .claims import evaluate_claims
 from .engine import run_results
 from .spec import Rules
@@ -58,7 +58,7 @@ def _run_record(r: Result, optimum: float) -> dict:
     return {
         "seed": r.seed, "status": r.status, "cost": r.cost, "length": r.length,
         "climb": r.climb, "success": is_optimal(r.cost, optimum),
-        "gap": (r.cost - optimum) / optimum if r.solved else None,
+        "gap": gap_to_optimum(r.cost, optimum) if r.solved else None,
         "best_iteration": r.stats.get("best_iteration"),
         "iterations": r.stats.get("iterations"), "stop_reason": r.stats.get("stop_reason"),
         "elapsed_s": r.elapsed_s, "flat": is_flat(r),

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..history import band
-from ..result import Result
+from ..result import Result, gap_to_optimum
 
 __all__ = ["SUCCESS_RTOL", "bootstrap_ci", "is_flat", "is_optimal", "max_z", "p95",
            "run_curves", "success_curve", "summarise_runs"]
@@ -61,7 +61,8 @@ def summarise_runs(runs: Sequence[Result], optimum: float) -> dict:
         "mean_cost": stat(costs, np.mean),
         "worst_cost": stat(costs, np.max),
         "std_cost": stat(costs, np.std),
-        "mean_gap_pct": stat((costs - optimum) / optimum * 100.0, np.mean),
+        "mean_gap_pct": stat(np.array([gap_to_optimum(c, optimum) for c in costs]) * 100.0,
+                             np.mean),
         "best_iteration_median": stat(best_it, np.median),
         "best_iteration_mean": stat(best_it, np.mean),
         "best_iteration_median_successes": stat(best_it[ok], np.median),

@@ -25,23 +25,15 @@ import pyarrow.parquet as pq
 
 from ..errors import InvalidParameterError
 from ..io.atomic import atomic_write
+from .tasks import ROW_COLUMNS
 
 __all__ = ["SCHEMA", "Store", "read_table"]
 
-_list3 = pa.list_(pa.int64())
+#: the Parquet type of each kind of column of :data:`~antpath.study.tasks.ROW_COLUMNS`
+_ARROW_TYPES = {"text": pa.string(), "cells": pa.list_(pa.int64()), "int": pa.int64(),
+                "float": pa.float64(), "bool": pa.bool_()}
 #: the columns of the results table (docs/study.md describes each)
-SCHEMA = pa.schema([
-    ("task_id", pa.string()), ("map", pa.string()), ("scenario", pa.string()),
-    ("start", _list3), ("goal", _list3), ("planner", pa.string()),
-    ("setting", pa.string()), ("params", pa.string()), ("seed", pa.int64()),
-    ("corner", pa.string()), ("climb_weight", pa.float64()), ("climb_mode", pa.string()),
-    ("status", pa.string()), ("error", pa.string()), ("cost", pa.float64()),
-    ("length", pa.float64()), ("climb", pa.float64()), ("cells", pa.int64()),
-    ("optimum", pa.float64()), ("gap", pa.float64()), ("success", pa.bool_()),
-    ("listed_optimum", pa.float64()), ("elapsed_s", pa.float64()),
-    ("iterations", pa.int64()), ("best_iteration", pa.int64()),
-    ("stop_reason", pa.string()), ("valid", pa.bool_()),
-])
+SCHEMA = pa.schema([(name, _ARROW_TYPES[kind]) for name, kind in ROW_COLUMNS])
 #: merge the parts into one when a run starts with more than this many
 _COMPACT_AT = 64
 

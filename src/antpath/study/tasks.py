@@ -30,12 +30,12 @@ from .. import cores
 from ..grid import VoxelGrid
 from ..planners import EXACT_PLANNERS, make_planner, warm_up
 from ..problem import Problem
-from ..result import Result
+from ..result import Result, gap_to_optimum
 from ..validate import PathInvalid, validate_path
 from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
 
-__all__ = ["MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
+__all__ = ["ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
            "install_maps", "query_task", "reference_task", "run_batch", "run_task", "task_id"]
 
 #: bump when the meaning of a row changes, so old part files are not taken for new tasks
@@ -192,19 +192,33 @@ def _finite(x) -> float | None:
     return float(x) if x is not None and math.isfinite(x) else None
 
 
+#: the columns of a study's row, in order, each with its kind -- ``text``, ``cells`` (x,
+#: y, z), ``int``, ``float`` or ``bool``; ``docs/study.md`` describes each, and
+#: :data:`antpath.study.store.SCHEMA` is made from this list
+ROW_COLUMNS = (
+    ("task_id", "text"), ("map", "text"), ("scenario", "text"), ("start", "cells"),
+    ("goal", "cells"), ("planner", "text"), ("setting", "text"), ("params", "text"),
+    ("seed", "int"), ("corner", "text"), ("climb_weight", "float"), ("climb_mode", "text"),
+    ("status", "text"), ("error", "text"), ("cost", "float"), ("length", "float"),
+    ("climb", "float"), ("cells", "int"), ("optimum", "float"), ("gap", "float"),
+    ("success", "bool"), ("listed_optimum", "float"), ("elapsed_s", "float"),
+    ("iterations", "int"), ("best_iteration", "int"), ("stop_reason", "text"),
+    ("valid", "bool"),
+)
+
+
 def _row(task: Task) -> dict:
-    return {
-        "task_id": task.task_id, "map": task.map, "scenario": task.scenario,
-        "start": list(task.start), "goal": list(task.goal), "planner": task.planner,
-        "setting": task.given, "params": task.params, "seed": task.seed,
-        "corner": task.rules.corner, "climb_weight": task.rules.climb_weight,
-        "climb_mode": task.rules.climb, "status": "error", "error": None, "cost": None,
-        "length": None, "climb": None, "cells": None,
-        "optimum": _finite(task.optimum) if task.optimum is not None else None,
-        "gap": None, "success": False, "listed_optimum": task.listed_optimum,
-        "elapsed_s": None, "iterations": None, "best_iteration": None, "stop_reason": None,
-        "valid": None,
-    }
+    """The row of ``task`` before it runs: what the task says, status ``error`` (until the
+    run says otherwise) and no measurement."""
+    row = dict.fromkeys(name for name, _ in ROW_COLUMNS)
+    row.update(
+        task_id=task.task_id, map=task.map, scenario=task.scenario, start=list(task.start),
+        goal=list(task.goal), planner=task.planner, setting=task.given, params=task.params,
+        seed=task.seed, corner=task.rules.corner, climb_weight=task.rules.climb_weight,
+        climb_mode=task.rules.climb, status="error", success=False,
+        optimum=_finite(task.optimum) if task.optimum is not None else None,
+        listed_optimum=task.listed_optimum)
+    return row
 
 
 def run_task(task: Task, *, keep_result: bool = False) -> TaskOutcome:
@@ -258,7 +272,7 @@ def _measure(task: Task, result: Result, problem: Problem, row: dict) -> None:
                                          "that none exists")
         return
     cost = float(result.cost)
-    gap = cost / optimum - 1.0 if optimum > 0 else (0.0 if cost == 0 else math.inf)
+    gap = gap_to_optimum(cost, optimum)
     if gap < -SUCCESS_RTOL:
         row.update(gap=gap, status="error",
                    error=f"cost W = {cost!r} is below the exact optimum W* = {optimum!r} "

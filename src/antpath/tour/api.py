@@ -183,7 +183,7 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     >>> g = VoxelGrid(np.zeros((5, 5, 1), bool))
     >>> t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0), (0, 4, 0)],
     ...               cost=CostModel(climb_weight=0))
-    >>> t.order, round(t.cost, 6), len(t.legs)
+    >>> t.order, round(t.flight.cost, 6), len(t.legs)
     ([0, 3, 1, 2], 16.0, 4)
     """
     t0 = time.perf_counter()
