@@ -168,12 +168,13 @@ def child(map_path, n, strategy, draw, out) -> None:
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
     np.savez(out, costs=t.leg_costs, exact=t.leg_exact, order=np.array(t.order),
              cells=cells)
-    legs = t.flight.stats["legs"]
-    print(json.dumps({"legs_s": t.flight.stats["legs_s"], "order_s": t.flight.stats["order_s"],
-                      "total_s": total, "load_s": load_s, "rss_gib": rss, "cost": t.flight.cost,
-                      "method": t.flight.params["method"], "strategy": legs["strategy"],
+    f = t.flight
+    legs = f.stats["legs"]
+    print(json.dumps({"legs_s": f.stats["legs_s"], "order_s": f.stats["order_s"],
+                      "total_s": total, "load_s": load_s, "rss_gib": rss, "cost": f.cost,
+                      "method": f.params["method"], "strategy": legs["strategy"],
                       "searches": legs["searches"], "lazy_rounds": legs["lazy_rounds"],
-                      "bound_legs": legs["lower_bound_legs"], "expanded": t.flight.stats["expanded"],
+                      "bound_legs": legs["lower_bound_legs"], "expanded": f.stats["expanded"],
                       "workers": legs["workers"]}))
 
 

@@ -171,7 +171,8 @@ def test_asymmetric_tour_by_brute_force_with_a_start_and_the_colony():
     exact = plan_tour(g, WAYPOINTS, start=start, cost=cost, closed=False)
     d = exact.leg_costs
     assert exact.flight.cost == pytest.approx(brute_open(d, start=0))
-    assert t.flight.cost >= exact.flight.cost - 1e-9 and t.flight.cost == pytest.approx(exact.flight.cost)
+    assert t.flight.cost >= exact.flight.cost - 1e-9
+    assert t.flight.cost == pytest.approx(exact.flight.cost)
 
 
 def test_a_colony_tour_on_lab_is_valid():

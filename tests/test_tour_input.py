@@ -9,9 +9,9 @@ import os
 import numpy as np
 import pytest
 
-from antpath.mission import read_waypoints
 from antpath.errors import AntpathError, InvalidParameterError
 from antpath.io.tsplib import MAX_TOUR_TOTAL, max_weight, parse_tsplib
+from antpath.mission import read_waypoints
 from antpath.tour import plan_tour, solve_order
 from antpath.tour.heldkarp import held_karp
 from helpers import grid, run

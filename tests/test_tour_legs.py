@@ -222,9 +222,10 @@ def test_a_colony_tour_on_candidate_legs_is_valid_and_close_to_the_full_matrix()
     cells = free[rng.choice(len(free), 30, replace=False)]
     full = plan_tour(g, cells, legs="astar", seed=1)
     cand = plan_tour(g, cells, legs="candidates", seed=1)
-    assert cand.flight.params["method"] == "colony" and cand.flight.stats["legs"]["lower_bound_legs"] > 0
-    assert cand.flight.cost <= full.flight.cost * 1.005
-    assert validate_path(cand.flight.problem, cand.flight.path, cand.flight.cost) == pytest.approx(cand.flight.cost)
+    c = cand.flight
+    assert c.params["method"] == "colony" and c.stats["legs"]["lower_bound_legs"] > 0
+    assert c.cost <= full.flight.cost * 1.005
+    assert validate_path(c.problem, c.path, c.cost) == pytest.approx(c.cost)
 
 
 @pytest.mark.parametrize("strategy", STRATEGIES)

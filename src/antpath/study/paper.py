@@ -182,32 +182,37 @@ def run_paper_experiment(*, seeds: int = 30, ants: int = 31, iterations: int = 5
     for (study, v, _), r in zip(tasks, results, strict=True):
         runs_of.setdefault((study, v), []).append(r)
     for study, pair, k, study_variants in studies:
-        problem, ref = problems[study], exp.reference[study]
-        entry = {
-            "pair": pair, "climb_weight": k,
-            "start": list(problem.start), "goal": list(problem.goal),
-            "start_cell": sc.grid.cell_to_number(problem.start),
-            "goal_cell": sc.grid.cell_to_number(problem.goal),
-            "optimum": {"cost": ref.cost, "length": ref.length, "climb": ref.climb,
-                        "path_cells": ref.path_cells, "flat": is_flat(ref),
-                        "max_z": max_z(ref)},
-            "variants": {},
-        }
-        exp.results[study] = {}
-        for v in study_variants:
-            runs = runs_of[(study, v)]
-            exp.results[study][v] = runs
-            entry["variants"][v] = {
-                "description": VARIANT_TEXT.get(v, v),
-                "params": runs[0].params,
-                "summary": summarise_runs(runs, ref.cost),
-                "curves": run_curves(runs),
-                "success_curve": success_curve(runs, ref.cost),
-                "runs": [_run_record(r, ref.cost) for r in runs],
-            }
-        data["studies"][study] = entry
+        exp.results[study] = {v: runs_of[(study, v)] for v in study_variants}
+        data["studies"][study] = _study_entry(problems[study], exp.reference[study], pair, k,
+                                              exp.results[study])
     data["claims"] = evaluate_claims(data)
     return exp
+
+
+def _study_entry(problem: Problem, ref: Result, pair: str, k: float,
+                 runs_of: dict[str, list[Result]]) -> dict:
+    """One study's numbers: its query, the exact optimum and each variant's runs."""
+    grid = problem.grid
+    entry = {
+        "pair": pair, "climb_weight": k,
+        "start": list(problem.start), "goal": list(problem.goal),
+        "start_cell": grid.cell_to_number(problem.start),
+        "goal_cell": grid.cell_to_number(problem.goal),
+        "optimum": {"cost": ref.cost, "length": ref.length, "climb": ref.climb,
+                    "path_cells": ref.path_cells, "flat": is_flat(ref),
+                    "max_z": max_z(ref)},
+        "variants": {},
+    }
+    for v, runs in runs_of.items():
+        entry["variants"][v] = {
+            "description": VARIANT_TEXT.get(v, v),
+            "params": runs[0].params,
+            "summary": summarise_runs(runs, ref.cost),
+            "curves": run_curves(runs),
+            "success_curve": success_curve(runs, ref.cost),
+            "runs": [_run_record(r, ref.cost) for r in runs],
+        }
+    return entry
 
 
 def n_runs(seeds: int, variants: Sequence[str] = PAPER_VARIANTS) -> int:

@@ -128,6 +128,22 @@ def _cells(waypoints, what: str = "waypoint") -> np.ndarray:
     return w.astype(np.int64)
 
 
+def _stops(grid: VoxelGrid, waypoints, start):
+    """``(waypoints, stops, names)``: the waypoints as cells, and the tour's stops (the
+    start first, when given) with their names, each checked on the grid."""
+    cells = _cells(waypoints)
+    names = [f"waypoint {i}" for i in range(len(cells))]
+    node_cells, node_names = cells, names
+    if start is not None:
+        s = _cells(start, "start")
+        if len(s) != 1:
+            raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
+        node_cells = np.concatenate([s, cells])
+        node_names = ["start", *names]
+    check_waypoints(grid, node_cells, node_names)
+    return cells, node_cells, node_names
+
+
 def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
               cost: CostModel | None = None, corner: str = "strict", seed: int | None = 0,
               time_limit: float | None = None, method: str = "auto",
@@ -187,16 +203,7 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     ([0, 3, 1, 2], 16.0, 4)
     """
     t0 = time.perf_counter()
-    cells = _cells(waypoints)
-    names = [f"waypoint {i}" for i in range(len(cells))]
-    node_cells, node_names = cells, names
-    if start is not None:
-        s = _cells(start, "start")
-        if len(s) != 1:
-            raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
-        node_cells = np.concatenate([s, cells])
-        node_names = ["start", *names]
-    check_waypoints(grid, node_cells, node_names)
+    cells, node_cells, node_names = _stops(grid, waypoints, start)
     # an ordering this machine or the method cannot do is refused before any leg is searched
     check_order_size(len(node_cells), method=method, closed=closed, what="tour stops")
     cost = cost if cost is not None else CostModel()
@@ -204,35 +211,30 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     deadline = None if time_limit is None else t0 + float(time_limit)
     legs = leg_matrix(base, node_cells, node_names, workers=workers, strategy=legs,
                       deadline=deadline, progress=progress)
-    col = colony or TOUR_PRESETS["mmas"]
-    if workers is not None and colony is None:
-        col = replace(col, workers=workers)
+    col = colony or _mmas(workers)
     ordering, flights, rounds = _order_on_exact_legs(legs, start is not None, closed, seed,
                                                      method, col, deadline)
-    seq = [int(v) for v in ordering.sequence]
-    offset = 1 if start is not None else 0
-    order = [v - offset for v in seq if v >= offset]
     t_paths = time.perf_counter()
-    pieces, leg_w, leg_ends = [node_cells[seq[0]][None, :]], [], []
-    n_path = 1
-    for a, b in flights:
-        p = leg_path(base, node_cells[a], node_cells[b])
-        if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
-            raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
-        w = cost.path_cost(p, grid.cell_size).cost
-        if not math.isclose(w, legs.costs[a, b], rel_tol=1e-9, abs_tol=1e-9):
-            raise PathInvalid(f"leg {node_names[a]} -> {node_names[b]} costs {w!r}, the leg "
-                              f"matrix says {legs.costs[a, b]!r}")
-        leg_w.append(w)
-        pieces.append(p[1:])
-        n_path += len(p) - 1
-        leg_ends.append(n_path - 1)
-    path = np.concatenate(pieces).astype(np.int64)
+    path, leg_w, leg_ends = _fly(base, node_cells, node_names, legs.costs, flights,
+                                 int(ordering.sequence[0]))
     flight_problem = Problem(grid, tuple(path[0]), tuple(path[-1]), cost=cost, corner=corner)
-    parts = cost.path_cost(path, grid.cell_size)
+    result = _tour_result(
+        flight_problem, path, leg_w, leg_ends, legs=legs, ordering=ordering, rounds=rounds,
+        waypoints=cells, start=node_cells[0] if start is not None else None, closed=closed,
+        seed=seed, method=method, time_limit=time_limit, colony=col, t0=t0, t_paths=t_paths)
+    validate_tour(result)
+    return result
+
+
+def _tour_result(flight_problem: Problem, path, leg_w, leg_ends, *, legs, ordering, rounds,
+                 waypoints, start, closed, seed, method, time_limit, colony, t0, t_paths):
+    """The tour's record: its flight as a Result (parameters, counters, the ordering's
+    history, where each leg ends), the order and the legs."""
+    cost, corner = flight_problem.cost, flight_problem.corner
+    parts = cost.path_cost(path, flight_problem.grid.cell_size)
     params = {"method": ordering.method, "requested_method": method,
               "time_limit": time_limit, "closed": closed, "corner": corner,
-              **cost.to_dict(), "colony": col.get_params()}
+              **cost.to_dict(), "colony": colony.get_params()}
     stats = {"legs_s": legs.elapsed_s, "order_s": ordering.elapsed_s,
              "paths_s": time.perf_counter() - t_paths, "expanded": legs.expanded,
              "workers": legs.workers, "leg_matrix_symmetric": legs.symmetric,
@@ -243,12 +245,39 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
         cost=float(sum(leg_w)), length=parts.length, climb=parts.climb, seed=seed,
         params=params, elapsed_s=time.perf_counter() - t0, history=ordering.history,
         stats=stats, leg_ends=tuple(leg_ends))
-    result = TourResult(
-        flight=flight, order=order, legs=leg_w, waypoints=cells,
-        start=tuple(int(v) for v in node_cells[0]) if start is not None else None,
+    offset = 1 if start is not None else 0
+    order = [v - offset for v in (int(x) for x in ordering.sequence) if v >= offset]
+    return TourResult(
+        flight=flight, order=order, legs=leg_w, waypoints=waypoints,
+        start=tuple(int(v) for v in start) if start is not None else None,
         closed=closed, leg_costs=legs.costs, leg_exact=legs.exact.copy())
-    validate_tour(result)
-    return result
+
+
+def _mmas(workers: int | None) -> TourColony:
+    """The default ordering colony (``mmas``), on ``workers`` threads when given."""
+    col = TOUR_PRESETS["mmas"]
+    return col if workers is None else replace(col, workers=workers)
+
+
+def _fly(base: Problem, node_cells, node_names, costs, flights, first: int):
+    """The flown legs' paths joined: ``(path, leg costs W, leg ends in path)``; each leg's
+    path must cost what the leg matrix says."""
+    cost, cell_size = base.cost, base.grid.cell_size
+    pieces, leg_w, leg_ends = [node_cells[first][None, :]], [], []
+    n_path = 1
+    for a, b in flights:
+        p = leg_path(base, node_cells[a], node_cells[b])
+        if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
+            raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
+        w = cost.path_cost(p, cell_size).cost
+        if not math.isclose(w, costs[a, b], rel_tol=1e-9, abs_tol=1e-9):
+            raise PathInvalid(f"leg {node_names[a]} -> {node_names[b]} costs {w!r}, the leg "
+                              f"matrix says {costs[a, b]!r}")
+        leg_w.append(w)
+        pieces.append(p[1:])
+        n_path += len(p) - 1
+        leg_ends.append(n_path - 1)
+    return np.concatenate(pieces).astype(np.int64), leg_w, leg_ends
 
 
 def _flights(sequence, closed: bool) -> list[tuple[int, int]]:
