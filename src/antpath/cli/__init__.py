@@ -3,12 +3,13 @@
 =============  ===============================  =========================================
 command        module                           library calls
 =============  ===============================  =========================================
-plan           :mod:`antpath.cli.plan`          io, inflate, Problem, planners, smooth,
-                                                export, viz; the JSON record
+plan           :mod:`antpath.cli.plan`          mission.plan_mission and its writers
+tour           :mod:`antpath.cli.tour`          mission.fly_tour (order_tsplib) and its
+                                                writers
 convert        :mod:`antpath.cli.maps`          io.load_scene, io.save_map
 voxelize       :mod:`antpath.cli.maps`          io.load_scene(resolution=, unknown=)
 scenes         :mod:`antpath.cli.maps`          io.scenes
-compare        :mod:`antpath.cli.compare`       study.compare, viz
+compare        :mod:`antpath.cli.compare`       mission.compare_on_map, study.compare, viz
 experiment     :mod:`antpath.cli.experiment`    study.paper, study.report
 =============  ===============================  =========================================
 
