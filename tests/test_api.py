@@ -15,7 +15,8 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 FOUNDATION = ["antpath", "antpath.cost", "antpath.errors", "antpath.exact", "antpath.grid",
               "antpath.problem", "antpath.result", "antpath.validate", "antpath.planners",
               "antpath.io.scenes", "antpath.io", "antpath.io.atomic", "antpath.io.maps",
-              "antpath.io.movingai", "antpath.io.npy", "antpath.io.scene"]
+              "antpath.io.movingai", "antpath.io.npy", "antpath.io.scene", "antpath.mission",
+              "antpath.smoothing", "antpath.tour"]
 
 
 @pytest.mark.parametrize("name", FOUNDATION)

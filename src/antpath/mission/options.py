@@ -48,7 +48,7 @@ def _number(name: str, value, *, minimum: float | None = 0.0, strict: bool = Fal
         raise InvalidParameterError(f"{name} must be a finite number{bound}, got {value!r}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class MissionOptions:
     """How a mission is flown and what it hands out (``antpath plan`` and ``antpath tour``).
 
@@ -186,7 +186,7 @@ class MissionOptions:
         return replace(self, climb_weight=0.0, corner="strict")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Endpoints:
     """A path's start and goal as a user names them: 0-based cells, the paper's 1-based
     cell numbers, a pair named in the scene (the others replace its ends), or the

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..errors import InvalidParameterError
 from ..export import export_waypoints
 from ..io.atomic import write_text_atomic
 from ..result import Result, to_json
@@ -100,7 +101,7 @@ def export_mission(mission: Mission) -> Path:
     """Write the flyable waypoints to ``options.export`` (format by suffix)."""
     o = mission.options
     if mission.flyable is None:
-        raise ValueError("a mission without a path has no waypoints to export")
+        raise InvalidParameterError("a mission without a path has no waypoints to export")
     return export_waypoints(mission.flyable, o.export, geo=o.geo, firmware=o.firmware_type)
 
 
