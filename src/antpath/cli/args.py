@@ -29,7 +29,8 @@ __all__ = [
     "any_float", "check_distinct_targets", "check_folder_apart", "check_output_folder",
     "check_output_path", "colony_given", "drop_notes", "endpoints", "figure_formats",
     "given", "home", "join_negative_values", "nonneg_float", "nonneg_int", "note",
-    "planner_list", "positive_float", "positive_int", "take_notes", "triple", "typed",
+    "planner_list", "positive_float", "positive_int", "resolve_endpoints", "take_notes",
+    "triple", "typed",
     "warning",
 ]
 
@@ -314,3 +315,9 @@ def endpoints(args) -> Endpoints:
     return Endpoints(start=args.start, goal=args.goal, start_cell=args.start_cell,
                      goal_cell=args.goal_cell, pair=args.pair,
                      scen=getattr(args, "scen", None), line=getattr(args, "line", None))
+
+
+def resolve_endpoints(args, scene) -> tuple[tuple, tuple]:
+    """Start and goal from ``--pair`` and ``--start…``/``--goal…`` (the latter win), as
+    :meth:`antpath.mission.Endpoints.resolve` finds them for this command."""
+    return endpoints(args).resolve(scene, map_source=args.map, command=args.command)
