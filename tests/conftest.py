@@ -14,6 +14,15 @@ def unwritable() -> Path:
     return Path("/proc/antpath-unwritable.json")
 
 
+@pytest.fixture(autouse=True)
+def _writes_allowed_again():
+    """A command interrupted in-process (a test's Ctrl-C) stops every atomic write of the
+    process, as a real Ctrl-C must; the next test starts where a fresh process would."""
+    yield
+    from antpath.io.atomic import allow_writes
+    allow_writes()
+
+
 # ------------------------------------------------------------------ skips, said up front
 def pytest_collection_modifyitems(config, items):
     """Count the tests that a ``skipif`` mark will skip (data that is not here: the shared

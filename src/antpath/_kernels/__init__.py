@@ -39,7 +39,7 @@ _HOME = {
     "corridor_search": "corridor",
     "DStar": "dstar", "dstar_cost": "dstar", "dstar_init": "dstar", "dstar_move_start": "dstar",
     "dstar_path": "dstar", "dstar_replan": "dstar", "grow_heap": "dstar", "new_dstar": "dstar",
-    "sense": "sense",
+    "sense": "rays",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
     "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",

@@ -4,7 +4,7 @@ The model, exactly: from the UAV's cell the sensor sees every cell of the grid w
 lies within ``range_m`` metres of the UAV's cell centre, inside the horizontal field of view,
 and whose line of sight is clear -- a straight ray from centre to centre that enters no
 occupied cell before the target and grazes no occupied cell where it passes exactly through
-an edge or a corner (:mod:`antpath._kernels.sense`, an exact integer Amanatides-Woo
+an edge or a corner (:mod:`antpath._kernels.rays`, an exact integer Amanatides-Woo
 traversal).  An occupied target is seen: it is what stops its ray.  Besides, the UAV always
 knows its own cell and its 26 neighbours (a proximity ring, as short-range sensors all round
 a real airframe give), so no move it makes enters or cuts a cell it has not seen.

@@ -20,90 +20,87 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
-from ..result import Result, _plain
-from ..smoothing import smooth
+from ..result import Result, to_plain
 from ..space import Space
 from ..validate import PathInvalid, validate_path
 from .colony import TOUR_PRESETS, TourColony
 from .legs import check_waypoints, leg_matrix, leg_path
 from .order import check_order_size, solve_order
 
-__all__ = ["RECORD_LEG_COSTS_MAX", "TourResult", "plan_tour", "smooth_tour", "validate_tour"]
+__all__ = ["RECORD_LEG_COSTS_MAX", "TourResult", "plan_tour", "validate_tour"]
 
 #: the record holds the leg matrix up to this many stops (a million numbers, ~20 MB of
 #: JSON); beyond, its n x n numbers would dwarf the flight, and it is left out (null)
 RECORD_LEG_COSTS_MAX = 1000
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class TourResult:
-    """One inspection tour: the visiting order, the flown path and its cost.
+    """One inspection tour: its flight as a :class:`~antpath.result.Result`, the visiting
+    order and the legs.
 
     Attributes
     ----------
+    flight : Result
+        The whole flight (planner ``"tour"``): its path of cells from the start (or the
+        first waypoint) through every waypoint in ``order`` (and back when ``closed``), W,
+        L and h (paper eq. 10), the seed, every parameter, the time, the ordering colony's
+        history and the tour's counters; its ``leg_ends`` say where each leg ends, so
+        smoothing it keeps every waypoint.
     order : list of int
         Waypoint indices (0-based, in input order) in visiting order.
-    path : ndarray (n, 3)
-        Cells of the whole flight, from the start (or the first waypoint) through every
-        waypoint in ``order`` (and back when ``closed``).
-    cost, length, climb : float
-        W = L + k·h of the flight (paper eq. 10), its length L and climb h in metres.
     legs : list of float
-        W of each leg in flying order; they sum to ``cost``.
-    leg_ends : list of int
-        Index in ``path`` where each leg ends (the waypoint it reaches).
+        W of each leg in flying order; they sum to ``flight.cost``.
+    waypoints : ndarray (n, 3)
+        The waypoints as given.
+    start : cell or None
+        The fixed start, when one was given.
+    closed : bool
+        The flight returns to its first stop.
+    leg_costs : ndarray (m, m)
+        The leg matrix the order was found on (start first, when given).
+    leg_exact : ndarray of bool, optional
+        Where ``leg_costs`` is exact; False: a lower bound the order saw for a leg it never
+        flies (candidate legs only).
     """
 
-    status: str
+    flight: Result
     order: list[int]
-    path: np.ndarray
-    cost: float
-    length: float
-    climb: float
     legs: list[float]
-    leg_ends: list[int]
     waypoints: np.ndarray
     start: tuple[int, int, int] | None
     closed: bool
-    problem: Problem = field(repr=False)
-    seed: int | None
-    params: dict[str, Any]
-    elapsed_s: float
     leg_costs: np.ndarray = field(repr=False)
-    stats: dict[str, Any] = field(default_factory=dict)
-    history: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
-    #: where ``leg_costs`` is exact; False: a lower bound the order saw for a leg it never
-    #: flies (candidate legs only)
     leg_exact: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def solved(self) -> bool:
-        return self.status == "solved"
+        return self.flight.solved
+
+    @property
+    def leg_ends(self) -> list[int]:
+        """Index in ``flight.path`` where each leg ends (the waypoint it reaches)."""
+        return list(self.flight.leg_ends)
 
     @property
     def stops(self) -> np.ndarray:
         """The cells the flight stops at, in order (start, waypoints, end)."""
-        return self.path[[0, *self.leg_ends]] if self.leg_ends else self.path[:1]
-
-    def as_result(self) -> Result:
-        """The flight as a plain :class:`~antpath.result.Result` (start = first cell, goal =
-        last), for smoothing, export and figures."""
-        return Result(self.status, "tour", self.problem, self.path, self.cost, self.length,
-                      self.climb, self.seed, self.params, self.elapsed_s,
-                      history=self.history, stats=self.stats)
+        path = self.flight.path
+        return path[[0, *self.flight.leg_ends]] if self.flight.leg_ends else path[:1]
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON record (keys in ``docs/tour.md``)."""
-        return _plain({
-            "status": self.status, "order": self.order, "path": self.path,
-            "cost": self.cost, "length": self.length, "climb": self.climb,
-            "legs": self.legs, "leg_ends": self.leg_ends, "seed": self.seed,
-            "params": self.params, "elapsed_s": self.elapsed_s,
+        f = self.flight
+        small = len(self.leg_costs) <= RECORD_LEG_COSTS_MAX
+        return to_plain({
+            "status": f.status, "order": self.order, "path": f.path,
+            "cost": f.cost, "length": f.length, "climb": f.climb,
+            "legs": self.legs, "leg_ends": self.leg_ends, "seed": f.seed,
+            "params": f.params, "elapsed_s": f.elapsed_s,
             "waypoints": self.waypoints, "start": list(self.start) if self.start else None,
-            "closed": self.closed, "problem": self.problem.to_dict(),
-            "leg_costs": (self.leg_costs if len(self.leg_costs) <= RECORD_LEG_COSTS_MAX
-                          else None), "stats": self.stats,
-            "leg_exact": (None if len(self.leg_costs) > RECORD_LEG_COSTS_MAX
+            "closed": self.closed, "problem": f.problem.to_dict(),
+            "leg_costs": self.leg_costs if small else None, "stats": f.stats,
+            "leg_exact": (None if not small
                           else self.leg_exact if self.leg_exact is not None
                           else np.ones(np.shape(self.leg_costs), bool)),
         })
@@ -130,6 +127,22 @@ def _cells(waypoints, what: str = "waypoint") -> np.ndarray:
                 shown = ",".join(str(int(v)) for v in c)
                 raise InvalidProblemError(f"{name} {shown[:80]} is outside any grid")
     return w.astype(np.int64)
+
+
+def _stops(space: Space, waypoints, start):
+    """``(waypoints, stops, names)``: the waypoints as cells, and the tour's stops (the
+    start first, when given) with their names, each checked on the space's map."""
+    cells = _cells(waypoints)
+    names = [f"waypoint {i}" for i in range(len(cells))]
+    node_cells, node_names = cells, names
+    if start is not None:
+        s = _cells(start, "start")
+        if len(s) != 1:
+            raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
+        node_cells = np.concatenate([s, cells])
+        node_names = ["start", *names]
+    check_waypoints(space, node_cells, node_names)
+    return cells, node_cells, node_names
 
 
 def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
@@ -187,68 +200,84 @@ def plan_tour(grid: VoxelGrid, waypoints, *, start=None, closed: bool = True,
     >>> g = VoxelGrid(np.zeros((5, 5, 1), bool))
     >>> t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0), (0, 4, 0)],
     ...               cost=CostModel(climb_weight=0))
-    >>> t.order, round(t.cost, 6), len(t.legs)
+    >>> t.order, round(t.flight.cost, 6), len(t.legs)
     ([0, 3, 1, 2], 16.0, 4)
     """
     t0 = time.perf_counter()
-    cells = _cells(waypoints)
-    names = [f"waypoint {i}" for i in range(len(cells))]
-    node_cells, node_names = cells, names
-    if start is not None:
-        s = _cells(start, "start")
-        if len(s) != 1:
-            raise InvalidProblemError(f"start must be one x,y,z cell, got {start!r}")
-        node_cells = np.concatenate([s, cells])
-        node_names = ["start", *names]
-    cost = cost if cost is not None else CostModel()
-    space = Space(grid, cost=cost, corner=corner)
-    check_waypoints(space, node_cells, node_names)
+    space = Space(grid, cost=cost if cost is not None else CostModel(), corner=corner)
+    cells, node_cells, node_names = _stops(space, waypoints, start)
     # an ordering this machine or the method cannot do is refused before any leg is searched
     check_order_size(len(node_cells), method=method, closed=closed, what="tour stops")
     deadline = None if time_limit is None else t0 + float(time_limit)
     legs = leg_matrix(space, node_cells, node_names, workers=workers, strategy=legs,
                       deadline=deadline, progress=progress)
-    col = colony or TOUR_PRESETS["mmas"]
-    if workers is not None and colony is None:
-        col = replace(col, workers=workers)
+    col = colony or _mmas(workers)
     ordering, flights, rounds = _order_on_exact_legs(legs, start is not None, closed, seed,
                                                      method, col, deadline)
-    seq = [int(v) for v in ordering.sequence]
-    offset = 1 if start is not None else 0
-    order = [v - offset for v in seq if v >= offset]
     t_paths = time.perf_counter()
-    pieces, leg_w, leg_ends = [node_cells[seq[0]][None, :]], [], []
-    n_path = 1
-    for a, b in flights:
-        p = leg_path(space, node_cells[a], node_cells[b])
-        if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
-            raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
-        w = cost.path_cost(p, grid.cell_size).cost
-        if not math.isclose(w, legs.costs[a, b], rel_tol=1e-9, abs_tol=1e-9):
-            raise PathInvalid(f"leg {node_names[a]} -> {node_names[b]} costs {w!r}, the leg "
-                              f"matrix says {legs.costs[a, b]!r}")
-        leg_w.append(w)
-        pieces.append(p[1:])
-        n_path += len(p) - 1
-        leg_ends.append(n_path - 1)
-    path = np.concatenate(pieces).astype(np.int64)
-    flight = Problem(space, tuple(path[0]), tuple(path[-1]))
-    parts = cost.path_cost(path, grid.cell_size)
+    path, leg_w, leg_ends = _fly(space, node_cells, node_names, legs.costs, flights,
+                                 int(ordering.sequence[0]))
+    flight_problem = Problem(space, tuple(path[0]), tuple(path[-1]))
+    result = _tour_result(
+        flight_problem, path, leg_w, leg_ends, legs=legs, ordering=ordering, rounds=rounds,
+        waypoints=cells, start=node_cells[0] if start is not None else None, closed=closed,
+        seed=seed, method=method, time_limit=time_limit, colony=col, t0=t0, t_paths=t_paths)
+    validate_tour(result)
+    return result
+
+
+def _tour_result(flight_problem: Problem, path, leg_w, leg_ends, *, legs, ordering, rounds,
+                 waypoints, start, closed, seed, method, time_limit, colony, t0, t_paths):
+    """The tour's record: its flight as a Result (parameters, counters, the ordering's
+    history, where each leg ends), the order and the legs."""
+    cost, corner = flight_problem.cost, flight_problem.corner
+    parts = cost.path_cost(path, flight_problem.grid.cell_size)
     params = {"method": ordering.method, "requested_method": method,
               "time_limit": time_limit, "closed": closed, "corner": corner,
-              **cost.to_dict(), "colony": col.get_params()}
+              **cost.to_dict(), "colony": colony.get_params()}
     stats = {"legs_s": legs.elapsed_s, "order_s": ordering.elapsed_s,
              "paths_s": time.perf_counter() - t_paths, "expanded": legs.expanded,
              "workers": legs.workers, "leg_matrix_symmetric": legs.symmetric,
              "legs": {**legs.stats(), "lazy_rounds": rounds},
              "order_cost": ordering.cost, **ordering.stats}
-    result = TourResult(
-        "solved", order, path, float(sum(leg_w)), parts.length, parts.climb, leg_w,
-        leg_ends, cells, tuple(int(v) for v in node_cells[0]) if start is not None else None,
-        closed, flight, seed, params, time.perf_counter() - t0, legs.costs, stats,
-        ordering.history, leg_exact=legs.exact.copy())
-    validate_tour(result)
-    return result
+    flight = Result(
+        status="solved", planner="tour", problem=flight_problem, path=path,
+        cost=float(sum(leg_w)), length=parts.length, climb=parts.climb, seed=seed,
+        params=params, elapsed_s=time.perf_counter() - t0, history=ordering.history,
+        stats=stats, leg_ends=tuple(leg_ends))
+    offset = 1 if start is not None else 0
+    order = [v - offset for v in (int(x) for x in ordering.sequence) if v >= offset]
+    return TourResult(
+        flight=flight, order=order, legs=leg_w, waypoints=waypoints,
+        start=tuple(int(v) for v in start) if start is not None else None,
+        closed=closed, leg_costs=legs.costs, leg_exact=legs.exact.copy())
+
+
+def _mmas(workers: int | None) -> TourColony:
+    """The default ordering colony (``mmas``), on ``workers`` threads when given."""
+    col = TOUR_PRESETS["mmas"]
+    return col if workers is None else replace(col, workers=workers)
+
+
+def _fly(space: Space, node_cells, node_names, costs, flights, first: int):
+    """The flown legs' paths joined: ``(path, leg costs W, leg ends in path)``; each leg's
+    path must cost what the leg matrix says."""
+    cost, cell_size = space.cost, space.grid.cell_size
+    pieces, leg_w, leg_ends = [node_cells[first][None, :]], [], []
+    n_path = 1
+    for a, b in flights:
+        p = leg_path(space, node_cells[a], node_cells[b])
+        if len(p) == 0:  # the matrix said reachable: a kernel disagreement, never bad input
+            raise PathInvalid(f"no leg path from {node_names[a]} to {node_names[b]}")
+        w = cost.path_cost(p, cell_size).cost
+        if not math.isclose(w, costs[a, b], rel_tol=1e-9, abs_tol=1e-9):
+            raise PathInvalid(f"leg {node_names[a]} -> {node_names[b]} costs {w!r}, the leg "
+                              f"matrix says {costs[a, b]!r}")
+        leg_w.append(w)
+        pieces.append(p[1:])
+        n_path += len(p) - 1
+        leg_ends.append(n_path - 1)
+    return np.concatenate(pieces).astype(np.int64), leg_w, leg_ends
 
 
 def _flights(sequence, closed: bool) -> list[tuple[int, int]]:
@@ -297,7 +326,8 @@ def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
     ------
     PathInvalid
     """
-    w = validate_path(tour.problem, tour.path, tour.cost, rel_tol=rel_tol)
+    f = tour.flight
+    w = validate_path(f.problem, f.path, f.cost, rel_tol=rel_tol)
     n = len(tour.waypoints)
     if sorted(tour.order) != list(range(n)):
         raise PathInvalid(f"order {tour.order} does not visit each of {n} waypoints once")
@@ -315,30 +345,3 @@ def validate_tour(tour: TourResult, *, rel_tol: float = 1e-9) -> float:
     if len(tour.legs) != len(tour.leg_ends):
         raise InvalidParameterError("one leg end per leg")
     return w
-
-
-def smooth_tour(tour: TourResult, method: str) -> tuple[np.ndarray, dict]:
-    """The flight smoothed leg by leg (so no waypoint is cut), as waypoints in metres.
-
-    Returns ``(points (m, 3), record)``; every stop stays a point of the smoothed flight.
-    """
-    grid, cost = tour.problem.grid, tour.problem.cost
-    ends = [0, *tour.leg_ends]
-    pieces = [grid.cell_to_world(tour.path[:1]).reshape(-1, 3)]
-    length = climb = 0.0
-    for a, b in zip(ends[:-1], ends[1:], strict=True):
-        if b == a:
-            continue
-        cells = tour.path[a:b + 1]
-        leg = Problem(tour.problem.space, tuple(cells[0]), tuple(cells[-1]))
-        parts = cost.path_cost(cells, grid.cell_size)
-        sp = smooth(Result("solved", "tour", leg, cells, parts.cost, parts.length,
-                           parts.climb, tour.seed, {}, 0.0), method)
-        pieces.append(sp.waypoints_m[1:])
-        length += sp.length
-        climb += sp.climb
-    pts = np.concatenate(pieces)
-    record = {"method": method, "waypoints": len(pts), "length": length, "climb": climb,
-              "cost": length + cost.climb_weight * climb, "length_before": tour.length,
-              "climb_before": tour.climb, "cost_before": tour.cost}
-    return pts, record
