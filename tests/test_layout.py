@@ -7,8 +7,8 @@ from __future__ import annotations
 import ast
 import doctest
 import importlib
-import pkgutil
 import io
+import pkgutil
 import re
 import subprocess
 import sys
@@ -491,7 +491,8 @@ def test_a_long_function_is_flagged():
     assert [(v.line, v.name, v.detail) for v in bad] == [(1, "f", "81 lines (limit 80)")]
     assert long_functions("m.py", f"def f():\n{body[:-len('    x79 = 79') - 1]}\n",
                           FUNCTION_MAX) == []
-    nested = f"class C:\n    def g(self):\n        def h():\n{body.replace('    ', '            ')}\n"
+    deep = body.replace("    ", "            ")
+    nested = f"class C:\n    def g(self):\n        def h():\n{deep}\n"
     assert {v.name for v in long_functions("m.py", nested, FUNCTION_MAX)} == {"g", "h"}
 
 

@@ -16,21 +16,13 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid, check_grid_shape
 from .atomic import write_text_atomic
+from .text import read_text_file
 
 __all__ = ["read_3dmap", "write_3dmap", "Scenario", "load_scenarios"]
 
 
-def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapFormatError("no such file", path=str(path)) from None
-    except IsADirectoryError:
-        raise MapFormatError("is a folder, not a file", path=str(path)) from None
-    except UnicodeDecodeError:
-        raise MapFormatError("not a text file", path=str(path)) from None
-    except OSError as exc:
-        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None
+_read_text = read_text_file   # export.py's old name, until its issue-17 branch imports
+                              # io.text.read_text_file
 
 
 def _ints(fields, path, lineno, what):
@@ -44,7 +36,7 @@ def _ints(fields, path, lineno, what):
 def read_3dmap(path) -> VoxelGrid:
     """Read a Moving AI ``.3dmap`` file."""
     path = Path(path)
-    lines = _read_text(path).splitlines()
+    lines = read_text_file(path).splitlines()
     if not lines:
         raise MapFormatError("empty file; expected a 'voxel X Y Z' header", path=str(path),
                              line=1)
@@ -108,7 +100,7 @@ class Scenario:
 def load_scenarios(path) -> list[Scenario]:
     """Read a Moving AI ``.3dscen`` file."""
     path = Path(path)
-    lines = _read_text(path).splitlines()
+    lines = read_text_file(path).splitlines()
     if not lines or lines[0].split()[:1] != ["version"]:
         raise MapFormatError("expected a 'version 1' header", path=str(path), line=1)
     out = []

@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import MapFormatError
 from ..grid import VoxelGrid
 from .atomic import atomic_write
-from .pointcloud import _check_resolution, _check_size
+from .pointcloud import check_resolution, check_size
 from .scene import DeferredScene
 
 __all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
@@ -275,7 +275,7 @@ def _check_unknown(unknown, path: Path) -> None:
 def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     _check_unknown(unknown, path)
     res = float(tree.getResolution()) if resolution is None else \
-        _check_resolution(resolution, path)
+        check_resolution(resolution, path)
     with _captured_stderr():  # the library prints per leaf on trouble: keep it off the terminal
         centres, sizes, occupied = _leaves(tree)
     if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(sizes))):
@@ -292,7 +292,7 @@ def _voxelise_tree(tree, path: Path, resolution, unknown: str) -> VoxelGrid:
     hi = np.maximum(hi, lo + 1)
     k0 = lo.min(axis=0)
     shape = hi.max(axis=0) - k0
-    _check_size(shape, res, path)
+    check_size(shape, res, path)
     occ = np.zeros(tuple(int(s) for s in shape), dtype=bool)
     lo, hi = lo - k0, hi - k0
     _mark(occ, lo[occupied], hi[occupied])

@@ -48,7 +48,9 @@ POINTCLOUD_SUFFIXES = (".ply", ".pcd", ".xyz") + LAS_SUFFIXES
 _META = re.compile(r"antpath grid\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)")
 
 
-def _check_resolution(resolution, path) -> float:
+def check_resolution(resolution, path) -> float:
+    """``resolution`` as a positive finite float (metres), or a one-line MapFormatError
+    naming ``path``."""
     try:
         r = float(resolution)
     except (TypeError, ValueError):
@@ -65,7 +67,7 @@ def voxelize_points(points, resolution: float, *, name: str = "", path=None) -> 
     The lattice is anchored at the world origin: cell ``i`` along an axis covers
     ``[(k0 + i)·res, (k0 + i + 1)·res)`` with ``k0 = floor(min / res)``.
     """
-    res = _check_resolution(resolution, path)
+    res = check_resolution(resolution, path)
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     p = p[np.all(np.isfinite(p), axis=1)]
     if len(p) == 0:
@@ -74,7 +76,7 @@ def voxelize_points(points, resolution: float, *, name: str = "", path=None) -> 
     k = _lattice_index(p, res, path)
     k0 = k.min(axis=0)
     shape = k.max(axis=0) - k0 + 1
-    _check_size(shape, res, path)
+    check_size(shape, res, path)
     occ = np.zeros(tuple(int(s) for s in shape), dtype=bool)
     idx = k - k0
     occ[idx[:, 0], idx[:, 1], idx[:, 2]] = True
@@ -101,7 +103,8 @@ def _lattice_index(p, res, path) -> np.ndarray:
     return k.astype(np.int64)
 
 
-def _check_size(shape, res, path) -> None:
+def check_size(shape, res, path) -> None:
+    """Refuse a grid of ``shape`` (voxelised at ``res`` m) past :data:`MAX_CELLS` cells."""
     n = int(np.prod(np.asarray(shape, dtype=object)))
     if n > MAX_CELLS:
         dims = "x".join(str(int(s)) for s in shape)
@@ -120,7 +123,7 @@ def _from_meta(points, meta, name, path) -> VoxelGrid:
     if min(shape) < 1 or not (math.isfinite(cell) and cell > 0) or \
             not all(math.isfinite(v) for v in origin):
         raise MapFormatError("malformed 'antpath grid' comment", path=str(path))
-    _check_size(shape, cell, path)
+    check_size(shape, cell, path)
     occ = np.zeros(shape, dtype=bool)
     p = np.asarray(points, dtype=float).reshape(-1, 3)
     p = p[np.all(np.isfinite(p), axis=1)]
@@ -370,6 +373,27 @@ _PCD_TYPES = {("F", 4): "f4", ("F", 8): "f8", ("I", 1): "i1", ("I", 2): "i2", ("
 
 def _read_pcd(data: bytes, path):
     lines, body = _header_lines(data, b"DATA", path, what="PCD")
+    head = _pcd_header(lines, path)
+    meta = _meta_in(lines)
+    fields, counts, n_points, dtype = _pcd_layout(head, path)
+    mode = head["DATA"][0].lower() if head["DATA"] else ""
+    if mode == "binary":
+        need = dtype.itemsize * n_points
+        if len(data) - body < need:
+            raise MapFormatError(f"binary PCD data ends early: {n_points} points need {need} "
+                                 f"bytes, {len(data) - body} found", path=str(path))
+        arr = np.frombuffer(data, dtype=dtype, count=n_points, offset=body)
+        return _xyz_columns(arr), meta
+    if mode == "ascii":
+        rows = data[body:].decode("ascii", errors="replace").splitlines()
+        return _pcd_ascii(rows, fields, counts, n_points, len(lines), path), meta
+    if mode == "binary_compressed":
+        return _pcd_compressed(data, body, dtype, n_points, path), meta
+    raise MapFormatError(f"unknown PCD DATA mode {' '.join(head['DATA'])!r}", path=str(path))
+
+
+def _pcd_header(lines: list[str], path) -> dict[str, list[str]]:
+    """The PCD header's lines by keyword (upper case), its values split."""
     head: dict[str, list[str]] = {}
     for no, line in enumerate(lines, start=1):
         parts = line.split()
@@ -379,7 +403,11 @@ def _read_pcd(data: bytes, path):
         if parts[0].upper() not in ("VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH",
                                     "HEIGHT", "VIEWPOINT", "POINTS", "DATA"):
             raise MapFormatError(f"unknown PCD header line {line!r}", path=str(path), line=no)
-    meta = _meta_in(lines)
+    return head
+
+
+def _pcd_layout(head: dict[str, list[str]], path):
+    """The point record a PCD header describes: (fields, counts, points, numpy dtype)."""
     for key in ("FIELDS", "SIZE", "TYPE", "DATA"):
         if key not in head:
             raise MapFormatError(f"PCD header has no {key} line", path=str(path))
@@ -403,8 +431,13 @@ def _read_pcd(data: bytes, path):
     missing = [a for a in "xyz" if a not in fields]
     if missing:
         raise MapFormatError(f"PCD cloud has no {', '.join(missing)} field", path=str(path))
+    return fields, counts_i, n_points, _pcd_dtype(fields, sizes_i, types, counts_i, path)
+
+
+def _pcd_dtype(fields, sizes, types, counts, path) -> np.dtype:
+    """The numpy record of one point: a field per PCD field, repeated names made unique."""
     dtypes = []
-    for f, s, t, c in zip(fields, sizes_i, types, counts_i, strict=True):
+    for f, s, t, c in zip(fields, sizes, types, counts, strict=True):
         key = (t.upper(), s)
         if key not in _PCD_TYPES or not 1 <= c <= _MAX_FIELD_COUNT:
             raise MapFormatError(f"unsupported PCD field {f!r}: TYPE {t} SIZE {s} COUNT {c}",
@@ -422,48 +455,40 @@ def _read_pcd(data: bytes, path):
         seen[d[0]] = k + 1
         uniq.append((d[0] if k == 0 else f"{d[0]}__{k}",) + tuple(d[1:]))
     try:
-        dtype = np.dtype(uniq)
+        return np.dtype(uniq)
     except (ValueError, TypeError, OverflowError):
         raise MapFormatError("PCD FIELDS, SIZE, TYPE and COUNT do not describe a valid point "
                              "layout", path=str(path)) from None
-    mode = head["DATA"][0].lower() if head["DATA"] else ""
-    if mode == "binary":
-        need = dtype.itemsize * n_points
-        if len(data) - body < need:
-            raise MapFormatError(f"binary PCD data ends early: {n_points} points need {need} "
-                                 f"bytes, {len(data) - body} found", path=str(path))
-        arr = np.frombuffer(data, dtype=dtype, count=n_points, offset=body)
-        return _xyz_columns(arr), meta
-    if mode == "ascii":
-        col = {}
-        width = 0
-        for f, c in zip(fields, counts_i, strict=True):
-            if f in ("x", "y", "z"):
-                col[f] = width
-            width += c
-        rows = data[body:].decode("ascii", errors="replace").splitlines()
-        xyz = [col[a] for a in "xyz"]
-        pts = _ascii_table(rows[:n_points], width, xyz) if len(rows) >= n_points else None
-        if pts is not None:  # no blank line among them: numpy speed
-            return pts, meta
-        rows = [(i, r) for i, r in enumerate(rows) if r.strip()]
-        if len(rows) < n_points:
-            raise MapFormatError(f"PCD data ends early: {n_points} points announced, "
-                                 f"{len(rows)} lines found", path=str(path))
-        pts = np.empty((n_points, 3))
-        for k, (i, r) in enumerate(rows[:n_points]):
-            parts = r.split()
-            try:
-                if len(parts) < width:
-                    raise ValueError
-                pts[k] = [float(parts[col[a]]) for a in "xyz"]
-            except ValueError:
-                raise MapFormatError(f"expected {width} numbers on a point line, got {r!r}",
-                                     path=str(path), line=len(lines) + i + 1) from None
-        return pts, meta
-    if mode == "binary_compressed":
-        return _pcd_compressed(data, body, dtype, n_points, path), meta
-    raise MapFormatError(f"unknown PCD DATA mode {' '.join(head['DATA'])!r}", path=str(path))
+
+
+def _pcd_ascii(rows: list[str], fields, counts, n_points: int, header_lines: int,
+               path) -> np.ndarray:
+    """The x, y, z columns of ``DATA ascii`` point lines ``rows`` (blank lines skipped)."""
+    col = {}
+    width = 0
+    for f, c in zip(fields, counts, strict=True):
+        if f in ("x", "y", "z"):
+            col[f] = width
+        width += c
+    xyz = [col[a] for a in "xyz"]
+    pts = _ascii_table(rows[:n_points], width, xyz) if len(rows) >= n_points else None
+    if pts is not None:  # no blank line among them: numpy speed
+        return pts
+    rows = [(i, r) for i, r in enumerate(rows) if r.strip()]
+    if len(rows) < n_points:
+        raise MapFormatError(f"PCD data ends early: {n_points} points announced, "
+                             f"{len(rows)} lines found", path=str(path))
+    pts = np.empty((n_points, 3))
+    for k, (i, r) in enumerate(rows[:n_points]):
+        parts = r.split()
+        try:
+            if len(parts) < width:
+                raise ValueError
+            pts[k] = [float(parts[col[a]]) for a in "xyz"]
+        except ValueError:
+            raise MapFormatError(f"expected {width} numbers on a point line, got {r!r}",
+                                 path=str(path), line=header_lines + i + 1) from None
+    return pts
 
 
 def _pcd_compressed(data: bytes, body: int, dtype, n_points: int, path) -> np.ndarray:

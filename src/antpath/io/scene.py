@@ -183,8 +183,18 @@ def _metre_box(lo_m, hi_m, origin, cell):
 
 def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
     """Parse the text of a TOML scene; errors name ``path`` and the line."""
+    data = _load_toml(text, path)
+    _check_keys(data, text, path)
+    shape, cell, origin = _scene_placement(data, text, path)
+    occ = _scene_occupancy(data, text, path, shape, cell, np.asarray(origin))
+    grid = VoxelGrid(occ, cell_size=cell, origin=origin,
+                     name=str(data.get("name", name)))
+    return Scene(grid, str(data.get("description", "")), _scene_pairs(data, text, path, grid))
+
+
+def _load_toml(text: str, path: str) -> dict:
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         m = re.search(r"at line (\d+)", msg)
@@ -196,26 +206,32 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         raise MapFormatError("invalid TOML: an integer has too many digits",
                              path=path) from None
 
-    def fail(msg, line=None):
-        raise MapFormatError(msg, path=path, line=line)
 
-    def check_keys(table, allowed, where, line=None):
+def _check_keys(data: dict, text: str, path: str) -> None:
+    """Refuse a key the scene format does not know, at its line."""
+
+    def check(table, allowed, where, line=None):
         if isinstance(table, dict):
             unknown = [k for k in table if k not in allowed]
             if unknown:
-                fail(f"{where}: unknown key {unknown[0]!r} (known: {', '.join(allowed)})",
-                     line if line is not None else _line_of_key(text, unknown[0]))
+                raise MapFormatError(
+                    f"{where}: unknown key {unknown[0]!r} (known: {', '.join(allowed)})",
+                    path=path, line=line if line is not None else _line_of_key(text, unknown[0]))
 
-    check_keys(data, _TOP_KEYS, "scene")
-    check_keys(data.get("grid"), _GRID_KEYS, "[grid]")
+    check(data, _TOP_KEYS, "scene")
+    check(data.get("grid"), _GRID_KEYS, "[grid]")
     for name_, allowed in (("box", _BOX_KEYS), ("pair", _PAIR_KEYS)):
         tables = data.get(name_, [])
         for i, t in enumerate(tables if isinstance(tables, list) else []):
-            check_keys(t, allowed, f"{name_} {i + 1}", _line_of(text, name_, i))
+            check(t, allowed, f"{name_} {i + 1}", _line_of(text, name_, i))
 
+
+def _scene_placement(data: dict, text: str, path: str):
+    """The ``[grid]`` table: (shape, cell size, origin), checked."""
     grid_t = data.get("grid")
     if not isinstance(grid_t, dict) or "size" not in grid_t:
-        fail("missing [grid] table with size = [nx, ny, nz]", _line_of_key(text, "size"))
+        raise MapFormatError("missing [grid] table with size = [nx, ny, nz]", path=path,
+                             line=_line_of_key(text, "size"))
     gl = _line_of_key(text, "size")
     try:
         shape = _vec(grid_t["size"], 3, "grid size", int)
@@ -231,47 +247,27 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         origin = _vec(grid_t.get("origin", [0.0, 0.0, 0.0]), 3, "origin")
         check_placement(shape, cell, origin)
     except (ValueError, TypeError, OverflowError) as exc:
-        fail(str(exc), gl)
+        raise MapFormatError(str(exc), path=path, line=gl) from None
     check_grid_shape(shape, path=path, line=gl)
-    occ = np.zeros(shape, dtype=bool)
-    org = np.asarray(origin)
+    return shape, cell, origin
 
+
+def _scene_occupancy(data: dict, text: str, path: str, shape, cell: float,
+                     org: np.ndarray) -> np.ndarray:
+    """The occupancy the ``[[box]]`` tables and ``occupied_cells`` fill."""
+    occ = np.zeros(shape, dtype=bool)
     boxes = data.get("box", [])
     if not isinstance(boxes, list):
-        fail("'box' must be an array of tables [[box]]", _line_of_key(text, "box"))
+        raise MapFormatError("'box' must be an array of tables [[box]]", path=path,
+                             line=_line_of_key(text, "box"))
     for i, b in enumerate(boxes):
-        line = _line_of(text, "box", i)
         label = f"box {i + 1}" + (f" ({b['name']!r})" if isinstance(b, dict) and "name" in b
                                   else "")
         try:
-            if not isinstance(b, dict):
-                raise ValueError("must be a table")
-            has_cells = "from" in b or "to" in b
-            if has_cells and ("from_m" in b or "to_m" in b):
-                raise ValueError("give corners in cells (from/to) or in metres "
-                                 "(from_m/to_m), not both")
-            if has_cells:
-                lo = _vec(b.get("from"), 3, "from", int)
-                hi = _vec(b.get("to"), 3, "to", int)
-                lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-                if np.any(lo < 0) or np.any(hi >= np.asarray(shape)):
-                    raise ValueError(f"cells {lo.tolist()}..{hi.tolist()} reach outside the "
-                                     f"{'x'.join(map(str, shape))} grid")
-            elif "from_m" in b or "to_m" in b:
-                a, z = _metre_box(_vec(b.get("from_m"), 3, "from_m"),
-                                  _vec(b.get("to_m"), 3, "to_m"), org, cell)
-                # every cell the box overlaps with positive volume, clipped to the grid in
-                # floating point first: a far corner never reaches an integer cast (which
-                # would wrap it onto cells inside the grid)
-                size = np.asarray(shape, dtype=float)
-                if np.any(z <= 0) or np.any(a >= size):
-                    raise ValueError("lies entirely outside the grid")
-                lo = np.floor(np.clip(a, 0.0, size)).astype(np.int64)
-                hi = np.ceil(np.clip(z, 0.0, size)).astype(np.int64) - 1
-            else:
-                raise ValueError("needs from/to (cells) or from_m/to_m (metres)")
+            lo, hi = _box_cells(b, shape, org, cell)
         except (ValueError, TypeError) as exc:
-            fail(f"{label}: {exc}", line)
+            raise MapFormatError(f"{label}: {exc}", path=path,
+                                 line=_line_of(text, "box", i)) from None
         occ[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1, lo[2]:hi[2] + 1] = True
 
     numbers = data.get("occupied_cells", [])
@@ -279,45 +275,83 @@ def parse_scene(text: str, *, path: str = "<scene>", name: str = "") -> Scene:
         line = _line_of_key(text, "occupied_cells")
         if not isinstance(numbers, list) or not all(
                 isinstance(n, int) and not isinstance(n, bool) for n in numbers):
-            fail("occupied_cells must be a list of integer cell numbers", line)
+            raise MapFormatError("occupied_cells must be a list of integer cell numbers",
+                                 path=path, line=line)
         try:
             extra = VoxelGrid.from_occupied_numbers(shape, numbers).occupancy
         except AntpathError as exc:
-            fail(f"occupied_cells: {exc}", line)
+            raise MapFormatError(f"occupied_cells: {exc}", path=path, line=line) from None
         occ |= extra
+    return occ
 
-    grid = VoxelGrid(occ, cell_size=cell, origin=origin,
-                     name=str(data.get("name", name)))
+
+def _box_cells(b, shape, org: np.ndarray, cell: float):
+    """The first and last cell (inclusive) a ``[[box]]`` covers; ValueError if it cannot."""
+    if not isinstance(b, dict):
+        raise ValueError("must be a table")
+    has_cells = "from" in b or "to" in b
+    if has_cells and ("from_m" in b or "to_m" in b):
+        raise ValueError("give corners in cells (from/to) or in metres "
+                         "(from_m/to_m), not both")
+    if has_cells:
+        lo = _vec(b.get("from"), 3, "from", int)
+        hi = _vec(b.get("to"), 3, "to", int)
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        if np.any(lo < 0) or np.any(hi >= np.asarray(shape)):
+            raise ValueError(f"cells {lo.tolist()}..{hi.tolist()} reach outside the "
+                             f"{'x'.join(map(str, shape))} grid")
+        return lo, hi
+    if "from_m" in b or "to_m" in b:
+        a, z = _metre_box(_vec(b.get("from_m"), 3, "from_m"),
+                          _vec(b.get("to_m"), 3, "to_m"), org, cell)
+        # every cell the box overlaps with positive volume, clipped to the grid in
+        # floating point first: a far corner never reaches an integer cast (which
+        # would wrap it onto cells inside the grid)
+        size = np.asarray(shape, dtype=float)
+        if np.any(z <= 0) or np.any(a >= size):
+            raise ValueError("lies entirely outside the grid")
+        lo = np.floor(np.clip(a, 0.0, size)).astype(np.int64)
+        hi = np.ceil(np.clip(z, 0.0, size)).astype(np.int64) - 1
+        return lo, hi
+    raise ValueError("needs from/to (cells) or from_m/to_m (metres)")
+
+
+def _scene_pairs(data: dict, text: str, path: str, grid: VoxelGrid) -> dict:
+    """The ``[[pair]]`` tables: name -> (start cell, goal cell)."""
     pairs = {}
     pair_list = data.get("pair", [])
     if not isinstance(pair_list, list):
-        fail("'pair' must be an array of tables [[pair]]", _line_of_key(text, "pair"))
+        raise MapFormatError("'pair' must be an array of tables [[pair]]", path=path,
+                             line=_line_of_key(text, "pair"))
     for i, p in enumerate(pair_list):
         line = _line_of(text, "pair", i)
         try:
             if not isinstance(p, dict):
                 raise ValueError("must be a table")
             pname = str(p.get("name", f"pair{i + 1}"))
-            ends = []
-            for end in ("start", "goal"):
-                if f"{end}_cell" in p:
-                    num = p[f"{end}_cell"]
-                    if not isinstance(num, int) or isinstance(num, bool):
-                        raise ValueError(f"{end}_cell must be an integer cell number")
-                    ends.append(grid.number_to_cell(num))
-                elif end in p:
-                    c = tuple(_vec(p[end], 3, end, int))
-                    if not grid.contains(c):
-                        raise ValueError(f"{end} {c} is outside the grid")
-                    ends.append(c)
-                else:
-                    raise ValueError(f"needs {end} = [x, y, z] or {end}_cell = N")
+            ends = [_pair_end(p, end, grid) for end in ("start", "goal")]
         except (ValueError, TypeError, AntpathError) as exc:
-            fail(f"pair {i + 1}: {exc}", line)
+            raise MapFormatError(f"pair {i + 1}: {exc}", path=path, line=line) from None
         if pname in pairs:
-            fail(f"pair {i + 1}: the name {pname!r} is used twice", line)
+            raise MapFormatError(f"pair {i + 1}: the name {pname!r} is used twice", path=path,
+                                 line=line)
         pairs[pname] = (ends[0], ends[1])
-    return Scene(grid, str(data.get("description", "")), pairs)
+    return pairs
+
+
+def _pair_end(p: dict, end: str, grid: VoxelGrid) -> tuple:
+    """A pair's ``start`` or ``goal`` cell, given as ``[x, y, z]`` or as a cell number."""
+    if f"{end}_cell" in p:
+        num = p[f"{end}_cell"]
+        if not isinstance(num, int) or isinstance(num, bool):
+            raise ValueError(f"{end}_cell must be an integer cell number")
+        return grid.number_to_cell(num)
+    if end in p:
+        c = tuple(_vec(p[end], 3, end, int))
+        if not grid.contains(c):
+            raise ValueError(f"{end} {c} is outside the grid")
+        return c
+    raise ValueError(f"needs {end} = [x, y, z] or {end}_cell = N")
 
 
 def read_scene(path) -> Scene:

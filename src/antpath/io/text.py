@@ -3,7 +3,8 @@
 Every text file a command reads besides a map -- waypoints, TSPLIB instances, study specs
 -- goes through :func:`read_text_limited`: it reads in chunks and stops one byte past the
 limit, so memory never grows past it, and it reads a FIFO or a process substitution
-(``--waypoints <(…)``) like a file (it waits for the writer, as ``cat`` does).
+(``--waypoints <(…)``) like a file (it waits for the writer, as ``cat`` does).  A text
+map (and a waypoint file read back) is read whole by :func:`read_text_file`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from pathlib import Path
 
 from ..errors import MapFormatError
 
-__all__ = ["read_text_limited", "size_text"]
+__all__ = ["read_text_file", "read_text_limited", "size_text"]
 
 _CHUNK = 1 << 20
 
@@ -58,3 +59,19 @@ def read_text_limited(path, *, limit: int, what: str) -> str:
         line = data.count(b"\n", 0, exc.start) + 1
         raise MapFormatError(f"not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x})",
                              path=str(p), line=line) from None
+
+
+def read_text_file(path) -> str:
+    """The UTF-8 text of a map file, read whole; a missing, unreadable or binary file is a
+    one-line MapFormatError naming it."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MapFormatError("no such file", path=str(path)) from None
+    except IsADirectoryError:
+        raise MapFormatError("is a folder, not a file", path=str(path)) from None
+    except UnicodeDecodeError:
+        raise MapFormatError("not a text file", path=str(path)) from None
+    except OSError as exc:
+        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None

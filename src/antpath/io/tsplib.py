@@ -174,18 +174,10 @@ def _explicit_matrix(fmt: str, values: np.ndarray, n: int, fail) -> np.ndarray:
     return _checked(m, n, fail, what)
 
 
-def parse_tsplib(text: str, *, path: str | None = None,
-                 max_dimension: int | None = None) -> TsplibInstance:
-    """Parse the text of a TSPLIB ``.tsp``/``.atsp`` file (see the module docstring).
-
-    ``max_dimension`` lowers the largest DIMENSION accepted (say, to what this machine's
-    memory can order); the message then says so.
-    """
-    def fail(msg, line=None):
-        raise MapFormatError(msg, path=path, line=line)
-
+def _read_entries(lines: list[str], fail):
+    """The ``KEY : value`` entries, the node coordinates by id and the edge weights in file
+    order, of a TSPLIB file's ``lines``."""
     spec: dict[str, str] = {}
-    lines = text.splitlines()
     i = 0
     coords: dict[int, tuple[float, ...]] = {}
     weights: list[float] = []
@@ -205,38 +197,58 @@ def parse_tsplib(text: str, *, path: str | None = None,
                                or ":" in lines[i]):
                     break
                 i += 1
-            body = lines[start:i]
             if key == "NODE_COORD_SECTION":
-                for j, line in enumerate(body, start + 1):
-                    tok = line.split()
-                    if not tok:
-                        continue
-                    try:
-                        node = int(tok[0])
-                        xyz = tuple(float(t) for t in tok[1:])
-                    except ValueError:
-                        fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
-                    if len(xyz) not in (2, 3) or not all(map(math.isfinite, xyz)):
-                        fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
-                    if node in coords:
-                        fail(f"NODE_COORD_SECTION: node {node} is listed twice", j)
-                    if coords and len(xyz) != len(next(iter(coords.values()))):
-                        fail(f"NODE_COORD_SECTION: node {node} has {len(xyz)} coordinates, "
-                             f"node {next(iter(coords))} {len(next(iter(coords.values())))}",
-                             j)
-                    coords[node] = xyz
+                _read_coords(lines[start:i], start + 1, coords, fail)
             elif key == "EDGE_WEIGHT_SECTION":
-                for j, line in enumerate(body, start + 1):
-                    try:
-                        weights.extend(float(t) for t in line.split())
-                    except ValueError:
-                        fail(f"EDGE_WEIGHT_SECTION: expected numbers, got {line.strip()!r}",
-                             j)
+                _read_weights(lines[start:i], start + 1, weights, fail)
             continue
         if ":" not in raw:
             fail(f"expected 'KEY : value' or a section name, got {raw!r}", i)
         spec[key] = raw.split(":", 1)[1].strip()
+    return spec, coords, weights
 
+
+def _read_coords(body: list[str], first_line: int, coords: dict, fail) -> None:
+    """Add a ``NODE_COORD_SECTION``'s ``id x y [z]`` lines to ``coords``."""
+    for j, line in enumerate(body, first_line):
+        tok = line.split()
+        if not tok:
+            continue
+        try:
+            node = int(tok[0])
+            xyz = tuple(float(t) for t in tok[1:])
+        except ValueError:
+            fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
+        if len(xyz) not in (2, 3) or not all(map(math.isfinite, xyz)):
+            fail(f"NODE_COORD_SECTION: expected 'id x y', got {line.strip()!r}", j)
+        if node in coords:
+            fail(f"NODE_COORD_SECTION: node {node} is listed twice", j)
+        if coords and len(xyz) != len(next(iter(coords.values()))):
+            fail(f"NODE_COORD_SECTION: node {node} has {len(xyz)} coordinates, "
+                 f"node {next(iter(coords))} {len(next(iter(coords.values())))}", j)
+        coords[node] = xyz
+
+
+def _read_weights(body: list[str], first_line: int, weights: list, fail) -> None:
+    """Add an ``EDGE_WEIGHT_SECTION``'s numbers to ``weights``."""
+    for j, line in enumerate(body, first_line):
+        try:
+            weights.extend(float(t) for t in line.split())
+        except ValueError:
+            fail(f"EDGE_WEIGHT_SECTION: expected numbers, got {line.strip()!r}", j)
+
+
+def parse_tsplib(text: str, *, path: str | None = None,
+                 max_dimension: int | None = None) -> TsplibInstance:
+    """Parse the text of a TSPLIB ``.tsp``/``.atsp`` file (see the module docstring).
+
+    ``max_dimension`` lowers the largest DIMENSION accepted (say, to what this machine's
+    memory can order); the message then says so.
+    """
+    def fail(msg, line=None):
+        raise MapFormatError(msg, path=path, line=line)
+
+    spec, coords, weights = _read_entries(text.splitlines(), fail)
     kind = spec.get("TYPE", "TSP").split()[0].upper() if spec.get("TYPE") else "TSP"
     if kind not in ("TSP", "ATSP"):
         fail(f"TYPE {kind} is not a travelling-salesman instance (TSP or ATSP)")

@@ -50,15 +50,21 @@ def evaluate_claims(data: dict) -> list[dict]:
     variants = data["config"]["variants"]
     mod = variants[0]
     others = variants[1:]
-    claims = []
     # the modified algorithm's records against each other's, case by case
     pairs = []
     for case in ("case1", "case2"):
         if case in data["studies"]:
             vs = data["studies"][case]["variants"]
             pairs += [(case, o, vs[mod], vs[o]) for o in others]
+    claims = [_premature_convergence(pairs, mod), _convergence_speed(pairs, mod),
+              _time_claim(pairs, mod)]
+    if "case2" in data["studies"] and "case2_k0" in data["studies"]:
+        claims.append(_climb_weight_claim(data["studies"], mod))
+    return claims
 
-    # 1. premature convergence: the modified algorithm is trapped in suboptimal paths less
+
+def _premature_convergence(pairs: list, mod: str) -> dict:
+    """Claim 1: the modified algorithm is trapped in suboptimal paths less often."""
     rows = []
     for case, o, mine, theirs in pairs:
         a, b = mine["summary"], theirs["summary"]
@@ -67,16 +73,18 @@ def evaluate_claims(data: dict) -> list[dict]:
                      "other": b["success_rate"], "p": p,
                      "verdict": _tested(a["success_rate"] > b["success_rate"],
                                         a["success_rate"] < b["success_rate"], p)})
-    claims.append(_verdict(
+    return _verdict(
         "premature_convergence",
         "The modified algorithm avoids premature convergence (being trapped in a local "
         "optimum) better than the traditional algorithm (§3.3, §5).",
         "share of runs that end on the exact optimum", rows,
         lambda r: f"{r['case']}: {mod} {fmt_pct(r['modified'])} vs {r['against']} "
-                  f"{fmt_pct(r['other'])} (Fisher {fmt_p(r['p'])})"))
+                  f"{fmt_pct(r['other'])} (Fisher {fmt_p(r['p'])})")
 
-    # 2. speed: the modified algorithm reaches the optimum in fewer iterations; a run
-    # that never reaches it counts as M + 1 (censored), so failures are not dropped
+
+def _convergence_speed(pairs: list, mod: str) -> dict:
+    """Claim 2: the modified algorithm reaches the optimum in fewer iterations; a run that
+    never reaches it counts as M + 1 (censored), so failures are not dropped."""
     rows = []
     for case, o, mine, theirs in pairs:
         a_it = _iterations_to_optimum(mine["runs"])
@@ -87,7 +95,7 @@ def evaluate_claims(data: dict) -> list[dict]:
                      "other": float(np.median(b_it)), "mean_modified": mean_a,
                      "mean_other": mean_b, "p": p,
                      "verdict": _tested(mean_a < mean_b, mean_a > mean_b, p)})
-    claims.append(_verdict(
+    return _verdict(
         "convergence_speed",
         "The modified algorithm converges faster: it finds the optimal path in fewer "
         "iterations (§3.3: 'convergence speed is improved').",
@@ -96,9 +104,11 @@ def evaluate_claims(data: dict) -> list[dict]:
         rows,
         lambda r: f"{r['case']}: {mod} {fmt_num(r['modified'])} ({r['mean_modified']:.1f}) vs "
                   f"{r['against']} {fmt_num(r['other'])} ({r['mean_other']:.1f}) "
-                  f"(Mann-Whitney {fmt_p(r['p'])})"))
+                  f"(Mann-Whitney {fmt_p(r['p'])})")
 
-    # 3. time: "good solution in much less time" (§5): wall time until the optimum
+
+def _time_claim(pairs: list, mod: str) -> dict:
+    """Claim 3: "good solution in much less time" (§5): wall time until the optimum."""
     rows = []
     for case, o, mine, theirs in pairs:
         a_t = _time_to_optimum(mine["runs"])
@@ -110,7 +120,7 @@ def evaluate_claims(data: dict) -> list[dict]:
                      "run_other": theirs["summary"]["time_mean_s"],
                      # "much less": at most half, and a test that tells the two apart
                      "verdict": _tested(ta <= 0.5 * tb, ta > tb, p)})
-    claims.append(_verdict(
+    return _verdict(
         "time",
         "The modified algorithm produces a good solution in much less time (§5).",
         "median wall time until a run first holds the exact optimum (a whole run if "
@@ -118,31 +128,32 @@ def evaluate_claims(data: dict) -> list[dict]:
         rows,
         lambda r: f"{r['case']}: {mod} {fmt_ms(r['modified'])} vs {r['against']} "
                   f"{fmt_ms(r['other'])} (Mann-Whitney {fmt_p(r['p'])}); whole run "
-                  f"{fmt_ms(r['run_modified'])} vs {fmt_ms(r['run_other'])}"))
+                  f"{fmt_ms(r['run_modified'])} vs {fmt_ms(r['run_other'])}")
 
-    # 4. the climb weight: case 2 bypasses horizontally with k = 1, climbs with k = 0
-    if "case2" in data["studies"] and "case2_k0" in data["studies"]:
-        s1, s0 = data["studies"]["case2"], data["studies"]["case2_k0"]
-        a1 = s1["variants"][mod]["summary"]
-        a0 = s0["variants"][mod]["summary"]
-        flat1 = a1["flat_runs"] / a1["runs"]
-        climb0 = 1 - a0["flat_runs"] / a0["runs"]
-        exact_ok = s1["optimum"]["flat"] and not s0["optimum"]["flat"]
-        verdict = ("agrees" if exact_ok and flat1 >= 0.5 and climb0 >= 0.5 else
-                   "disagrees" if not s1["optimum"]["flat"] or flat1 < 0.5 else "partly")
-        rows = [{"case": "case2", "verdict": verdict, "flat_k1": flat1, "climb_k0": climb0,
-                 "exact_flat_k1": s1["optimum"]["flat"],
-                 "exact_flat_k0": s0["optimum"]["flat"]}]
-        claims.append(_verdict(
-            "climb_weight",
-            "With the climb weight (k = 1) the UAV bypasses the obstacles horizontally; the "
-            "whole path of case 2 stays at one height (Fig. 7).",
-            "share of runs whose whole path stays at the start's height", rows,
-            lambda r: f"case 2, {mod}: {fmt_pct(r['flat_k1'])} of runs stay on the floor at "
-                      f"k = 1; {fmt_pct(r['climb_k0'])} climb at k = 0; the exact optimum is "
-                      f"{'flat' if r['exact_flat_k1'] else 'not flat'} at k = 1 and "
-                      f"{'flat' if r['exact_flat_k0'] else 'climbs'} at k = 0"))
-    return claims
+
+def _climb_weight_claim(studies: dict, mod: str) -> dict:
+    """Claim 4, the climb weight: case 2 bypasses horizontally with k = 1, climbs with
+    k = 0."""
+    s1, s0 = studies["case2"], studies["case2_k0"]
+    a1 = s1["variants"][mod]["summary"]
+    a0 = s0["variants"][mod]["summary"]
+    flat1 = a1["flat_runs"] / a1["runs"]
+    climb0 = 1 - a0["flat_runs"] / a0["runs"]
+    exact_ok = s1["optimum"]["flat"] and not s0["optimum"]["flat"]
+    verdict = ("agrees" if exact_ok and flat1 >= 0.5 and climb0 >= 0.5 else
+               "disagrees" if not s1["optimum"]["flat"] or flat1 < 0.5 else "partly")
+    rows = [{"case": "case2", "verdict": verdict, "flat_k1": flat1, "climb_k0": climb0,
+             "exact_flat_k1": s1["optimum"]["flat"],
+             "exact_flat_k0": s0["optimum"]["flat"]}]
+    return _verdict(
+        "climb_weight",
+        "With the climb weight (k = 1) the UAV bypasses the obstacles horizontally; the "
+        "whole path of case 2 stays at one height (Fig. 7).",
+        "share of runs whose whole path stays at the start's height", rows,
+        lambda r: f"case 2, {mod}: {fmt_pct(r['flat_k1'])} of runs stay on the floor at "
+                  f"k = 1; {fmt_pct(r['climb_k0'])} climb at k = 0; the exact optimum is "
+                  f"{'flat' if r['exact_flat_k1'] else 'not flat'} at k = 1 and "
+                  f"{'flat' if r['exact_flat_k0'] else 'climbs'} at k = 0")
 
 
 def _iterations_to_optimum(runs: Sequence[dict]) -> list[float]:

@@ -103,7 +103,9 @@ def _surface_cells(occ: np.ndarray) -> np.ndarray:
     return np.argwhere(occ & ~inner)
 
 
-def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
+def draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
+    """Draw the occupied cells on 3D axes ``ax``: one polygon per voxel, or their centres as
+    points past :data:`MAX_VOXELS` (shared by the path and tour figures)."""
     occ = grid.occupancy
     if not occ.any():
         return
@@ -128,7 +130,8 @@ def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
         poly.set_gid("obstacles")
 
 
-def _set_equal_3d(ax, grid: VoxelGrid) -> None:
+def set_equal_3d(ax, grid: VoxelGrid) -> None:
+    """Limit 3D axes ``ax`` to the grid, with one metre as long on every axis."""
     ex, ey, ez = _grid_edges(grid)
     ax.set_xlim(ex[0], ex[-1])
     ax.set_ylim(ey[0], ey[-1])
@@ -199,7 +202,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
     # obstacle cloud a depth-sorted path disappears
     ax = fig.add_subplot(projection="3d", computed_zorder=False)
     if obstacles:
-        _draw_obstacles_3d(ax, grid, obstacle_alpha)
+        draw_obstacles_3d(ax, grid, obstacle_alpha)
     big = max(grid.shape) > MAX_VISIBLE_CELLS
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
@@ -210,7 +213,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
         else:
             ax.plot([], [], [], color=color, gid=f"path:{name}", label=_describe(r))
     _endpoint_markers(ax, grid, rs[0].problem.start, rs[0].problem.goal, three_d=True)
-    _set_equal_3d(ax, grid)
+    set_equal_3d(ax, grid)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
     if title is None:
@@ -234,8 +237,8 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     if obstacles:
-        _draw_obstacles_3d(ax3, grid, obstacle_alpha)
-    _draw_top(ax2, grid)
+        draw_obstacles_3d(ax3, grid, obstacle_alpha)
+    draw_top(ax2, grid)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
         # offset the lines a little so identical paths remain visible side by side
@@ -252,7 +255,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     p0 = rs[0].problem
     _endpoint_markers(ax3, grid, p0.start, p0.goal, three_d=True)
     _endpoint_markers(ax2, grid, p0.start, p0.goal, three_d=False)
-    _set_equal_3d(ax3, grid)
+    set_equal_3d(ax3, grid)
     ax3.view_init(elev=elev, azim=azim)
     handles, names_ = ax2.get_legend_handles_labels()
     fig.legend(handles, names_, loc="outside lower center", fontsize=8, ncol=3)
@@ -261,7 +264,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     return fig
 
 
-def _draw_top(ax, grid: VoxelGrid) -> None:
+def draw_top(ax, grid: VoxelGrid) -> None:
     """Obstacles seen from above: each column shaded by how many of its cells are occupied."""
     occ = grid.occupancy
     ex, ey, _ = _grid_edges(grid)
@@ -299,7 +302,7 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
     grid = _same_grid(rs)
     fig = Figure(figsize=figsize, layout="constrained")
     ax = fig.add_subplot()
-    _draw_top(ax, grid)
+    draw_top(ax, grid)
     zmax = grid.origin[2] + grid.shape[2] * grid.cell_size
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)

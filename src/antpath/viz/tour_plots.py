@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..result import Result
-from .plot import MAX_VOXELS, _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
+from .plot import MAX_VOXELS, draw_obstacles_3d, draw_top, save_figure, set_equal_3d
 from .style import (
     DEFAULT_FIGURE_FORMATS,
     OBSTACLE_COLOR,
@@ -30,7 +30,7 @@ __all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
 #: grids with more cells than this draw their (few) obstacles face by face: matplotlib's
 #: ``voxels`` walks every cell of the grid in Python (a minute on Moving AI's Simple, 1.5 M
 #: cells of which 512 are occupied); maps with many obstacles are decimated as ``plan``'s
-#: big-map figures are (:func:`antpath.viz.plot._draw_obstacles_3d`)
+#: big-map figures are (:func:`antpath.viz.plot.draw_obstacles_3d`)
 VOXELS_MAX_CELLS = 200_000
 _FACES = [  # (axis, side): the 4 corners of the face of a unit cube, in cell units
     (np.array([[0, 0, 0], [0, 1, 0], [0, 1, 1], [0, 0, 1]]), (-1, 0, 0)),
@@ -49,7 +49,7 @@ def _draw_obstacles(ax, grid, alpha: float) -> None:
     occ = grid.occupancy
     n_occ = int(np.count_nonzero(occ))
     if n_occ == 0 or occ.size <= VOXELS_MAX_CELLS or n_occ > MAX_VOXELS:
-        _draw_obstacles_3d(ax, grid, alpha)
+        draw_obstacles_3d(ax, grid, alpha)
         return
     from matplotlib.colors import to_rgb
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -95,7 +95,7 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     _draw_obstacles(ax3, grid, 0.25)
-    _draw_top(ax2, grid)
+    draw_top(ax2, grid)
     p = flight.path_m
     color = path_color(0)
     label = f"W = {flight.cost:.2f} (L = {flight.length:.2f} m, h = {flight.climb:.2f} m)"
@@ -109,7 +109,7 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
             xyz = tuple(pt) if three_d else tuple(pt[:2])
             t = ax.text(*xyz, f" {text}", fontsize=7, zorder=6)
             t.set_gid(f"stop:{k}")
-    _set_equal_3d(ax3, grid)
+    set_equal_3d(ax3, grid)
     ax3.view_init(elev=elev, azim=azim)
     ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=8)
     ax2.set_title("top view")

@@ -169,37 +169,12 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
         if r.problem.grid is not grid and r.problem.grid != grid:
             raise InvalidParameterError("every result must be planned on the grid shown")
     fig = go.Figure()
-    v, t, factor = display_mesh(grid)
-    blocks = "" if factor == 1 else f", drawn in blocks of {factor}³"
-    fig.add_trace(go.Mesh3d(
-        x=v[:, 0], y=v[:, 1], z=v[:, 2], i=t[:, 0], j=t[:, 1], k=t[:, 2],
-        color=OBSTACLE_COLOR, opacity=obstacle_opacity, flatshading=True,
-        name=f"obstacles ({grid.n_occupied} cells{blocks})", showlegend=True,
-        hoverinfo="skip",
-        lighting={"ambient": 0.6, "diffuse": 0.7}))
+    fig.add_trace(_obstacle_trace(grid, obstacle_opacity))
     for i, (r, name) in enumerate(zip(rs, labels, strict=True)):
-        color = path_color(i)
-        if not r.solved:
-            fig.add_trace(go.Scatter3d(x=[], y=[], z=[], mode="lines",
-                                       name=f"{name}: {r.status}", line={"color": color}))
-            continue
-        p = r.path_m
-        fig.add_trace(go.Scatter3d(
-            x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines+markers",
-            name=f"{name}: W = {r.cost:.3f}", line={"color": color, "width": 6},
-            marker={"size": 3.5, "color": color}, text=_hover_text(r, name),
-            hovertemplate="%{text}<extra></extra>"))
+        fig.add_trace(_path_trace(r, name, path_color(i)))
     if rs:
-        p0 = rs[0].problem
-        for cell, what, color, symbol in ((p0.start, "start", "#2ca02c", "circle"),
-                                          (p0.goal, "goal", "#d62728", "diamond")):
-            pos = grid.cell_to_world(cell)
-            num = grid.cell_to_number(cell)
-            fig.add_trace(go.Scatter3d(
-                x=[pos[0]], y=[pos[1]], z=[pos[2]], mode="markers",
-                name=f"{what} {num}", marker={"size": 8, "color": color, "symbol": symbol},
-                hovertemplate=f"{what}<br>cell {tuple(int(c) for c in cell)}<br>"
-                              f"number {num}<extra></extra>"))
+        for trace in _end_markers(grid, rs[0].problem):
+            fig.add_trace(trace)
     if stops is not None:
         sp = grid.cell_to_world(np.asarray(stops).reshape(-1, 3)).reshape(-1, 3)
         names = [str(t) for t in (stop_labels or range(1, len(sp) + 1))]
@@ -207,6 +182,50 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
             x=sp[:, 0], y=sp[:, 1], z=sp[:, 2], mode="markers+text", text=names,
             name="stops (visiting order)", textposition="top center",
             marker={"size": 5, "color": "#d62728"}, hovertemplate="%{text}<extra></extra>"))
+    _lay_out(fig, grid, title)
+    return fig
+
+
+def _obstacle_trace(grid: VoxelGrid, opacity: float) -> go.Mesh3d:
+    v, t, factor = display_mesh(grid)
+    blocks = "" if factor == 1 else f", drawn in blocks of {factor}³"
+    return go.Mesh3d(
+        x=v[:, 0], y=v[:, 1], z=v[:, 2], i=t[:, 0], j=t[:, 1], k=t[:, 2],
+        color=OBSTACLE_COLOR, opacity=opacity, flatshading=True,
+        name=f"obstacles ({grid.n_occupied} cells{blocks})", showlegend=True,
+        hoverinfo="skip",
+        lighting={"ambient": 0.6, "diffuse": 0.7})
+
+
+def _path_trace(r: Result, name: str, color) -> go.Scatter3d:
+    """One result's line (an empty legend entry naming its status if it is unsolved)."""
+    if not r.solved:
+        return go.Scatter3d(x=[], y=[], z=[], mode="lines", name=f"{name}: {r.status}",
+                            line={"color": color})
+    p = r.path_m
+    return go.Scatter3d(
+        x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="lines+markers",
+        name=f"{name}: W = {r.cost:.3f}", line={"color": color, "width": 6},
+        marker={"size": 3.5, "color": color}, text=_hover_text(r, name),
+        hovertemplate="%{text}<extra></extra>")
+
+
+def _end_markers(grid: VoxelGrid, problem) -> list[go.Scatter3d]:
+    out = []
+    for cell, what, color, symbol in ((problem.start, "start", "#2ca02c", "circle"),
+                                      (problem.goal, "goal", "#d62728", "diamond")):
+        pos = grid.cell_to_world(cell)
+        num = grid.cell_to_number(cell)
+        out.append(go.Scatter3d(
+            x=[pos[0]], y=[pos[1]], z=[pos[2]], mode="markers",
+            name=f"{what} {num}", marker={"size": 8, "color": color, "symbol": symbol},
+            hovertemplate=f"{what}<br>cell {tuple(int(c) for c in cell)}<br>"
+                          f"number {num}<extra></extra>"))
+    return out
+
+
+def _lay_out(fig: go.Figure, grid: VoxelGrid, title: str | None) -> None:
+    """Title, metric axes at one scale, the legend and the obstacle buttons."""
     lo = grid.origin
     hi = grid.origin + np.asarray(grid.shape) * grid.cell_size
     axis = {"showspikes": False}
@@ -228,7 +247,6 @@ def scene_figure(grid: VoxelGrid, results: Result | Sequence[Result] = (), *,
                 {"label": "obstacles off", "method": "restyle",
                  "args": [{"visible": "legendonly"}, [0]]},
             ]}])
-    return fig
 
 
 def write_html(fig: go.Figure, path) -> Path:
