@@ -35,8 +35,7 @@ from .atomic import atomic_write
 from .pointcloud import check_resolution, check_size
 from .scene import DeferredScene
 
-__all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap",
-           "octomap_available"]
+__all__ = ["UNKNOWN_MODES", "load_octomap_scene", "read_octomap", "write_octomap"]
 
 UNKNOWN_MODES = ("free", "occupied")
 _HEADERS = {".bt": b"# Octomap OcTree binary file", ".ot": b"# Octomap OcTree file"}
@@ -53,15 +52,6 @@ def _binding():
         raise MapFormatError(f"reading OctoMap files needs the 'pyoctomap' package "
                              f"(pip install pyoctomap): {exc}") from None
     return pyoctomap
-
-
-def octomap_available() -> bool:
-    """Whether the ``pyoctomap`` binding can be imported."""
-    try:
-        _binding()
-    except MapFormatError:  # pragma: no cover
-        return False
-    return True
 
 
 @contextlib.contextmanager
