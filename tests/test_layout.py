@@ -470,7 +470,48 @@ def structure_violations() -> list[Violation]:
 #: branches (Problem/space, the mission pipeline, the records, the kernel state, the test
 #: reorganisation).  The lead empties this list after merging them; an entry that no
 #: longer matches a violation fails test_the_allow_list_is_current.
-KNOWN: set[str] = set()
+KNOWN: set[str] = {
+    # the mission pipeline (cli/plan.py, cli/tour.py): run() becomes argv -> one call -> print
+    "long-function src/antpath/cli/plan.py::run",
+    "long-command src/antpath/cli/plan.py::run",
+    "long-function src/antpath/cli/tour.py::run",
+    "long-command src/antpath/cli/tour.py::run",
+    "private-import src/antpath/cli/tour.py::antpath.cli.plan._home",
+    "private-import src/antpath/cli/tour.py::antpath.cli.plan._modifier_rules",
+    # the kernel state with names (_kernels/run.py, colony/engine.py)
+    "long-function src/antpath/_kernels/run.py::run_colony",
+    "long-function src/antpath/colony/engine.py::_solve",
+    # the space (per-map state: guidance's blocked fields keyed by id(grid))
+    "id-keyed-cache src/antpath/colony/guidance.py::id()",
+    # the old private names: export.py is to import antpath.io.text.read_text_file and
+    # problem.py antpath.grid.cell_index (both public now; the old names are aliases)
+    "private-import src/antpath/export.py::antpath.io.movingai._read_text",
+    "private-import src/antpath/problem.py::antpath.grid._as_index",
+    # the study row's schema written once (study/tasks.py's _row, used by study/engine.py)
+    "private-import src/antpath/study/engine.py::antpath.study.tasks._row",
+    "long-function src/antpath/study/paper.py::run_paper_experiment",
+    # tours (tour/*): plan_tour through the mission pipeline, the tour colony, the legs
+    "long-function src/antpath/tour/api.py::plan_tour",
+    "private-import src/antpath/tour/api.py::antpath.result._plain",
+    "long-function src/antpath/tour/colony.py::solve",
+    "private-import src/antpath/tour/colony.py::antpath.tour.heldkarp._matrix",
+    "long-function src/antpath/tour/leg_search.py::run_jobs",
+    "private-import src/antpath/tour/legs.py::antpath.tour.colony._default_workers",
+    "private-import src/antpath/tour/order.py::antpath.tour.heldkarp._matrix",
+    # dead code and tests by what they test
+    "dead-module src/antpath/colony/local_search.py::antpath.colony.local_search",
+    "review-named tests/test_colony_review.py::test_colony_review.py",
+    "issue-citation tests/test_colony_review.py::module docstring",
+    "issue-citation tests/test_commands_contract.py::module docstring",
+    "issue-citation tests/test_contract.py::module docstring",
+    "issue-citation tests/test_fuzz.py::module docstring",
+    "issue-citation tests/test_fuzz_commands.py::module docstring",
+    "issue-citation tests/test_oracle_sweep.py::module docstring",
+    "issue-citation tests/test_study_contract.py::module docstring",
+    "issue-citation tests/test_tour_input.py::module docstring",
+    "issue-citation tests/test_tour_legs.py::comment",
+    "issue-citation tests/test_tour_legs.py::module docstring",
+}
 
 
 def test_the_structure_check_passes():
