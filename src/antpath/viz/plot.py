@@ -117,9 +117,11 @@ def draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
             cells = cells[np.random.default_rng(0).choice(len(cells), MAX_POINTS,
                                                           replace=False)]
         pts = grid.cell_to_world(cells)
-        size = max(0.5, 2.0 * 150 / max(grid.shape))
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=size, c=OBSTACLE_COLOR,
-                   alpha=min(alpha, 0.25), depthshade=False, gid="obstacles",
+        size = max(1.0, 4.0 * 150 / max(grid.shape))
+        # the darker obstacle colour, shaded by depth, at most half opaque: the fill colour
+        # at a quarter was a pale haze on white (Moving AI Complex)
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=size, c=OBSTACLE_EDGE_COLOR,
+                   alpha=min(1.5 * alpha, 0.5), depthshade=True, gid="obstacles",
                    rasterized=True, linewidths=0)
         return
     ex, ey, ez = _grid_edges(grid)
@@ -264,6 +266,14 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     return fig
 
 
+def _column_colormap():
+    """YlOrBr without its palest quarter: the shading of an obstacle column seen from above."""
+    from matplotlib import colormaps
+    from matplotlib.colors import ListedColormap
+    return ListedColormap(colormaps["YlOrBr"](np.linspace(0.25, 1.0, 256)),
+                          name="obstacle_columns")
+
+
 def draw_top(ax, grid: VoxelGrid) -> None:
     """Obstacles seen from above: each column shaded by how many of its cells are occupied."""
     occ = grid.occupancy
@@ -273,7 +283,11 @@ def draw_top(ax, grid: VoxelGrid) -> None:
     # cell edges and grid lines only where cells are big enough to see; a big map's
     # shading is one raster image (its cells as vector patches make a grey, huge SVG)
     visible = max(grid.shape[0], grid.shape[1]) <= MAX_VISIBLE_CELLS
-    mesh = ax.pcolormesh(ex, ey, masked.T, cmap="YlOrBr", vmin=0, vmax=grid.shape[2],
+    # the scale ends at this map's deepest column, and one occupied cell is already a clear
+    # tan: on Moving AI's maps no column is a tenth of the height, and shaded against the
+    # whole height every obstacle was a near-white smudge
+    deepest = max(1.0, float(levels.max()))
+    mesh = ax.pcolormesh(ex, ey, masked.T, cmap=_column_colormap(), vmin=0, vmax=deepest,
                          edgecolors="#bbbbbb" if visible else "face",
                          linewidth=0.2 if visible else 0.0, rasterized=not visible)
     mesh.set_gid("obstacles")
@@ -313,7 +327,8 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
         ax.plot(p[:, 0], p[:, 1], "-", color=color, lw=2.2, gid=f"path:{name}",
                 label=f"{name}: {_describe(r)}", zorder=3)
         sc = ax.scatter(p[:, 0], p[:, 1], c=p[:, 2], cmap="viridis", vmin=grid.origin[2],
-                        vmax=zmax, s=28, edgecolors=color, zorder=4)
+                        vmax=zmax, s=28 if len(p) <= 60 else 12, edgecolors=color,
+                        linewidths=1.0 if len(p) <= 60 else 0.5, zorder=4)
         sc.set_gid(f"heights:{name}")
         if i == 0:
             cb = fig.colorbar(sc, ax=ax, shrink=0.8, pad=0.01)
@@ -324,7 +339,9 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
                ncol=2)
     if title is None:
         title = f"{grid.name or 'map'}: top view (path points coloured by height z)"
-    ax.set_title(title)
+    # a figure title: the constrained layout keeps it inside the image (an axes title over
+    # an equal-aspect axes and two colour bars was cut by the image's top edge)
+    fig.suptitle(title)
     return fig
 
 

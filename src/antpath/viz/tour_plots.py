@@ -86,12 +86,16 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
     stops : (k, 3) cells
         Where the flight stops, in visiting order.
     labels : sequence of str
-        One label per stop, e.g. ``"1: wp 4"``.
+        One label per stop, e.g. ``"1: wp 4"``: the top view shows it whole, the 3D view
+        the part before ``": "`` (the visiting number).
     """
     grid = flight.problem.grid
     pts = _stops_m(flight, stops)
     labels = [str(s) for s in labels]
     fig = Figure(figsize=figsize, layout="constrained")
+    # the constrained layout does not see a 3D axes' z label: room between the two views
+    # keeps it off the top view's y label
+    fig.get_layout_engine().set(wspace=0.12)
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     _draw_obstacles(ax3, grid, 0.25)
@@ -101,19 +105,36 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
     label = f"W = {flight.cost:.2f} (L = {flight.length:.2f} m, h = {flight.climb:.2f} m)"
     ax3.plot(p[:, 0], p[:, 1], p[:, 2], "-", color=color, lw=2.0, gid="flight", label=label)
     ax2.plot(p[:, 0], p[:, 1], "-", color=color, lw=1.8, gid="flight", label=label)
+    # labels on a pale box, so that they stay readable over obstacles, lines and each other
+    box = {"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none",
+           "alpha": 0.75}
     for ax, three_d in ((ax3, True), (ax2, False)):
         coords = (pts[:, 0], pts[:, 1], pts[:, 2]) if three_d else (pts[:, 0], pts[:, 1])
-        sc = ax.scatter(*coords, s=46, c="#d62728", edgecolors="black", zorder=5)
+        # the markers over the labels: a label never hides another stop
+        sc = ax.scatter(*coords, s=46, c="#d62728", edgecolors="black", zorder=7,
+                        label="stop (visiting order: waypoint)")
         sc.set_gid("stops")
         for k, (pt, text) in enumerate(zip(pts, labels, strict=True)):
-            xyz = tuple(pt) if three_d else tuple(pt[:2])
-            t = ax.text(*xyz, f" {text}", fontsize=7, zorder=6)
+            # beside the marker, not over it (the way back to the start has no label: it
+            # is labelled there already)
+            style = {"fontsize": 8.5, "zorder": 6, "bbox": box if text else None}
+            if three_d:
+                # only the visiting number ("1" of "1: wp 4"): stops far apart in depth
+                # can meet in the projection, and long labels would run into each other
+                lift = np.array([0.0, 0.0, max(0.3, 0.025 * grid.shape[2]) * grid.cell_size])
+                t = ax.text(*(pt + lift), text.split(": ", 1)[0], va="bottom", **style)
+            else:
+                t = ax.annotate(text, tuple(pt[:2]), xytext=(5, 4), textcoords="offset points",
+                                **style)
             t.set_gid(f"stop:{k}")
     set_equal_3d(ax3, grid)
     ax3.view_init(elev=elev, azim=azim)
-    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=8)
+    # below both views, outside them: the constrained layout makes room for it
+    fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", fontsize=9,
+               ncol=2)
     ax2.set_title("top view")
-    fig.suptitle(title or f"{grid.name or 'map'}: tour through {len(set(labels))} stops")
+    n_stops = len({s for s in labels if s})   # the way back to the start is no new stop
+    fig.suptitle(title or f"{grid.name or 'map'}: tour through {n_stops} stops")
     return fig
 
 
