@@ -1,6 +1,8 @@
 """The house's shape, checked: imports run one way (no cycle, function-level imports
-included), no module past 600 lines, a light ``import antpath``, the public API pinned, and
-every docstring example run."""
+included), no module past 600 lines, a light ``import antpath``, the public API pinned,
+every docstring example run; and the structure check -- short functions and commands,
+private names kept private, no dead module, no cache keyed by ``id()``, tests named for
+what they test -- each check fed a bad example so that it can fail."""
 
 from __future__ import annotations
 
