@@ -483,12 +483,9 @@ KNOWN: set[str] = {
     # the kernel state with names (_kernels/run.py, colony/engine.py)
     "long-function src/antpath/_kernels/run.py::run_colony",
     "long-function src/antpath/colony/engine.py::_solve",
-    # the space (per-map state: guidance's blocked fields keyed by id(grid))
-    "id-keyed-cache src/antpath/colony/guidance.py::id()",
-    # the old private names: export.py is to import antpath.io.text.read_text_file and
-    # problem.py antpath.grid.cell_index (both public now; the old names are aliases)
+    # export.py is to import antpath.io.text.read_text_file (public now; io.movingai keeps
+    # _read_text as an alias until then)
     "private-import src/antpath/export.py::antpath.io.movingai._read_text",
-    "private-import src/antpath/problem.py::antpath.grid._as_index",
     # the study row's schema written once (study/tasks.py's _row, used by study/engine.py)
     "private-import src/antpath/study/engine.py::antpath.study.tasks._row",
     "long-function src/antpath/study/paper.py::run_paper_experiment",
@@ -500,19 +497,12 @@ KNOWN: set[str] = {
     "long-function src/antpath/tour/leg_search.py::run_jobs",
     "private-import src/antpath/tour/legs.py::antpath.tour.colony._default_workers",
     "private-import src/antpath/tour/order.py::antpath.tour.heldkarp._matrix",
+    # the flight loop of antpath fly (fly/flight.py, newly merged; its owner splits it)
+    "long-function src/antpath/fly/flight.py::fly",
     # dead code and tests by what they test
     "dead-module src/antpath/colony/local_search.py::antpath.colony.local_search",
     "review-named tests/test_colony_review.py::test_colony_review.py",
     "issue-citation tests/test_colony_review.py::module docstring",
-    "issue-citation tests/test_commands_contract.py::module docstring",
-    "issue-citation tests/test_contract.py::module docstring",
-    "issue-citation tests/test_fuzz.py::module docstring",
-    "issue-citation tests/test_fuzz_commands.py::module docstring",
-    "issue-citation tests/test_oracle_sweep.py::module docstring",
-    "issue-citation tests/test_study_contract.py::module docstring",
-    "issue-citation tests/test_tour_input.py::module docstring",
-    "issue-citation tests/test_tour_legs.py::comment",
-    "issue-citation tests/test_tour_legs.py::module docstring",
 }
 
 
