@@ -103,7 +103,9 @@ def _surface_cells(occ: np.ndarray) -> np.ndarray:
     return np.argwhere(occ & ~inner)
 
 
-def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
+def draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
+    """Draw the occupied cells on 3D axes ``ax``: one polygon per voxel, or their centres as
+    points past :data:`MAX_VOXELS` (shared by the path and tour figures)."""
     occ = grid.occupancy
     if not occ.any():
         return
@@ -115,9 +117,11 @@ def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
             cells = cells[np.random.default_rng(0).choice(len(cells), MAX_POINTS,
                                                           replace=False)]
         pts = grid.cell_to_world(cells)
-        size = max(0.5, 2.0 * 150 / max(grid.shape))
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=size, c=OBSTACLE_COLOR,
-                   alpha=min(alpha, 0.25), depthshade=False, gid="obstacles",
+        size = max(1.0, 4.0 * 150 / max(grid.shape))
+        # the darker obstacle colour, shaded by depth, at most half opaque: the fill colour
+        # at a quarter was a pale haze on white (Moving AI Complex)
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], s=size, c=OBSTACLE_EDGE_COLOR,
+                   alpha=min(1.5 * alpha, 0.5), depthshade=True, gid="obstacles",
                    rasterized=True, linewidths=0)
         return
     ex, ey, ez = _grid_edges(grid)
@@ -128,7 +132,8 @@ def _draw_obstacles_3d(ax, grid: VoxelGrid, alpha: float) -> None:
         poly.set_gid("obstacles")
 
 
-def _set_equal_3d(ax, grid: VoxelGrid) -> None:
+def set_equal_3d(ax, grid: VoxelGrid) -> None:
+    """Limit 3D axes ``ax`` to the grid, with one metre as long on every axis."""
     ex, ey, ez = _grid_edges(grid)
     ax.set_xlim(ex[0], ex[-1])
     ax.set_ylim(ey[0], ey[-1])
@@ -199,7 +204,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
     # obstacle cloud a depth-sorted path disappears
     ax = fig.add_subplot(projection="3d", computed_zorder=False)
     if obstacles:
-        _draw_obstacles_3d(ax, grid, obstacle_alpha)
+        draw_obstacles_3d(ax, grid, obstacle_alpha)
     big = max(grid.shape) > MAX_VISIBLE_CELLS
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
@@ -210,7 +215,7 @@ def plot_path_3d(results, *, labels: Sequence[str] | None = None, title: str | N
         else:
             ax.plot([], [], [], color=color, gid=f"path:{name}", label=_describe(r))
     _endpoint_markers(ax, grid, rs[0].problem.start, rs[0].problem.goal, three_d=True)
-    _set_equal_3d(ax, grid)
+    set_equal_3d(ax, grid)
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
     if title is None:
@@ -234,8 +239,8 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     if obstacles:
-        _draw_obstacles_3d(ax3, grid, obstacle_alpha)
-    _draw_top(ax2, grid)
+        draw_obstacles_3d(ax3, grid, obstacle_alpha)
+    draw_top(ax2, grid)
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
         # offset the lines a little so identical paths remain visible side by side
@@ -252,7 +257,7 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     p0 = rs[0].problem
     _endpoint_markers(ax3, grid, p0.start, p0.goal, three_d=True)
     _endpoint_markers(ax2, grid, p0.start, p0.goal, three_d=False)
-    _set_equal_3d(ax3, grid)
+    set_equal_3d(ax3, grid)
     ax3.view_init(elev=elev, azim=azim)
     handles, names_ = ax2.get_legend_handles_labels()
     fig.legend(handles, names_, loc="outside lower center", fontsize=8, ncol=3)
@@ -261,7 +266,15 @@ def plot_paths(results, *, labels: Sequence[str] | None = None, title: str | Non
     return fig
 
 
-def _draw_top(ax, grid: VoxelGrid) -> None:
+def _column_colormap():
+    """YlOrBr without its palest quarter: the shading of an obstacle column seen from above."""
+    from matplotlib import colormaps
+    from matplotlib.colors import ListedColormap
+    return ListedColormap(colormaps["YlOrBr"](np.linspace(0.25, 1.0, 256)),
+                          name="obstacle_columns")
+
+
+def draw_top(ax, grid: VoxelGrid) -> None:
     """Obstacles seen from above: each column shaded by how many of its cells are occupied."""
     occ = grid.occupancy
     ex, ey, _ = _grid_edges(grid)
@@ -270,7 +283,11 @@ def _draw_top(ax, grid: VoxelGrid) -> None:
     # cell edges and grid lines only where cells are big enough to see; a big map's
     # shading is one raster image (its cells as vector patches make a grey, huge SVG)
     visible = max(grid.shape[0], grid.shape[1]) <= MAX_VISIBLE_CELLS
-    mesh = ax.pcolormesh(ex, ey, masked.T, cmap="YlOrBr", vmin=0, vmax=grid.shape[2],
+    # the scale ends at this map's deepest column, and one occupied cell is already a clear
+    # tan: on Moving AI's maps no column is a tenth of the height, and shaded against the
+    # whole height every obstacle was a near-white smudge
+    deepest = max(1.0, float(levels.max()))
+    mesh = ax.pcolormesh(ex, ey, masked.T, cmap=_column_colormap(), vmin=0, vmax=deepest,
                          edgecolors="#bbbbbb" if visible else "face",
                          linewidth=0.2 if visible else 0.0, rasterized=not visible)
     mesh.set_gid("obstacles")
@@ -299,7 +316,7 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
     grid = _same_grid(rs)
     fig = Figure(figsize=figsize, layout="constrained")
     ax = fig.add_subplot()
-    _draw_top(ax, grid)
+    draw_top(ax, grid)
     zmax = grid.origin[2] + grid.shape[2] * grid.cell_size
     for i, (r, name) in enumerate(zip(rs, names, strict=True)):
         color = path_color(i)
@@ -310,7 +327,8 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
         ax.plot(p[:, 0], p[:, 1], "-", color=color, lw=2.2, gid=f"path:{name}",
                 label=f"{name}: {_describe(r)}", zorder=3)
         sc = ax.scatter(p[:, 0], p[:, 1], c=p[:, 2], cmap="viridis", vmin=grid.origin[2],
-                        vmax=zmax, s=28, edgecolors=color, zorder=4)
+                        vmax=zmax, s=28 if len(p) <= 60 else 12, edgecolors=color,
+                        linewidths=1.0 if len(p) <= 60 else 0.5, zorder=4)
         sc.set_gid(f"heights:{name}")
         if i == 0:
             cb = fig.colorbar(sc, ax=ax, shrink=0.8, pad=0.01)
@@ -321,7 +339,9 @@ def plot_top_view(results, *, labels: Sequence[str] | None = None,
                ncol=2)
     if title is None:
         title = f"{grid.name or 'map'}: top view (path points coloured by height z)"
-    ax.set_title(title)
+    # a figure title: the constrained layout keeps it inside the image (an axes title over
+    # an equal-aspect axes and two colour bars was cut by the image's top edge)
+    fig.suptitle(title)
     return fig
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..result import Result
-from .plot import MAX_VOXELS, _draw_obstacles_3d, _draw_top, _set_equal_3d, save_figure
+from .plot import MAX_VOXELS, draw_obstacles_3d, draw_top, save_figure, set_equal_3d
 from .style import (
     DEFAULT_FIGURE_FORMATS,
     OBSTACLE_COLOR,
@@ -30,7 +30,7 @@ __all__ = ["plot_tour", "plot_tour_convergence", "save_tour_figures"]
 #: grids with more cells than this draw their (few) obstacles face by face: matplotlib's
 #: ``voxels`` walks every cell of the grid in Python (a minute on Moving AI's Simple, 1.5 M
 #: cells of which 512 are occupied); maps with many obstacles are decimated as ``plan``'s
-#: big-map figures are (:func:`antpath.viz.plot._draw_obstacles_3d`)
+#: big-map figures are (:func:`antpath.viz.plot.draw_obstacles_3d`)
 VOXELS_MAX_CELLS = 200_000
 _FACES = [  # (axis, side): the 4 corners of the face of a unit cube, in cell units
     (np.array([[0, 0, 0], [0, 1, 0], [0, 1, 1], [0, 0, 1]]), (-1, 0, 0)),
@@ -49,7 +49,7 @@ def _draw_obstacles(ax, grid, alpha: float) -> None:
     occ = grid.occupancy
     n_occ = int(np.count_nonzero(occ))
     if n_occ == 0 or occ.size <= VOXELS_MAX_CELLS or n_occ > MAX_VOXELS:
-        _draw_obstacles_3d(ax, grid, alpha)
+        draw_obstacles_3d(ax, grid, alpha)
         return
     from matplotlib.colors import to_rgb
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -86,34 +86,55 @@ def plot_tour(flight: Result, stops, labels: Sequence[str], *, title: str | None
     stops : (k, 3) cells
         Where the flight stops, in visiting order.
     labels : sequence of str
-        One label per stop, e.g. ``"1: wp 4"``.
+        One label per stop, e.g. ``"1: wp 4"``: the top view shows it whole, the 3D view
+        the part before ``": "`` (the visiting number).
     """
     grid = flight.problem.grid
     pts = _stops_m(flight, stops)
     labels = [str(s) for s in labels]
     fig = Figure(figsize=figsize, layout="constrained")
+    # the constrained layout does not see a 3D axes' z label: room between the two views
+    # keeps it off the top view's y label
+    fig.get_layout_engine().set(wspace=0.12)
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
     _draw_obstacles(ax3, grid, 0.25)
-    _draw_top(ax2, grid)
+    draw_top(ax2, grid)
     p = flight.path_m
     color = path_color(0)
     label = f"W = {flight.cost:.2f} (L = {flight.length:.2f} m, h = {flight.climb:.2f} m)"
     ax3.plot(p[:, 0], p[:, 1], p[:, 2], "-", color=color, lw=2.0, gid="flight", label=label)
     ax2.plot(p[:, 0], p[:, 1], "-", color=color, lw=1.8, gid="flight", label=label)
+    # labels on a pale box, so that they stay readable over obstacles, lines and each other
+    box = {"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none",
+           "alpha": 0.75}
     for ax, three_d in ((ax3, True), (ax2, False)):
         coords = (pts[:, 0], pts[:, 1], pts[:, 2]) if three_d else (pts[:, 0], pts[:, 1])
-        sc = ax.scatter(*coords, s=46, c="#d62728", edgecolors="black", zorder=5)
+        # the markers over the labels: a label never hides another stop
+        sc = ax.scatter(*coords, s=46, c="#d62728", edgecolors="black", zorder=7,
+                        label="stop (visiting order: waypoint)")
         sc.set_gid("stops")
         for k, (pt, text) in enumerate(zip(pts, labels, strict=True)):
-            xyz = tuple(pt) if three_d else tuple(pt[:2])
-            t = ax.text(*xyz, f" {text}", fontsize=7, zorder=6)
+            # beside the marker, not over it (the way back to the start has no label: it
+            # is labelled there already)
+            style = {"fontsize": 8.5, "zorder": 6, "bbox": box if text else None}
+            if three_d:
+                # only the visiting number ("1" of "1: wp 4"): stops far apart in depth
+                # can meet in the projection, and long labels would run into each other
+                lift = np.array([0.0, 0.0, max(0.3, 0.025 * grid.shape[2]) * grid.cell_size])
+                t = ax.text(*(pt + lift), text.split(": ", 1)[0], va="bottom", **style)
+            else:
+                t = ax.annotate(text, tuple(pt[:2]), xytext=(5, 4), textcoords="offset points",
+                                **style)
             t.set_gid(f"stop:{k}")
-    _set_equal_3d(ax3, grid)
+    set_equal_3d(ax3, grid)
     ax3.view_init(elev=elev, azim=azim)
-    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), fontsize=8)
+    # below both views, outside them: the constrained layout makes room for it
+    fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", fontsize=9,
+               ncol=2)
     ax2.set_title("top view")
-    fig.suptitle(title or f"{grid.name or 'map'}: tour through {len(set(labels))} stops")
+    n_stops = len({s for s in labels if s})   # the way back to the start is no new stop
+    fig.suptitle(title or f"{grid.name or 'map'}: tour through {n_stops} stops")
     return fig
 
 
