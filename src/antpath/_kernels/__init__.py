@@ -39,6 +39,7 @@ _HOME = {
     "corridor_search": "corridor",
     "DStar": "dstar", "dstar_cost": "dstar", "dstar_init": "dstar", "dstar_move_start": "dstar",
     "dstar_path": "dstar", "dstar_replan": "dstar", "grow_heap": "dstar", "new_dstar": "dstar",
+    "EXACT_LIMIT": "dstar", "precision_bits": "dstar",
     "sense": "sense",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
@@ -75,5 +76,5 @@ __all__ += [
 ]
 __all__ += [
     "DStar", "dstar_cost", "dstar_init", "dstar_move_start", "dstar_path", "dstar_replan",
-    "grow_heap", "new_dstar", "sense",
+    "grow_heap", "new_dstar", "sense", "EXACT_LIMIT", "precision_bits",
 ]

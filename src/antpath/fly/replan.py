@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _kernels
+from ..space import MOVES
 from .known import KnownMap
 
 __all__ = ["Plan", "DStarLite", "RepeatedAStar", "warm_up"]
@@ -58,25 +59,42 @@ class DStarLite:
 
     name = "dstar"
 
-    def __init__(self, known: KnownMap):
+    def __init__(self, known: KnownMap, *, bits: int | None = None):
         self.known = known
-        k = known.cost
         self._tables = known.tables(known.start)
-        self._state = _kernels.new_dstar(known.blocked.shape[0], self._tables.start,
-                                         self._tables.goal, known.grid.cell_size,
-                                         k.climb_weight, k.climb == "abs")
-        _kernels.dstar_init(self._tables, self._state)
+        #: the quantum of the search is 2**-bits cells (see antpath._kernels.dstar)
+        self.bits = bits if bits is not None else _kernels.precision_bits(
+            known.grid.shape, known.cost.climb_weight)
+        self.rebuilds = 0
+        self._state = self._fresh(self._tables.start)
+
+    def _fresh(self, start_flat: int):
+        k = self.known.cost
+        state = _kernels.new_dstar(self.known.blocked.shape[0], start_flat, self._tables.goal,
+                                   MOVES, k.climb_weight, k.climb == "abs", self.bits)
+        _kernels.dstar_init(self._tables, state)
+        return state
 
     def plan(self, start, changed: np.ndarray) -> Plan:
         t0 = time.perf_counter()
         flat = self.known.to_flat(start)
+        self._tables = self.known.tables(start)   # the space's blocked table as it is now
         if flat != int(self._state.ints[1]):
             _kernels.dstar_move_start(self._tables, self._state, flat)
         cells = np.unique(self.known.to_flat(np.asarray(changed, np.int64).reshape(-1, 3)))
         self._state, _ = _kernels.dstar_replan(self._tables, self._state,
                                                cells.astype(np.int64))
-        path, cost = _kernels.dstar_path(self._tables, self._state)
         expanded = int(self._state.ints[4])
+        while self._state.floats[6] >= _kernels.EXACT_LIMIT:
+            # a key left the range of exact integers: start again with coarser quanta
+            over = math.ceil(math.log2(self._state.floats[6] / _kernels.EXACT_LIMIT)) + 2
+            self.bits -= over
+            self.rebuilds += 1
+            self._state = self._fresh(flat)
+            self._state, _ = _kernels.dstar_replan(self._tables, self._state,
+                                                   np.empty(0, np.int64))
+            expanded += int(self._state.ints[4])
+        path, cost = _kernels.dstar_path(self._tables, self._state)
         seconds = time.perf_counter() - t0
         return Plan(self.known.from_flat(path).reshape(-1, 3), float(cost), expanded, seconds)
 
