@@ -1,13 +1,12 @@
 """What the UAV knows of the map: the one adapter between the flight and the per-map space.
 
-Each cell is unknown, known free or known occupied; the planners see a padded flat
-``blocked`` array (the layout of :class:`antpath.problem.Problem`) in which a cell is blocked
-when it is known occupied, or unknown and ``unknown="occupied"``.  :meth:`KnownMap.observe`
-writes what the sensor saw into that array *in place* and returns the cells whose blocked
-state changed, which is what an incremental planner needs to hear about.
-
-This is the only place that builds kernel tables for the known map; when the per-map
-``Space`` of issue 17 lands, ``_space``/``tables``/``observe`` become calls on it.
+Each cell is unknown, known free or known occupied.  The planners see a
+:class:`~antpath.space.Space` whose occupied cells are the known occupied ones, plus the
+unknown ones when ``unknown="occupied"``; it is built once and changed in place by
+:meth:`~antpath.space.Space.update`, so every query (``Problem(known.space, start, goal)``)
+and every kernel table of the flight follows the map as it is learnt.  :meth:`KnownMap.observe` returns
+the cells whose state in that space changed, which is what an incremental planner needs to
+hear about.
 """
 
 from __future__ import annotations
@@ -18,6 +17,7 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..grid import VoxelGrid
 from ..problem import Problem
+from ..space import Space
 
 __all__ = ["KnownMap", "UNKNOWN_RULES", "UNKNOWN", "FREE", "OCCUPIED"]
 
@@ -26,8 +26,8 @@ UNKNOWN_RULES = ("free", "occupied")
 
 
 class KnownMap:
-    """The UAV's map: a state per cell (``UNKNOWN``, ``FREE``, ``OCCUPIED``) and the flat
-    ``blocked`` array the planners read.
+    """The UAV's map: a state per cell (``UNKNOWN``, ``FREE``, ``OCCUPIED``) and the
+    :attr:`space` the planners query.
 
     Parameters
     ----------
@@ -41,7 +41,17 @@ class KnownMap:
     unknown : {"free", "occupied"}
         How an unknown cell counts for the planners.
     cost, corner
-        As for :class:`~antpath.problem.Problem`.
+        As for :class:`~antpath.space.Space`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath import VoxelGrid
+    >>> known = KnownMap(VoxelGrid(np.zeros((3, 3, 1), bool)), (0, 0, 0), (2, 2, 0))
+    >>> known.observe([(1, 1, 0), (2, 1, 0)], [True, False]).tolist()   # one cell changed
+    [[1, 1, 0]]
+    >>> int(known.space.grid.occupancy.sum()), known.space.version
+    (1, 1)
     """
 
     def __init__(self, like: VoxelGrid, start, goal, *, prior=None, unknown: str = "free",
@@ -50,7 +60,6 @@ class KnownMap:
             raise InvalidParameterError(
                 f"unknown must be one of {', '.join(UNKNOWN_RULES)}, got {unknown!r}")
         self.unknown = unknown
-        self.grid = like
         if prior is None:
             self.state = np.zeros(like.shape, np.uint8, order="F")
         else:
@@ -58,14 +67,20 @@ class KnownMap:
                 np.uint8, order="F")
         for cell in (start, goal):
             self.state[tuple(cell)] = FREE
-        self._space = Problem(like.with_occupancy(self.occupancy()), start, goal, cost=cost,
-                              corner=corner)
-        self.blocked = self._space.blocked.copy()   # ours, written in place
-        self._tables = self._space.tables._replace(blocked=self.blocked)
-        self.start, self.goal = self._space.start, self._space.goal
-        self.cost, self.corner = self._space.cost, corner
+        #: the known map as the planners count it, changed in place by :meth:`observe`
+        self.space = Space(like.with_occupancy(self.occupancy()), cost=cost, corner=corner)
+        self.start = self.space.check_cell("start", start)
+        self.goal = self.space.check_cell("goal", goal)
+        self.goal_flat = self.space.to_flat(self.goal)
 
     # -------------------------------------------------------------- the planners' view
+    grid = property(lambda self: self.space.grid, doc="The known map as a grid.")
+    cost = property(lambda self: self.space.cost, doc="The cost model W = L + k·h.")
+    corner = property(lambda self: self.space.corner, doc="The corner rule.")
+    blocked = property(lambda self: self.space.blocked,
+                       doc="The space's padded flat blocked table (the kernels' layout).")
+    move_offsets = property(lambda self: self.space.move_offsets)
+
     def occupancy(self) -> np.ndarray:
         """The blocked cells as the planners count them (bool, shaped like the grid)."""
         occ = self.state == OCCUPIED
@@ -74,43 +89,41 @@ class KnownMap:
         return occ
 
     def tables(self, start) -> object:
-        """The kernel tables of the known map for a query from ``start`` (a cell) to the
-        goal; they share :attr:`blocked`, so they follow every :meth:`observe`."""
-        return self._tables._replace(start=self.to_flat(start))
+        """The kernel tables of the known map now, for a query from ``start`` (a cell) to
+        the goal.  Ask again after :meth:`observe`: the space may have replaced its
+        ``blocked`` table by a writable copy at its first change."""
+        return self.space.tables(self.to_flat(start), self.goal_flat)
 
     def problem(self, start, *, optimistic: bool = False) -> Problem:
-        """A :class:`Problem` on a snapshot of the known map (for A* from scratch and
-        checks); ``optimistic`` counts unknown cells as free whatever :attr:`unknown`."""
-        occ = self.state == OCCUPIED if optimistic else self.occupancy()
-        return Problem(self.grid.with_occupancy(occ), start, self.goal, cost=self.cost,
-                       corner=self.corner)
+        """The query from ``start`` to the goal on the known map (on :attr:`space`, so it
+        follows later changes); ``optimistic`` counts unknown cells as free whatever
+        :attr:`unknown`, on a snapshot."""
+        if optimistic and self.unknown == "occupied":
+            return Problem(self.grid.with_occupancy(self.state == OCCUPIED), start, self.goal,
+                           cost=self.cost, corner=self.corner)
+        return Problem(self.space, start, self.goal)
 
     def to_flat(self, cells):
-        return self._space.to_flat(cells)
+        return self.space.to_flat(cells)
 
     def from_flat(self, flat) -> np.ndarray:
-        return self._space.from_flat(flat)
-
-    @property
-    def move_offsets(self) -> np.ndarray:
-        return self._space.move_offsets
+        return self.space.from_flat(flat)
 
     # ------------------------------------------------------------------- changes
-    def observe(self, cells: np.ndarray, occupied: np.ndarray) -> np.ndarray:
+    def observe(self, cells, occupied) -> np.ndarray:
         """Record that ``cells`` ``(n, 3)`` were seen, occupied where ``occupied``; update
-        :attr:`blocked` in place; return the ``(m, 3)`` cells whose blocked state changed."""
+        :attr:`space`; return the ``(m, 3)`` cells whose state in it changed."""
         cells = np.asarray(cells, np.int64).reshape(-1, 3)
-        idx = (cells[:, 0], cells[:, 1], cells[:, 2])
-        new = np.where(np.asarray(occupied, bool), OCCUPIED, FREE).astype(np.uint8)
-        self.state[idx] = new
-        flat = self.to_flat(cells)
-        now = (new == OCCUPIED).astype(np.uint8)
-        moved = self.blocked[flat] != now
-        self.blocked[flat[moved]] = now[moved]
-        return cells[moved]
+        now = np.asarray(occupied, bool).reshape(-1)
+        self.state[cells[:, 0], cells[:, 1], cells[:, 2]] = np.where(now, OCCUPIED, FREE)
+        # Space.update copies the occupancy, so it is called only when a cell changes
+        moved = self.blocked[self.to_flat(cells)] != now
+        if not moved.any():
+            return np.zeros((0, 3), np.int64)
+        return self.space.update(occupied=cells[moved & now], free=cells[moved & ~now])
 
-    def set_cells(self, cells: np.ndarray, occupied: bool) -> np.ndarray:
+    def set_cells(self, cells, occupied: bool) -> np.ndarray:
         """Mark ``cells`` known occupied or free (a scripted change the UAV is told of);
-        returns the cells whose blocked state changed."""
+        returns the cells whose state in :attr:`space` changed."""
         cells = np.asarray(cells, np.int64).reshape(-1, 3)
         return self.observe(cells, np.full(len(cells), bool(occupied)))
