@@ -111,3 +111,42 @@ def test_unreachable_then_reachable_again():
     door = dstar.plan((1, 2, 0), known.set_cells([(2, 2, 0)], False))
     assert door.found and door.cost == pytest.approx(3.0, abs=1e-12)
     assert [tuple(c) for c in door.path] == [(1, 2, 0), (2, 2, 0), (3, 2, 0), (4, 2, 0)]
+
+
+def test_ties_go_towards_the_start():
+    """On an open map every octile path ties; the first search walks them like A* breaking
+    ties towards the deeper cell (Fig. 5's key expanded the whole tied region: 1,516 cells
+    here), and a replan after a block near the UAV repairs the same way."""
+    occ = np.zeros((40, 30, 4), bool)
+    known = KnownMap(VoxelGrid(occ), (0, 0, 0), (39, 20, 3), prior=occ,
+                     cost=CostModel(climb_weight=0.0))
+    dstar = DStarLite(known)
+    first = dstar.plan((0, 0, 0), np.empty((0, 3), int))
+    assert len(first.path) == 40 and first.expanded < 2 * len(first.path)
+    wall = known.set_cells([(2, y, z) for y in range(4) for z in range(4)], True)
+    again = dstar.plan((1, 1, 0), wall)
+    best = AStar().solve(known.problem((1, 1, 0)))
+    assert again.cost == pytest.approx(best.cost, abs=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_key_out_of_the_exact_range_rebuilds_at_coarser_quanta(seed):
+    """With quanta so fine that the first keys pass 2**52, the replanner starts again at a
+    coarser quantum, and its plans still cost what A* finds."""
+    rng = np.random.default_rng(seed)
+    occ = rng.random((6, 6, 3)) < 0.25
+    start, goal = (0, 0, 0), (5, 5, 2)
+    occ[start] = occ[goal] = False
+    known = KnownMap(VoxelGrid(occ), start, goal, prior=occ, cost=CostModel(climb_weight=1.0))
+    dstar = DStarLite(known, bits=51)
+    changed = np.empty((0, 3), np.int64)
+    for _ in range(5):
+        plan = dstar.plan(start, changed)
+        best = AStar().solve(known.problem(start))
+        assert plan.found == best.solved
+        if best.solved:
+            assert plan.cost == pytest.approx(best.cost, abs=1e-9)
+        cells = [tuple(int(v) for v in rng.integers(0, (6, 6, 3))) for _ in range(3)]
+        cells = [c for c in cells if c not in (start, goal)]
+        changed = known.set_cells(np.reshape(cells, (-1, 3)), bool(rng.random() < 0.5))
+    assert dstar.rebuilds >= 1 and dstar.bits < 51
