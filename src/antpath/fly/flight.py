@@ -14,8 +14,6 @@ colony found no path where one exists.
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -260,64 +258,102 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
     start, goal = truth.start, truth.goal
     known = KnownMap(grid, start, goal, unknown=unknown, cost=cost, corner=corner,
                      prior=None if prior is None else prior.occupancy)
-    optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)), start, goal,
-                                    cost=cost, corner=corner))
+    optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)), start,
+                                    goal, cost=cost, corner=corner))
     warm_up()
-    pilot = _make_replanner(planner, known, seed, colony, repair)
-    world = _World(grid, events)
+    run = _Run(known, _make_replanner(planner, known, seed, colony, repair),
+               _World(grid, events), sensor, replan, keep_frames)
     limit = max_steps if max_steps is not None else 4 * grid.n_cells
-    path, replans, ignored, frames = [start], [], [], []
-    where, heading = start, (float(goal[0] - start[0]), float(goal[1] - start[1]))
-    plan, at, pending, segment, status = None, 0, [], 0, None
-    for step in range(limit + 1):
-        if world.due(step):
-            _validate_segment(world, path, segment, cost, corner)
-            segment = len(path) - 1
-            ignored += world.apply(step, where)
-        flat, occ = sensor.sense(world.blocked, world.px, world.pxy, world.flat(where),
-                                 heading, grid.cell_size)
-        changed = known.observe(known.from_flat(flat).reshape(-1, 3), occ)
-        pending.append(changed)
-        if keep_frames:
-            frames.append({"step": step, "at": where, "new": changed[
-                known.blocked[known.to_flat(changed)] == 1] if len(changed) else changed})
-        if where == goal:
-            status = "solved"
-            break
-        if plan is None or replan == "every-step" or _plan_blocked(known, plan, at):
-            cells = np.concatenate(pending) if pending else np.empty((0, 3), np.int64)
-            pending = []
-            p = pilot.plan(where, cells)
-            replans.append({"step": step, "cells_changed": int(len(cells)),
-                            "seconds": p.seconds, "expanded": p.expanded,
-                            "cost": p.cost if p.found else None})
-            if not p.found:
-                status = _dead_end(planner, known, where)
-                break
-            plan, at = p.path, 0
-        nxt = tuple(int(v) for v in plan[at + 1])
-        if not _move_is_legal(world, known, where, nxt):
-            raise PathInvalid(f"step {step}: the planned move {where} -> {nxt} is blocked "
-                              f"on the true map")
-        heading = _heading(np.subtract(nxt, where), heading)
-        where, at = nxt, at + 1
-        path.append(where)
-        if keep_frames:
-            frames[-1]["plan"] = plan[at - 1:].copy()
-    else:
-        status = "step_limit"
-    _validate_segment(world, path, segment, cost, corner)
-    flown = np.asarray(path, np.int64)
+    status = run.go(start, goal, limit, planner)
+    flown = np.asarray(run.path, np.int64)
     parts = cost.path_cost(flown, grid.cell_size)
     params = {"planner": planner, "replan": replan, "unknown": unknown,
               "prior": prior is not None, "events": len(events), **sensor.to_dict()}
     if planner in COLONY_PLANNERS:
-        params["colony"] = pilot.get_params()
-    return Flight(status, flown, replans, parts.cost, parts.length, parts.climb,
+        params["colony"] = run.pilot.get_params()
+    return Flight(status, flown, run.replans, parts.cost, parts.length, parts.climb,
                   optimum.cost if optimum.solved else None,
-                  float(sum(r["seconds"] for r in replans)), int(seed), params,
-                  Problem(grid, start, goal, cost=cost, corner=corner).to_dict(), ignored,
-                  optimum.path if optimum.solved else None, frames)
+                  float(sum(r["seconds"] for r in run.replans)), int(seed), params,
+                  Problem(grid, start, goal, cost=cost, corner=corner).to_dict(), run.ignored,
+                  optimum.path if optimum.solved else None, run.frames)
+
+
+class _Run:
+    """One flight under way: the known and true maps, the replanner, and what was flown."""
+
+    def __init__(self, known: KnownMap, pilot, world: _World, sensor: Sensor, replan: str,
+                 keep_frames: bool):
+        self.known, self.pilot, self.world, self.sensor = known, pilot, world, sensor
+        self.replan_rule, self.keep_frames = replan, keep_frames
+        self.path, self.replans, self.ignored, self.frames = [], [], [], []
+        self.pending = []          # the cells changed since the last replan
+        self.plan, self.at = None, 0
+        self.segment = 0           # where the flown path's unchecked part starts
+
+    def go(self, start, goal, limit: int, planner: str) -> str:
+        """Fly until the goal, a dead end or ``limit`` steps; return the status.  Every
+        flown cell is checked on the true map before this returns."""
+        where = start
+        self.path.append(where)
+        heading = (float(goal[0] - start[0]), float(goal[1] - start[1]))
+        status = "step_limit"
+        for step in range(limit + 1):
+            self.look(step, where, heading)
+            if where == goal:
+                status = "solved"
+                break
+            if self.plan is None or self.replan_rule == "every-step" or \
+                    _plan_blocked(self.known, self.plan, self.at):
+                if not self.replan(step, where):
+                    status = _dead_end(planner, self.known, where)
+                    break
+            nxt = self.move(step, where)
+            heading = _heading(np.subtract(nxt, where), heading)
+            where = nxt
+        _validate_segment(self.world, self.path, self.segment, self.known.cost,
+                          self.known.corner)
+        return status
+
+    def look(self, step: int, where, heading) -> None:
+        """The events of ``step`` change the true map, the sensor looks, the known map
+        learns what it saw."""
+        world, known = self.world, self.known
+        if world.due(step):
+            _validate_segment(world, self.path, self.segment, known.cost, known.corner)
+            self.segment = len(self.path) - 1
+            self.ignored += world.apply(step, where)
+        flat, occ = self.sensor.sense(world.blocked, world.px, world.pxy, world.flat(where),
+                                      heading, known.grid.cell_size)
+        changed = known.observe(known.from_flat(flat).reshape(-1, 3), occ)
+        self.pending.append(changed)
+        if self.keep_frames:
+            new = changed[known.blocked[known.to_flat(changed)] == 1] if len(changed) \
+                else changed
+            self.frames.append({"step": step, "at": where, "new": new})
+
+    def replan(self, step: int, where) -> bool:
+        """Ask the replanner for a plan from ``where``; False when it found none."""
+        cells = np.concatenate(self.pending) if self.pending else np.empty((0, 3), np.int64)
+        self.pending = []
+        p = self.pilot.plan(where, cells)
+        self.replans.append({"step": step, "cells_changed": int(len(cells)),
+                             "seconds": p.seconds, "expanded": p.expanded,
+                             "cost": p.cost if p.found else None})
+        if p.found:
+            self.plan, self.at = p.path, 0
+        return p.found
+
+    def move(self, step: int, where) -> tuple:
+        """The plan's next move, checked on the true map first; returns the new cell."""
+        nxt = tuple(int(v) for v in self.plan[self.at + 1])
+        if not _move_is_legal(self.world, self.known, where, nxt):
+            raise PathInvalid(f"step {step}: the planned move {where} -> {nxt} is blocked "
+                              f"on the true map")
+        self.at += 1
+        self.path.append(nxt)
+        if self.keep_frames:
+            self.frames[-1]["plan"] = self.plan[self.at - 1:].copy()
+        return nxt
 
 
 def _initial(grid: VoxelGrid, events, start) -> np.ndarray:

@@ -4,9 +4,9 @@ Each cell is unknown, known free or known occupied.  The planners see a
 :class:`~antpath.space.Space` whose occupied cells are the known occupied ones, plus the
 unknown ones when ``unknown="occupied"``; it is built once and changed in place by
 :meth:`~antpath.space.Space.update`, so every query (``Problem(known.space, start, goal)``)
-and every kernel table of the flight follows the map as it is learnt.  :meth:`KnownMap.observe` returns
-the cells whose state in that space changed, which is what an incremental planner needs to
-hear about.
+and every kernel table of the flight follows the map as it is learnt.
+:meth:`KnownMap.observe` returns the cells whose state in that space changed, which is what
+an incremental planner needs to hear about.
 """
 
 from __future__ import annotations
