@@ -183,16 +183,16 @@ def first_call() -> dict:
 
 def time_split(colony, problem, seeds: int, with_setup: bool = False) -> tuple:
     """Median time per run, the part of it inside the compiled run (``run_colony``) and the
-    ant steps of a run (moves forward and back, counted by the kernel in its progress); with
+    ant steps of a run (moves forward and back, counted by the kernel in its run state); with
     ``with_setup`` also the set-up, the time from calling ``solve`` to the first compiled
     iteration (rules, pheromone store, the ants' scratch space).
 
-    Wraps the private ``antpath._kernels.run_colony`` and ``new_progress`` for the
+    Wraps the private ``antpath._kernels.run_colony`` and ``new_run_state`` for the
     measurement only.
     """
     from antpath import _kernels
 
-    original, original_progress = _kernels.run_colony, _kernels.new_progress
+    original, original_state = _kernels.run_colony, _kernels.new_run_state
     spent, made, first = [0.0], [], [None]
 
     def timed(*args):
@@ -203,11 +203,11 @@ def time_split(colony, problem, seeds: int, with_setup: bool = False) -> tuple:
         spent[0] += time.perf_counter() - t
         return out
 
-    def progress():
-        made.append(original_progress())
+    def state():
+        made.append(original_state())
         return made[-1]
 
-    _kernels.run_colony, _kernels.new_progress = timed, progress
+    _kernels.run_colony, _kernels.new_run_state = timed, state
     try:
         totals, kernel, steps, setup = [], [], [], []
         for seed in range(seeds):
@@ -216,10 +216,10 @@ def time_split(colony, problem, seeds: int, with_setup: bool = False) -> tuple:
             _, dt = timed_solve(colony, problem, seed)
             totals.append(dt)
             kernel.append(spent[0])
-            steps.append(int(made[-1].ints[8]))
+            steps.append(int(made[-1].ints[_kernels.MOVES_MADE]))
             setup.append(first[0] - start)
     finally:
-        _kernels.run_colony, _kernels.new_progress = original, original_progress
+        _kernels.run_colony, _kernels.new_run_state = original, original_state
     if with_setup:
         return med(totals), med(kernel), med(steps), med(setup)
     return med(totals), med(kernel), med(steps)

@@ -37,13 +37,54 @@ def corridor(n=5, cell_size=1.0):
 
 # ================================================================== reference of eqs. 7-9
 def traced(colony, problem, seed):
-    """Run ``colony`` one iteration per call of the fused kernel, recording each iteration:
-    the pheromone before and after as ``({cell: row}, background)``, every ant's cost and
-    arrival and the tours that arrived (all of them when ants walk one by one, else the
-    cheapest)."""
+    """Run ``colony`` one iteration per call of the fused kernel (a callback makes the
+    engine call it an iteration at a time), recording each iteration: the pheromone before
+    and after as ``({cell: row}, background)``, every ant's cost and arrival and the tours
+    that arrived (all of them when ants walk one by one, else the cheapest)."""
     calls = []
-    r = colony._solve(problem, seed=seed, trace=calls)
+    compiled = _kernels.run_colony
+
+    def recording(tables, pheromone, rule, run, crew, tours, *rest):
+        before = snapshot(pheromone)
+        pheromone, tours, state = compiled(tables, pheromone, rule, run, crew, tours, *rest)
+        threads = rest[5] or 1  # run_colony(..., state, seeds, history, first, budget, threads
+        calls.append(iteration_record(before, pheromone, tours, crew, run.parallel, threads))
+        return pheromone, tours, state
+
+    _kernels.run_colony = recording
+    try:
+        r = colony.solve(problem, seed=seed, callback=lambda info: False)
+    finally:
+        _kernels.run_colony = compiled
     return r, calls
+
+
+def snapshot(pheromone) -> tuple[dict, float]:
+    """The pheromone store as ``({cell: row of 26}, background)``."""
+    n = pheromone.nrows
+    return ({int(u): pheromone.rows[r].copy() for r, u in enumerate(pheromone.row_cells[:n])},
+            float(pheromone.background))
+
+
+def iteration_record(before, pheromone, tours, crew, parallel: bool, threads: int) -> dict:
+    """One iteration's record: the pheromone before and after, every ant's cost and
+    arrival, and the tours that arrived (the cheapest only when ants walked in shares)."""
+    reached, costs = tours.reached.copy(), tours.costs.copy()
+    arrived = []
+    if parallel:
+        ks = [(int(k), w) for w, k in enumerate(crew.best_ant[:threads]) if k >= 0]
+        if ks:
+            k, w = min(ks, key=lambda kw: (costs[kw[0]], kw[0]))
+            n = int(crew.lengths[k])
+            arrived.append((crew.best_cells[w, :n].copy(), crew.best_dirs[w, :n - 1].copy(),
+                            float(costs[k])))
+    else:
+        for k in np.flatnonzero(reached):
+            a, b = tours.offsets[k], tours.offsets[k + 1]
+            arrived.append((tours.cells[a:b].copy(), tours.dirs[a:b - 1].copy(),
+                            float(costs[k])))
+    return {"pre": before, "post": snapshot(pheromone), "reached": reached, "costs": costs,
+            "tours": arrived}
 
 
 def as_dense(state) -> tuple[dict, float]:

@@ -13,6 +13,7 @@ import itertools
 import numpy as np
 
 from . import _kernels
+from ._kernels import MOVES  # the 26 unit moves (dx, dy, dz), one order for every planner
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid, _as_index
@@ -20,10 +21,6 @@ from .grid import VoxelGrid, _as_index
 __all__ = ["Problem", "CORNER_RULES", "MOVES"]
 
 CORNER_RULES = ("strict", "loose")
-
-#: The 26 unit moves (dx, dy, dz), in a fixed order shared by every planner.
-MOVES = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if d != (0, 0, 0)],
-                 dtype=np.int64)
 
 
 def _box_cells(d) -> list[tuple[int, int, int]]:

@@ -1,13 +1,15 @@
 """Compiled hot loops (numba): the one private place they live.  Pure functions over flat
-arrays, one module per idea: :mod:`.grid` (tables, moves, legality), :mod:`.heap`,
-:mod:`.search` (A*, Dijkstra, cost-to-go), :mod:`.rng` (splitmix64) and :mod:`.colony`
-(pheromone store, tours, global update).
+arrays, one module per idea: :mod:`.grid` (tables, legality), :mod:`.heap`, :mod:`.search`
+(A*, Dijkstra, cost-to-go), :mod:`.rng` (splitmix64), :mod:`.colony` (pheromone store,
+tours, global update), :mod:`.rules` (the MAX-MIN bounds and the stop rule both colonies
+share), :mod:`.run` (a whole colony run), :mod:`.tour` (the tour colony's kernels) and the
+smaller ones their docstrings name.
 
 Every function here works on the padded flat layout built by :class:`antpath.problem.Problem`
 and handed over as one :class:`Tables`: ``blocked[p]`` is 1 for occupied or outside cells,
 ``move_offsets[d]`` the flat step of move ``d``, ``check_offsets[d, :check_counts[d]]`` the
 flat offsets (from the source) of the cells that move ``d`` needs free under the corner rule,
-``move_costs[d]`` its cost W.
+``move_costs[d]`` its cost W, move ``d`` being ``MOVES[d]`` (below).
 
 The arguments travel in a few named tuples (numba takes, builds and returns them): their
 arrays change in place, and a kernel that replaces one (a store that grows) returns a new
@@ -19,6 +21,8 @@ the small splitmix64 stream below, so each ant's stream is fixed by its seed alo
 import importlib
 import os
 
+import numpy as np
+
 # How numba's threads wait, chosen on measurement (docs/architecture.md, "Threads"): with
 # OpenMP's default active wait a thread that finished its ants spins on a core, which on a
 # busy machine is the core the thread it waits for needs (issue 16 measured lab runs 150x
@@ -27,6 +31,12 @@ import os
 # to any kernel; a value the user set wins.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
+
+#: The 26 unit moves (dx, dy, dz), in the one order every planner and kernel shares (move
+#: ``d`` of the tables is ``MOVES[d]``).  Defined here, not in a compiled submodule, so that
+#: :mod:`antpath.problem` takes it without loading numba.
+MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                  if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
 
 #: public name -> the submodule that defines it.  Loaded on first use, so importing the
 #: package (as every planner module does) does not load numba until a kernel is needed.
@@ -39,8 +49,16 @@ _HOME = {
     "corridor_search": "corridor",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
-    "Crew": "run", "HISTORY": "run", "Progress": "run", "RunRule": "run", "launch_threads": "run",
-    "new_progress": "run", "on_threads": "run", "run_colony": "run", "worker_count": "run",
+    "Crew": "run", "HISTORY": "run", "RunRule": "run", "RunState": "run",
+    "launch_threads": "run", "new_run_state": "run", "on_threads": "run", "run_colony": "run",
+    "worker_count": "run",
+    **{slot: "run" for slot in ("BEST_LENGTH", "BEST_ITERATION", "SINCE_IMPROVED",
+                                "SINCE_RESET", "NEXT_STAMP", "BOUNDS_SET", "STOP_CODE",
+                                "ITERATIONS_DONE", "MOVES_MADE", "BEST_COST", "TAU_MIN",
+                                "TAU_MAX")},
+    "GO_ON": "rules", "STOP_PATIENCE": "rules", "STOP_REASONS": "rules",
+    "STOP_TARGET_COST": "rules", "stop_code": "rules", "tau_max_of": "rules",
+    "tau_min_of": "rules",
     "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
     "search_slice": "legs",
     "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
@@ -66,7 +84,9 @@ __all__ += [
     "nearest_neighbour_tour", "run_ants", "tour_cost",
 ]
 __all__ += [
-    "Crew", "HISTORY", "Progress", "RunRule", "bounded_cost_to_go", "corridor_search",
-    "launch_threads", "new_pheromone", "new_progress", "on_threads", "reset_pheromone", "row_of",
-    "run_colony", "seed_pheromone", "tabu_size", "worker_count",
+    "Crew", "HISTORY", "MOVES", "RunRule", "RunState", "bounded_cost_to_go", "corridor_search",
+    "launch_threads", "new_pheromone", "new_run_state", "on_threads", "reset_pheromone",
+    "row_of", "run_colony", "seed_pheromone", "tabu_size", "worker_count",
+    "GO_ON", "STOP_PATIENCE", "STOP_REASONS", "STOP_TARGET_COST", "stop_code", "tau_max_of",
+    "tau_min_of",
 ]

@@ -1,12 +1,14 @@
-"""The flat grid layout every kernel reads: the query's tables, the 26 moves, legality under
-the corner rule, coordinates and the consistent lower bound on W."""
+"""The flat grid layout every kernel reads: the query's tables, legality under the corner
+rule (over the 26 moves, :data:`antpath._kernels.MOVES`), coordinates and the consistent
+lower bound on W."""
 
 from __future__ import annotations
 
 from collections import namedtuple
 
-import numpy as np
 from numba import njit
+
+from . import MOVES
 
 #: The query's flat tables, read only (:attr:`antpath.problem.Problem.tables`); ``px`` and
 #: ``pxy`` are the flat strides of y and z, ``start`` and ``goal`` flat cells.
@@ -22,9 +24,8 @@ def _legal(blocked, p, d, check_offsets, check_counts):
     return True
 
 
-# The 26 moves (dx, dy, dz) in the order of antpath.problem.MOVES.
-_MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                   if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
+#: the 26 moves (dx, dy, dz) as the kernels read them: the package's one table
+_MOVES = MOVES
 
 
 @njit(cache=True, inline="always")

@@ -64,7 +64,7 @@ from __future__ import annotations
 import math
 import time
 import weakref
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -92,7 +92,8 @@ from .threads import PARALLEL_MIN_S, PRIOR_S_PER_MOVE, borderline, prior_iterati
 from .visibility import visibility_table
 
 if TYPE_CHECKING:  # the kernels' named tuples, for annotations; numba loads on first use
-    from .._kernels import Crew, Pheromone, RunRule, TourRule, Tours
+    from .._kernels import Crew, Pheromone, RunRule, RunState, TourRule, Tours
+    from ..cores import Pace
 
 __all__ = ["AntColony", "resolve_seed"]
 
@@ -273,7 +274,28 @@ class AntColony:
             ``"solved"`` with the best path found, or ``"not_found"`` when no ant reached the
             goal (which proves nothing about reachability).
         """
-        return self._solve(problem, seed=seed, callback=callback, threads=threads)
+        started = time.perf_counter()
+        _check_solve_arguments(problem, callback, threads)
+        seed = resolve_seed(seed)
+        params = self.get_params()
+        if problem.start == problem.goal:
+            return Result("solved", self.name, problem, np.asarray([problem.start], np.int64),
+                          0.0, 0.0, 0.0, seed, params, time.perf_counter() - started,
+                          stats={"iterations": 0, "best_iteration": 0,
+                                 "stop_reason": "start_is_goal"})
+        run = self._start(problem, threads)
+        history, stop_reason = self._iterate(run, np.random.default_rng(seed), callback,
+                                             started)
+        ints, floats = run.state.ints, run.state.floats
+        stats = {"iterations": history.shape[0],
+                 "best_iteration": int(ints[_kernels.BEST_ITERATION]),
+                 "stop_reason": stop_reason or "iterations", "max_steps": run.tour_rule.max_steps,
+                 "pheromone_rows": int(run.pheromone.nrows)}
+        n_best = int(ints[_kernels.BEST_LENGTH])
+        best = (float(floats[_kernels.BEST_COST]), run.state.cells[:n_best].copy()) \
+            if n_best else None
+        return self._result(problem, best, _history_arrays(history), stats, seed, params,
+                            started)
 
     def may_share_ants(self, problem: Problem) -> bool:
         """Whether a run on ``problem`` may walk its ants on several threads (so that a
@@ -286,46 +308,43 @@ class AntColony:
                 and (guess >= PARALLEL_MIN_S or borderline(guess))
                 and _kernels.worker_count(self.ants) > 1)
 
-    def _solve(self, problem: Problem, *, seed=None, callback=None, trace=None,
-               threads=None) -> Result:
-        """:meth:`solve`; with ``trace`` a list, one iteration per compiled call and a record
-        of each (:func:`_traced`) appended to it -- for tests of the fused loop."""
-        started = time.perf_counter()
-        _check_solve_arguments(problem, callback, threads)
-        seed = resolve_seed(seed)
-        params = self.get_params()
-        if problem.start == problem.goal:
-            return Result("solved", self.name, problem, np.asarray([problem.start], np.int64),
-                          0.0, 0.0, 0.0, seed, params, time.perf_counter() - started,
-                          stats={"iterations": 0, "best_iteration": 0,
-                                 "stop_reason": "start_is_goal"})
-
+    # ------------------------------------------------------------ the run, call by call
+    def _start(self, problem: Problem, threads: int | None) -> _Run:
+        """A run before its first iteration: its rules, the initial pheromone (the
+        ``guided`` start's seeded tour), the ants' scratch space and their thread count."""
         initial_pheromone = self._initial_pheromone(problem)
         free_cells = problem.grid.n_cells - problem.grid.n_occupied  # a count over the map
         max_steps = self._step_cap(problem, free_cells)
         rule = self._tour_rule(problem, initial_pheromone, max_steps)
-        run = self._run_rule(problem, max_steps)
+        run_rule = self._run_rule(problem, max_steps)
         pheromone = _kernels.new_pheromone(initial_pheromone)
         # a tour is a simple path, so its stack never holds more than the free cells
         stack = min(max_steps, free_cells) + 1
         crossed = max_steps if self.local_update is not None else 0
-        pace = walkers(run.parallel, self.ants, prior_iteration_s(problem, self.ants), threads)
+        pace = walkers(run_rule.parallel, self.ants, prior_iteration_s(problem, self.ants),
+                       threads)
         crew, tours = _new_crew(problem, stack, self.ants, 1, crossed)
-        progress = _kernels.new_progress()
+        state = _kernels.new_run_state()
         if self.guidance is not None:
-            pheromone, progress = self._seeded(problem, pheromone, progress)
+            pheromone, state = self._seeded(problem, pheromone, state)
+        return _Run(problem, rule, run_rule, pace, stack, crossed, pheromone, crew, tours,
+                    state)
+
+    def _iterate(self, run: _Run, rng: np.random.Generator, callback,
+                 started: float) -> tuple[np.ndarray, str | None]:
+        """The run's iterations, in compiled calls of about 20 ms (one iteration each with a
+        callback), each iteration's ants seeded from ``rng``.  Returns the history rows of
+        the iterations done and why the run stopped (``None``: it ran out of iterations)."""
         iterations = self.stop.iterations
         history = np.empty((min(iterations, _SEED_BLOCK), len(_kernels.HISTORY)))
-        rng = np.random.default_rng(seed)
-        one_by_one = callback is not None or trace is not None
+        one_by_one = callback is not None
         # moves per compiled call (0: no limit): calls of about 20 ms, so that a time limit
         # or Ctrl-C is heard; the first guesses 100 ns a move, or is one iteration under a
         # time limit or when the guess at an iteration's work is too uncertain to choose
         # the threads by (one iteration measures it)
-        unsure = pace.fixed is None and run.parallel and borderline(pace.round_s)
+        unsure = run.pace.fixed is None and run.run_rule.parallel and borderline(run.pace.round_s)
         budget = 0 if one_by_one else 1 if self.stop.time_limit is not None or unsure \
             else _FIRST_BUDGET
-        corridor = run.ls_radius if run.ls_radius >= 0 else None
         done, stop_reason = 0, None
         while stop_reason is None and done < iterations:
             block = rng.integers(0, 2**63 - 1, dtype=np.int64,
@@ -338,36 +357,35 @@ class AntColony:
             first = done
             while stop_reason is None and done - first < block.shape[0]:
                 seeds = block[done - first:done - first + 1 if one_by_one else None]
-                threads = pace.next()
-                if threads > crew.best_ant.shape[0]:
-                    crew = _new_crew(problem, stack, self.ants, threads, crossed)[0]
-                t0, moves, before_it = time.perf_counter(), int(progress.ints[8]), done
-                before = _snapshot(pheromone) if trace is not None else None
-                with _kernels.on_threads(threads):
-                    pheromone, tours, progress = _kernels.run_colony(
-                        problem.tables, pheromone, rule, run, crew, tours, progress, seeds,
-                        history, done, budget, threads if threads > 1 else None,
-                        None if run.parallel else crew.crossed, corridor,
-                        rule.guide if self.guidance is not None else None)
-                done = int(progress.ints[7])
-                elapsed = time.perf_counter() - t0
-                if trace is not None:
-                    trace.append(_traced(before, pheromone, tours, crew, run.parallel,
-                                         threads))
-                stop_reason = self._stop_reason(done, progress, started, callback)
-                if done > before_it:  # an iteration's work, counted in ant moves
-                    pace.round_s = (int(progress.ints[8]) - moves) / (done - before_it) \
-                        * PRIOR_S_PER_MOVE
-                if budget:
-                    per_move = elapsed / max(int(progress.ints[8]) - moves, 1)
-                    budget = max(1, int(0.02 / max(per_move, 1e-10)))
-        stats = {"iterations": done, "best_iteration": int(progress.ints[1]),
-                 "stop_reason": stop_reason or "iterations", "max_steps": max_steps,
-                 "pheromone_rows": int(pheromone.nrows)}
-        n_best = int(progress.ints[0])
-        best = (float(progress.floats[0]), progress.cells[:n_best].copy()) if n_best else None
-        return self._result(problem, best, _history_arrays(history[:done]), stats, seed,
-                            params, started)
+                done, budget = self._call(run, seeds, history, done, budget)
+                stop_reason = self._stop_reason(done, run.state, started, callback)
+        return history[:done], stop_reason
+
+    def _call(self, run: _Run, seeds: np.ndarray, history: np.ndarray, done: int,
+              budget: int) -> tuple[int, int]:
+        """One compiled call from iteration ``done`` on, on the threads that pay now, within
+        ``budget`` ant moves (0: every row of ``seeds``).  Returns the iterations done and
+        the next call's budget; the work it measured goes to the run's pace."""
+        threads = run.pace.next()
+        if threads > run.crew.best_ant.shape[0]:
+            run.crew = _new_crew(run.problem, run.stack, self.ants, threads, run.crossed)[0]
+        t0, before, moves = time.perf_counter(), done, int(run.state.ints[_kernels.MOVES_MADE])
+        with _kernels.on_threads(threads):
+            run.pheromone, run.tours, run.state = _kernels.run_colony(
+                run.problem.tables, run.pheromone, run.tour_rule, run.run_rule, run.crew, run.tours,
+                run.state, seeds, history, done, budget, threads if threads > 1 else None,
+                None if run.run_rule.parallel else run.crew.crossed,
+                run.run_rule.ls_radius if run.run_rule.ls_radius >= 0 else None,
+                run.tour_rule.guide if self.guidance is not None else None)
+        elapsed = time.perf_counter() - t0
+        done = int(run.state.ints[_kernels.ITERATIONS_DONE])
+        made = int(run.state.ints[_kernels.MOVES_MADE]) - moves
+        if done > before:  # an iteration's work, counted in ant moves
+            run.pace.round_s = made / (done - before) * PRIOR_S_PER_MOVE
+        if budget:
+            per_move = elapsed / max(made, 1)
+            budget = max(1, int(0.02 / max(per_move, 1e-10)))
+        return done, budget
 
     # ------------------------------------------------------------ the steps of solve
     def _initial_pheromone(self, problem: Problem) -> float:
@@ -383,32 +401,33 @@ class AntColony:
             return float(self.bounds.tau_max(deposit.q, deposit.rho, lower_bound))
         return float(self.tau0 if self.tau0 is not None else deposit.q / lower_bound)
 
-    def _seeded(self, problem: Problem, pheromone: Pheromone, progress):
+    def _seeded(self, problem: Problem, pheromone: Pheromone, state: RunState):
         """The ``guided`` start: the best tour so far is the optimum inside the tube around
         the coarse route, and (with bounds) its moves hold tau_max while every other edge
         starts at tau_min -- the state a colony would be in had an ant found it."""
         block = self.guidance.block
         seed = coarse_route_path(problem, block, 2 * block)
         if seed is None:
-            return pheromone, progress
+            return pheromone, state
         cells, cost = seed
         n = cells.shape[0]
+        ints, floats = state.ints, state.floats
         if self.bounds is not None:
             deposit = self.global_update
             tau_max = self.bounds.tau_max(deposit.q, deposit.rho, cost)
             tau_min = self.bounds.tau_min(tau_max, n - 1)
             pheromone, dirs = _kernels.seed_pheromone(_kernels.new_pheromone(tau_min),
                                                       problem.tables, cells, tau_max)
-            progress.floats[1], progress.floats[2] = tau_min, tau_max
-            progress.ints[5] = 1
+            floats[_kernels.TAU_MIN], floats[_kernels.TAU_MAX] = tau_min, tau_max
+            ints[_kernels.BOUNDS_SET] = 1
         else:
             _, dirs = _kernels.seed_pheromone(_kernels.new_pheromone(1.0), problem.tables,
                                               cells, 1.0)
         best_cells, best_dirs = np.empty(2 * n, np.int64), np.empty(2 * n, np.int64)
         best_cells[:n], best_dirs[:n] = cells, dirs[:n]
-        progress.ints[0] = n
-        progress.floats[0] = cost
-        return pheromone, progress._replace(cells=best_cells, dirs=best_dirs)
+        ints[_kernels.BEST_LENGTH] = n
+        floats[_kernels.BEST_COST] = cost
+        return pheromone, state._replace(cells=best_cells, dirs=best_dirs)
 
     def _step_cap(self, problem: Problem, free_cells: int) -> int:
         """The most moves an ant makes: ``Construction.max_steps`` or
@@ -445,41 +464,35 @@ class AntColony:
     def _run_rule(self, problem: Problem, max_steps: int) -> RunRule:
         """What the fused run needs beside the tour rule: updates (eqs. 7-9), bounds, stop
         rule, local search and the step cap once a tour has arrived."""
-        deposit, bounds, stop = self.global_update, self.bounds, self.stop
+        deposit, bounds = self.global_update, self.bounds
         factor = self.construction.cap_factor
+        target_cost, patience = self.stop.compiled()
         return _kernels.RunRule(
             persistence=deposit.rho, model=_MODEL_CODES[deposit.model], q=deposit.q,
             depositors=_DEPOSITOR_CODES[deposit.depositors], bounded=bounds is not None,
             p_best=bounds.p_best if bounds else 0.5,
             branching=bounds.branching if bounds else 2.0,
             reinit_after=(bounds.reinit_after or 0) if bounds else 0,
-            patience=stop.patience or 0,
-            target_cost=-math.inf if stop.target_cost is None else float(stop.target_cost),
+            patience=patience, target_cost=target_cost,
             ls_radius=self.local_search.radius if self.local_search is not None else -1,
             cell_size=float(problem.grid.cell_size),
             climb_weight=float(problem.cost.climb_weight),
             climb_abs=problem.cost.climb == "abs",
             shape=np.asarray(problem.grid.shape, np.int64), max_steps=int(max_steps),
-            cap_floor=0,  # was 1000 + 100 x octile: the walks of the wandering tail
             cap_factor=float(factor) if factor is not None else 0.0,
             parallel=self.local_update is None and deposit.depositors != "all")
 
-    def _stop_reason(self, iteration: int, progress, started: float,
+    def _stop_reason(self, iteration: int, state: RunState, started: float,
                      callback) -> str | None:
-        """Why the run stops after ``iteration``, or ``None`` to go on (the callback, the
-        stop rule's criteria, which the fused run checks itself but for the time limit;
-        running out of iterations ends the loop itself)."""
-        stop, best_cost = self.stop, float(progress.floats[0])
-        if callback is not None and callback({"iteration": iteration,
-                                              "iterations": stop.iterations,
-                                              "best_cost": best_cost}):
+        """Why the run stops after ``iteration``, or ``None`` to go on: the callback, then
+        the stop rule (:meth:`StopRule.reason`: the compiled run's answer, the time
+        limit)."""
+        stop = self.stop
+        if callback is not None and callback({
+                "iteration": iteration, "iterations": stop.iterations,
+                "best_cost": float(state.floats[_kernels.BEST_COST])}):
             return "callback"
-        code = int(progress.ints[6])
-        if code:
-            return ("target_cost", "patience")[code - 1]
-        if stop.time_limit is not None and time.perf_counter() - started >= stop.time_limit:
-            return "time_limit"
-        return None
+        return stop.reason(int(state.ints[_kernels.STOP_CODE]), time.perf_counter() - started)
 
     def _result(self, problem: Problem, best, history: dict, stats: dict, seed: int,
                 params: dict, started: float) -> Result:
@@ -565,31 +578,19 @@ def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
     return crew, tours
 
 
-def _snapshot(pheromone: Pheromone) -> tuple[dict, float]:
-    """The pheromone store as ``({cell: row of 26}, background)``."""
-    n = pheromone.nrows
-    return ({int(u): pheromone.rows[r].copy() for r, u in enumerate(pheromone.row_cells[:n])},
-            float(pheromone.background))
+@dataclass
+class _Run:
+    """One run between its compiled calls: what every call takes (the problem, the tour
+    and run rules, the thread pace; the crew's stack and local-update room, to grow it for
+    more threads) and the state the calls hand on (pheromone, crew, tours, run state)."""
 
-
-def _traced(before, pheromone: Pheromone, tours: Tours, crew: Crew, parallel: bool,
-            threads: int) -> dict:
-    """One iteration's record for tests: the pheromone before and after, every ant's cost
-    and arrival, and the tours that arrived (the cheapest only when ants walked in
-    parallel)."""
-    reached, costs = tours.reached.copy(), tours.costs.copy()
-    arrived = []
-    if parallel:
-        ks = [(int(k), w) for w, k in enumerate(crew.best_ant[:threads]) if k >= 0]
-        if ks:
-            k, w = min(ks, key=lambda kw: (costs[kw[0]], kw[0]))
-            n = int(crew.lengths[k])
-            arrived.append((crew.best_cells[w, :n].copy(), crew.best_dirs[w, :n - 1].copy(),
-                            float(costs[k])))
-    else:
-        for k in np.flatnonzero(reached):
-            a, b = tours.offsets[k], tours.offsets[k + 1]
-            arrived.append((tours.cells[a:b].copy(), tours.dirs[a:b - 1].copy(),
-                            float(costs[k])))
-    return {"pre": before, "post": _snapshot(pheromone), "reached": reached, "costs": costs,
-            "tours": arrived}
+    problem: Problem
+    tour_rule: TourRule
+    run_rule: RunRule
+    pace: Pace
+    stack: int
+    crossed: int
+    pheromone: Pheromone
+    crew: Crew
+    tours: Tours
+    state: RunState

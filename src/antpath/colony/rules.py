@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
+from .. import _kernels
 from ..errors import InvalidParameterError
 
 __all__ = [
@@ -252,11 +253,14 @@ class MaxMinBounds(_Rule):
         kind="int", optional=True)
 
     def tau_max(self, q: float, rho: float, best_cost: float) -> float:
-        return q / ((1.0 - rho) * best_cost)
+        """``Q / ((1 - ρ) W_best)``, by the compiled rule both colonies' runs use
+        (:func:`antpath._kernels.tau_max_of`)."""
+        return _kernels.tau_max_of(float(q), float(rho), float(best_cost))
 
     def tau_min(self, tau_max: float, n_moves: int) -> float:
-        root = self.p_best ** (1.0 / max(n_moves, 1))
-        return min(tau_max, tau_max * (1.0 - root) / ((self.branching - 1.0) * root))
+        """tau_min of a best tour of ``n_moves`` moves, by the compiled rule both colonies'
+        runs use (:func:`antpath._kernels.tau_min_of`)."""
+        return _kernels.tau_min_of(float(tau_max), self.p_best, self.branching, int(n_moves))
 
 
 @dataclass(frozen=True)
@@ -311,6 +315,22 @@ class StopRule(_Rule):
                                        optional=True)
     time_limit: float | None = _param(None, "stop after this many seconds", lo=0,
                                       lo_open=True, optional=True)
+
+    def compiled(self) -> tuple[float, int]:
+        """``(target_cost, patience)`` as the compiled stop rule
+        (:func:`antpath._kernels.stop_code`) takes them: ``-inf`` and 0 for none."""
+        target = -math.inf if self.target_cost is None else float(self.target_cost)
+        return target, self.patience or 0
+
+    def reason(self, code: int, elapsed_s: float) -> str | None:
+        """Why a run stops after an iteration, or ``None`` to go on: the compiled rule's
+        answer ``code`` (target cost, patience), else the time limit after ``elapsed_s``
+        seconds.  (Running out of iterations ends a run's loop itself.)"""
+        if code:
+            return _kernels.STOP_REASONS[code]
+        if self.time_limit is not None and elapsed_s >= self.time_limit:
+            return "time_limit"
+        return None
 
 
 @dataclass(frozen=True)
