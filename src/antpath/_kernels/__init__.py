@@ -61,7 +61,8 @@ _HOME = {
     "tau_min_of": "rules",
     "best_first_search": "search", "cost_to_go": "search", "dijkstra_to_targets": "search",
     "search_slice": "legs",
-    "construct_tour": "tour", "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
+    "AntRule": "tour", "Graph": "tour", "Trails": "tour", "construct_tour": "tour",
+    "deposit_tour": "tour", "held_karp": "tour", "local_search": "tour",
     "nearest_neighbour_tour": "tour", "run_ants": "tour", "tour_cost": "tour",
 }
 
@@ -80,7 +81,8 @@ __all__ = [
     "evaporate", "global_update", "local_update", "walk_ant", "walk_one",
 ]
 __all__ += [
-    "construct_tour", "deposit_tour", "dijkstra_to_targets", "held_karp", "local_search",
+    "AntRule", "Graph", "Trails", "construct_tour", "deposit_tour", "dijkstra_to_targets",
+    "held_karp", "local_search",
     "nearest_neighbour_tour", "run_ants", "tour_cost",
 ]
 __all__ += [

@@ -27,9 +27,9 @@ def corridor_search(tables, shape, path, radius, cell_size, climb_weight, climb_
 
     ``path`` holds flat cells of the padded layout of ``tables`` from start to goal, and
     ``shape`` is the grid's unpadded shape.  The corridor is cut out of the box around the
-    path, padded with a blocked border, and searched as a map of its own -- the same search,
-    and so the same path, as :func:`antpath.colony.local_search.corridor_search` (its plain
-    Python twin).  Memory follows the box, not the map.
+    path, padded with a blocked border, and searched as a map of its own -- the same optimum
+    as the plain twin in ``tests/test_corridor.py`` (the corridor cut out as a grid and
+    solved by :class:`antpath.AStar`).  Memory follows the box, not the map.
 
     Returns ``(cells, cost)``: the optimum's flat cells in the layout of ``tables`` (empty if
     none is found) and its cost W.

@@ -1,13 +1,15 @@
 """The tour kernels: Held-Karp, ant tours on a waypoint graph and their local search.
 
-A waypoint graph is a dense cost matrix ``dist`` (``dist[a, b]`` the cost of the leg
-a -> b, not necessarily ``dist[b, a]``) and candidate lists ``nn`` (row ``a``: the cities
-nearest to ``a``, nearest first).  A tour is a permutation of ``0..n-1`` read as a cycle;
+A waypoint graph (:class:`Graph`) is a dense cost matrix ``dist`` (``dist[a, b]`` the cost of
+the leg a -> b, not necessarily ``dist[b, a]``) and candidate lists ``nn`` (row ``a``: the
+cities nearest to ``a``, nearest first).  A tour is a permutation of ``0..n-1`` read as a cycle;
 ``pos[c]`` is the position of city ``c`` in it.  Every function here is ``nogil``, so the
 colony runs its ants on several threads, each with its own tours and workspaces.
 """
 
 from __future__ import annotations
+
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -17,6 +19,19 @@ from .rng import _splitmix_next
 _INF = np.inf
 #: an improvement smaller than this (relative to the edges involved) is rounding, not a move
 _EPS = 1e-9
+
+#: A waypoint graph: the cost matrix ``dist``, each city's candidate list ``nn`` and whether
+#: ``dist`` is ``symmetric`` (then a leg's pheromone is its reverse's too).
+Graph = namedtuple("Graph", "dist nn symmetric")
+
+#: The ordering colony's pheromone ``tau``, the visibility ``eta_pow`` (eta**beta) and the
+#: weights an ant chooses by, ``choice = tau**alpha * eta_pow`` (paper eq. 4).
+Trails = namedtuple("Trails", "tau eta_pow choice")
+
+#: How an ant builds and improves its tour: the greedy share ``q0`` (eq. 5), ``alpha``
+#: (eq. 4), the ACS local update ``xi`` and ``tau0`` (eq. 6; ``xi`` 0 turns it off), whether
+#: it runs the ``local_search`` and the longest segment Or-opt moves (``max_segment``).
+AntRule = namedtuple("AntRule", "q0 alpha xi tau0 local_search max_segment")
 
 
 @njit(cache=True, nogil=True)
@@ -101,17 +116,20 @@ def nearest_neighbour_tour(dist, first):
 
 # ------------------------------------------------------------------ construction
 @njit(cache=True, nogil=True)
-def construct_tour(choice, nn, q0, seed, tour, visited, tau, eta_pow, alpha, xi, tau0,
-                   symmetric):
+def construct_tour(graph, trails, rule, seed, tour, visited):
     """Build one ant's tour into ``tour`` (pseudo-random proportional rule, paper eqs. 4-5).
 
-    ``choice[a, c] = tau[a, c]**alpha * eta_pow[a, c]`` is precomputed; an ant picks among
-    the unvisited cities of its candidate list ``nn[a]`` (greedily with probability ``q0``,
-    else by roulette on ``choice``) and, when all of them are visited, the unvisited city of
-    highest ``choice``.  With ``xi > 0`` each crossed edge gets the ACS local update (eq. 6)
-    ``tau <- (1 - xi) tau + xi tau0`` at once, and its ``choice`` entry follows; that
-    writes shared arrays, so such ants must run one after the other.
+    ``trails.choice[a, c] = tau[a, c]**alpha * eta_pow[a, c]`` is precomputed; an ant picks
+    among the unvisited cities of its candidate list ``graph.nn[a]`` (greedily with
+    probability ``rule.q0``, else by roulette on ``choice``) and, when all of them are
+    visited, the unvisited city of highest ``choice``.  With ``rule.xi > 0`` each crossed
+    edge gets the ACS local update (eq. 6) ``tau <- (1 - xi) tau + xi tau0`` at once, and
+    its ``choice`` entry follows; that writes shared arrays, so such ants must run one after
+    the other.
     """
+    nn, symmetric = graph.nn, graph.symmetric
+    choice, tau, eta_pow = trails.choice, trails.tau, trails.eta_pow
+    q0, alpha, xi, tau0 = rule.q0, rule.alpha, rule.xi, rule.tau0
     n = choice.shape[0]
     k = nn.shape[1]
     visited[:] = 0
@@ -383,23 +401,23 @@ def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment):
 
 
 @njit(cache=True, nogil=True)
-def run_ants(choice, nn, dist, q0, seeds, tours, costs, tau, eta_pow, alpha, xi, tau0,
-             symmetric, max_segment, use_local_search):
-    """Construct (and locally improve) one tour per row of ``tours``; costs into ``costs``.
+def run_ants(graph, trails, rule, seeds, tours, costs):
+    """Construct (and, with ``rule.local_search``, locally improve) one tour per row of
+    ``tours``, ant ``a`` with seed ``seeds[a]``; their costs into ``costs``.
 
     A thread runs this over its share of the ants; each ant's tour depends on its seed alone.
     """
-    n = choice.shape[0]
+    dist, nn, symmetric = graph
+    n = dist.shape[0]
     visited = np.zeros(n, np.uint8)
     pos = np.empty(n, np.int64)
     dlb = np.zeros(n, np.uint8)
     tmp = np.empty(n, np.int64)
     for a in range(tours.shape[0]):
-        construct_tour(choice, nn, q0, seeds[a], tours[a], visited, tau, eta_pow, alpha, xi,
-                       tau0, symmetric)
-        if use_local_search:
+        construct_tour(graph, trails, rule, seeds[a], tours[a], visited)
+        if rule.local_search:
             costs[a] = local_search(dist, nn, tours[a], pos, dlb, tmp, symmetric,
-                                    max_segment)
+                                    rule.max_segment)
         else:
             costs[a] = tour_cost(dist, tours[a])
 

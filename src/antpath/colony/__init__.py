@@ -1,7 +1,7 @@
 """The ant colony: one engine (:mod:`.engine`), the rules it is composed of (:mod:`.rules`)
 and the named variants built from them (:mod:`.presets`); the visibility table of eq. 4
-(:mod:`.visibility`), the corridor local search (:mod:`.local_search`) and the coarse
-cost-to-go guidance of the ``guided`` preset (:mod:`.guidance`).  Its hot loops
+(:mod:`.visibility`), the thread count of a run (:mod:`.threads`) and the coarse cost-to-go
+guidance of the ``guided`` preset (:mod:`.guidance`).  Its hot loops
 live in the private compiled module :mod:`antpath._kernels`."""
 
 from .engine import FLAT_PARAMS, AntColony, resolve_seed

@@ -10,9 +10,12 @@ each ant builds a tour (eqs. 4-5), ACS     :func:`antpath._kernels.construct_tou
 local update on crossed legs (eq. 6)       (:class:`LocalUpdate`)
 local search on every ant's tour           :func:`antpath._kernels.local_search` (2-opt +
                                            Or-opt; direction-keeping Or-opt when asymmetric)
-evaporation and deposit (eqs. 7-9)         :func:`_global_update` (:class:`GlobalUpdate`)
-MAX-MIN bounds and restart                 :func:`_global_update` (:class:`MaxMinBounds`)
-stop                                       :class:`StopRule`
+evaporation and deposit (eqs. 7-9)         :meth:`TourColony._update` (:class:`GlobalUpdate`)
+MAX-MIN bounds and restart                 :meth:`TourColony._keep_best` and ``_update``
+                                           (:class:`MaxMinBounds`, the path colony's
+                                           compiled bounds)
+stop                                       :class:`StopRule` (the path colony's compiled
+                                           stop rule, :func:`antpath._kernels.stop_code`)
 ========================================  ==================================================
 
 Ants run on several threads (the kernels release the GIL); each ant's tour depends on its
@@ -33,9 +36,10 @@ from .. import _kernels
 from ..colony.rules import GlobalUpdate, LocalUpdate, MaxMinBounds, StopRule, Transition
 from ..cores import Pace, free_cores, usable_cores
 from ..errors import InvalidParameterError
-from .heldkarp import _matrix, held_karp
+from .heldkarp import cost_matrix, held_karp
 
-__all__ = ["TourColony", "OrderResult", "TOUR_PRESETS", "candidate_lists"]
+__all__ = ["MAX_WORKERS", "TourColony", "OrderResult", "TOUR_PRESETS", "candidate_lists",
+           "default_workers"]
 
 
 @dataclass(frozen=True)
@@ -67,9 +71,14 @@ def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
 PARALLEL_MIN_S = 1e-3
 
 
-def _default_workers() -> int:
-    """The threads a tour's parallel work may use: the cores free now, at most 8."""
-    return free_cores(limit=8)
+#: the most threads a tour's parallel work uses (its ants, its legs)
+MAX_WORKERS = 8
+
+
+def default_workers() -> int:
+    """The threads a tour's parallel work may use: the cores free now
+    (:func:`antpath.cores.free_cores`), at most :data:`MAX_WORKERS`."""
+    return free_cores(limit=MAX_WORKERS)
 
 
 @dataclass(frozen=True)
@@ -149,14 +158,47 @@ class TourColony:
         """
         self._check()
         t0 = time.perf_counter()
-        d = _matrix(dist)
-        n = d.shape[0]
-        if n <= 3:
+        d = cost_matrix(dist)
+        if d.shape[0] <= 3:
             tour, _ = held_karp(d)
             return OrderResult(tour, float(_kernels.tour_cost(d, tour)), "trivial",
                                time.perf_counter() - t0)
-        symmetric = bool(np.array_equal(d, d.T))
-        nn = candidate_lists(d, self.candidates)
+        run = self._start(d, seed)
+        stop_reason, it = "iterations", 0
+        try:
+            for it in range(1, self.stop.iterations + 1):
+                ib = self._walk(run)
+                self._keep_best(run, it, ib)
+                run.history["time_s"].append(time.perf_counter() - t0)
+                if run.best_cost <= 0.0:  # no tour is shorter: weights are non-negative
+                    stop_reason = "zero_cost"
+                    break
+                self._update(run, it, ib)
+                reason = "callback" if callback is not None and callback(it, run.best_cost) \
+                    else self.stop.reason(_kernels.stop_code(
+                        run.best_cost, it - run.last_improved, *self.stop.compiled()),
+                        time.perf_counter() - t0)
+                if reason is not None:
+                    stop_reason = reason
+                    break
+        finally:
+            if run.pool is not None:
+                run.pool.shutdown()
+        return OrderResult(run.best_tour, float(_kernels.tour_cost(d, run.best_tour)),
+                           "colony", time.perf_counter() - t0,
+                           stats={"iterations": it, "stop_reason": stop_reason,
+                                  "symmetric": run.graph.symmetric, "workers": run.workers,
+                                  "nearest_neighbour_cost": run.nn_cost,
+                                  "best_iteration": run.last_improved},
+                           history={key: np.array(v) for key, v in run.history.items()})
+
+    def _start(self, d: np.ndarray, seed: int | None) -> _OrderRun:
+        """A run before its first iteration: the graph and its candidate lists, the
+        visibility, the pheromone at its start (tau_max of the nearest-neighbour tour with
+        bounds), the ants' rule, their arrays and their thread pace."""
+        n = d.shape[0]
+        graph = _kernels.Graph(d, candidate_lists(d, self.candidates),
+                               bool(np.array_equal(d, d.T)))
         tr, gu, bounds, lu = self.transition, self.global_update, self.bounds, self.local_update
         scale = float(np.mean(d[d > 0])) if np.any(d > 0) else 1.0
         eta_pow = (1.0 / np.maximum(d, 1e-9 * scale)) ** tr.beta
@@ -173,95 +215,69 @@ class TourColony:
         xi = lu.xi if lu is not None else 0.0
         local_tau0 = (lu.tau0 if lu is not None and lu.tau0 is not None
                       else gu.q / (n * nn_cost))
-        rng = np.random.default_rng(seed)
+        rule = _kernels.AntRule(q0=tr.q0, alpha=tr.alpha, xi=xi, tau0=local_tau0,
+                                local_search=self.local_search, max_segment=self.max_segment)
         # the ants of an iteration on the threads that pay (one with a local update, which
         # makes later ants see earlier ones); ``workers`` fixes the count
-        limit = min(8 if self.workers is None else self.workers, usable_cores(), self.ants)
+        limit = min(MAX_WORKERS if self.workers is None else self.workers, usable_cores(),
+                    self.ants)
         pace = Pace(PARALLEL_MIN_S, lambda: limit,
                     fixed=1 if xi > 0 else None if self.workers is None else self.workers)
-        workers = 1
-        tours = np.zeros((self.ants, n), np.int64)
-        costs = np.zeros(self.ants)
-        best_tour, best_cost = None, math.inf
-        hist_ib, hist_best, hist_t = [], [], []
-        last_improved = last_restart = 0
-        stop_reason = "iterations"
-        it = 0
-        pool = None
-        try:
-            for it in range(1, self.stop.iterations + 1):
-                choice = tau ** tr.alpha * eta_pow if tr.alpha != 1.0 else tau * eta_pow
-                seeds = rng.integers(0, 2**63 - 1, size=self.ants, dtype=np.int64)
-                args = (choice, nn, d, tr.q0)
-                tail = (tau, eta_pow, tr.alpha, xi, local_tau0, symmetric, self.max_segment,
-                        self.local_search)
-                threads, t_it = pace.next(), time.perf_counter()
-                if threads == 1:
-                    _kernels.run_ants(*args, seeds, tours, costs, *tail)
-                else:
-                    pool = pool or ThreadPoolExecutor(limit)
-                    workers = max(workers, threads)
-                    futures = [pool.submit(_kernels.run_ants, *args, seeds[c[0]:c[-1] + 1],
-                                           tours[c[0]:c[-1] + 1], costs[c[0]:c[-1] + 1],
-                                           *tail)
-                               for c in np.array_split(np.arange(self.ants), threads)
-                               if len(c)]
-                    for f in futures:
-                        f.result()
-                pace.measured(time.perf_counter() - t_it, 1, threads)
-                ib = int(np.argmin(costs))
-                if costs[ib] < best_cost * (1.0 - 1e-12):
-                    best_cost = float(costs[ib])
-                    best_tour = tours[ib].copy()
-                    last_improved = it
-                    if bounds is not None and best_cost > 0.0:
-                        tau_max = bounds.tau_max(gu.q, gu.rho, best_cost)
-                        tau_min = bounds.tau_min(tau_max, n)
-                hist_ib.append(float(costs[ib]))
-                hist_best.append(best_cost)
-                hist_t.append(time.perf_counter() - t0)
-                if best_cost <= 0.0:  # no tour is shorter: weights are non-negative
-                    stop_reason = "zero_cost"
-                    break
-                # evaporation and deposit (eqs. 7-9), then the MAX-MIN bounds
-                tau *= gu.rho
-                for tour_k, cost_k in self._depositors(it, tours, costs, ib, best_tour,
-                                                       best_cost):
-                    amount = gu.q / cost_k if gu.model == "ant_cycle" else gu.q
-                    _kernels.deposit_tour(tau, tour_k, amount, symmetric)
-                if bounds is not None:
-                    np.clip(tau, tau_min, tau_max, out=tau)
-                    if bounds.reinit_after is not None and \
-                            it - max(last_improved, last_restart) >= bounds.reinit_after:
-                        tau[:] = tau_max
-                        last_restart = it
-                if callback is not None and callback(it, best_cost):
-                    stop_reason = "callback"
-                    break
-                stop = self.stop
-                if stop.target_cost is not None and best_cost <= stop.target_cost:
-                    stop_reason = "target_cost"
-                    break
-                if stop.patience is not None and it - last_improved >= stop.patience:
-                    stop_reason = "patience"
-                    break
-                if stop.time_limit is not None and time.perf_counter() - t0 >= \
-                        stop.time_limit:
-                    stop_reason = "time_limit"
-                    break
-        finally:
-            if pool is not None:
-                pool.shutdown()
-        elapsed = time.perf_counter() - t0
-        return OrderResult(best_tour, float(_kernels.tour_cost(d, best_tour)), "colony",
-                           elapsed,
-                           stats={"iterations": it, "stop_reason": stop_reason,
-                                  "symmetric": symmetric, "workers": workers,
-                                  "nearest_neighbour_cost": nn_cost,
-                                  "best_iteration": last_improved},
-                           history={"iteration_best_cost": np.array(hist_ib),
-                                    "best_cost": np.array(hist_best),
-                                    "time_s": np.array(hist_t)})
+        return _OrderRun(graph=graph, rule=rule, eta_pow=eta_pow, tau=tau, tau_min=tau_min,
+                         tau_max=tau_max, nn_cost=nn_cost, rng=np.random.default_rng(seed),
+                         pace=pace, limit=limit, tours=np.zeros((self.ants, n), np.int64),
+                         costs=np.zeros(self.ants))
+
+    def _walk(self, run: _OrderRun) -> int:
+        """One iteration's ants, on the threads that pay now; returns the iteration-best
+        ant (the first of equal costs)."""
+        alpha = self.transition.alpha
+        choice = run.tau ** alpha * run.eta_pow if alpha != 1.0 else run.tau * run.eta_pow
+        trails = _kernels.Trails(run.tau, run.eta_pow, choice)
+        seeds = run.rng.integers(0, 2**63 - 1, size=self.ants, dtype=np.int64)
+        threads, t_it = run.pace.next(), time.perf_counter()
+        if threads == 1:
+            _kernels.run_ants(run.graph, trails, run.rule, seeds, run.tours, run.costs)
+        else:
+            run.pool = run.pool or ThreadPoolExecutor(run.limit)
+            run.workers = max(run.workers, threads)
+            futures = [run.pool.submit(_kernels.run_ants, run.graph, trails, run.rule,
+                                       seeds[c[0]:c[-1] + 1], run.tours[c[0]:c[-1] + 1],
+                                       run.costs[c[0]:c[-1] + 1])
+                       for c in np.array_split(np.arange(self.ants), threads) if len(c)]
+            for f in futures:
+                f.result()
+        run.pace.measured(time.perf_counter() - t_it, 1, threads)
+        return int(np.argmin(run.costs))
+
+    def _keep_best(self, run: _OrderRun, it: int, ib: int) -> None:
+        """The best tour so far after iteration ``it``, and the MAX-MIN bounds that follow
+        it; the history's costs."""
+        costs, bounds, gu = run.costs, self.bounds, self.global_update
+        if costs[ib] < run.best_cost * (1.0 - 1e-12):
+            run.best_cost = float(costs[ib])
+            run.best_tour = run.tours[ib].copy()
+            run.last_improved = it
+            if bounds is not None and run.best_cost > 0.0:
+                run.tau_max = bounds.tau_max(gu.q, gu.rho, run.best_cost)
+                run.tau_min = bounds.tau_min(run.tau_max, run.tau.shape[0])
+        run.history["iteration_best_cost"].append(float(costs[ib]))
+        run.history["best_cost"].append(run.best_cost)
+
+    def _update(self, run: _OrderRun, it: int, ib: int) -> None:
+        """Evaporation and deposit (eqs. 7-9), then the MAX-MIN bounds and restart."""
+        gu, bounds, tau = self.global_update, self.bounds, run.tau
+        tau *= gu.rho
+        for tour_k, cost_k in self._depositors(it, run.tours, run.costs, ib, run.best_tour,
+                                               run.best_cost):
+            amount = gu.q / cost_k if gu.model == "ant_cycle" else gu.q
+            _kernels.deposit_tour(tau, tour_k, amount, run.graph.symmetric)
+        if bounds is not None:
+            np.clip(tau, run.tau_min, run.tau_max, out=tau)
+            if bounds.reinit_after is not None and \
+                    it - max(run.last_improved, run.last_restart) >= bounds.reinit_after:
+                tau[:] = run.tau_max
+                run.last_restart = it
 
     def _depositors(self, it, tours, costs, ib, best_tour, best_cost):
         who = self.global_update.depositors
@@ -270,6 +286,32 @@ class TourColony:
         if who == "best_so_far" or (self.best_every is not None and it % self.best_every == 0):
             return [(best_tour, best_cost)]
         return [(tours[ib], costs[ib])]
+
+
+@dataclass
+class _OrderRun:
+    """One run of :class:`TourColony` between its iterations."""
+
+    graph: tuple            #: :class:`antpath._kernels.Graph`
+    rule: tuple             #: :class:`antpath._kernels.AntRule`
+    eta_pow: np.ndarray
+    tau: np.ndarray
+    tau_min: float
+    tau_max: float
+    nn_cost: float
+    rng: np.random.Generator
+    pace: Pace
+    limit: int              #: the most threads the ants run on
+    tours: np.ndarray
+    costs: np.ndarray
+    pool: ThreadPoolExecutor | None = None
+    workers: int = 1
+    best_tour: np.ndarray | None = None
+    best_cost: float = math.inf
+    last_improved: int = 0
+    last_restart: int = 0
+    history: dict = field(default_factory=lambda: {"iteration_best_cost": [],
+                                                   "best_cost": [], "time_s": []})
 
 
 #: the named variants of the ordering colony

@@ -10,13 +10,15 @@ import numpy as np
 from .. import _kernels
 from ..errors import InvalidParameterError
 
-__all__ = ["HELD_KARP_MAX_NODES", "held_karp", "brute_force"]
+__all__ = ["HELD_KARP_MAX_NODES", "brute_force", "cost_matrix", "held_karp"]
 
 #: the largest graph Held-Karp solves (2^15 x 15 states, well under a second)
 HELD_KARP_MAX_NODES = 16
 
 
-def _matrix(dist) -> np.ndarray:
+def cost_matrix(dist) -> np.ndarray:
+    """``dist`` as a C-contiguous float64 matrix, checked: square, non-empty, finite and
+    non-negative (:class:`~antpath.errors.InvalidParameterError` otherwise)."""
     d = np.ascontiguousarray(dist, dtype=np.float64)
     if d.ndim != 2 or d.shape[0] != d.shape[1] or d.shape[0] == 0:
         raise InvalidParameterError(f"a cost matrix must be square and non-empty, got shape "
@@ -41,7 +43,7 @@ def held_karp(dist) -> tuple[np.ndarray, float]:
     >>> tour.tolist(), cost
     ([0, 3, 2, 1], 4.0)
     """
-    d = _matrix(dist)
+    d = cost_matrix(dist)
     if d.shape[0] > HELD_KARP_MAX_NODES:
         raise InvalidParameterError(f"Held-Karp takes up to {HELD_KARP_MAX_NODES} nodes, got "
                                     f"{d.shape[0]}")
@@ -51,7 +53,7 @@ def held_karp(dist) -> tuple[np.ndarray, float]:
 
 def brute_force(dist) -> tuple[np.ndarray, float]:
     """Every tour tried (node 0 first); plain Python, for tests up to ~9 nodes."""
-    d = _matrix(dist)
+    d = cost_matrix(dist)
     n = d.shape[0]
     best, best_tour = math.inf, None
     for rest in itertools.permutations(range(1, n)):

@@ -134,55 +134,14 @@ def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
     LegTimeLimit
         When the deadline passes first (the unfinished searches are stopped).
     """
-    results: list = [None] * len(jobs)
     if not jobs:
-        return results, 0
-    lock = threading.Lock()
-    stop = threading.Event()
-    state = {"next": 0, "expanded": 0, "late": False}
-    errors: list[BaseException] = []
-    n_cells = problem.blocked.shape[0]
-
-    def should_stop() -> bool:
-        if stop.is_set():
-            return True
-        if deadline is not None and time.perf_counter() > deadline:
-            state["late"] = True
-            stop.set()
-            return True
-        return False
-
-    def work() -> None:
-        ws = None
-        while True:
-            with lock:
-                i = state["next"]
-                state["next"] += 1
-            if i >= len(jobs) or should_stop():
-                return
-            if ws is None:
-                ws = _Workspace(n_cells)
-            try:
-                out, expanded = _search(problem, jobs[i], ws, should_stop)
-            except _Stopped:
-                return
-            except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
-                errors.append(exc)
-                stop.set()
-                return
-            results[i] = out
-            with lock:
-                state["expanded"] += expanded
-            if stop_when is not None and stop_when(i, out):
-                stop.set()
-            if progress is not None:
-                progress(1)
-
+        return [], 0
+    queue = _Queue(problem, jobs, deadline, progress, stop_when)
     n = max(1, min(int(workers), len(jobs)))
     if n == 1:
-        work()
+        queue.work()
     else:
-        threads = [threading.Thread(target=work, name=f"antpath-legs-{k}", daemon=True)
+        threads = [threading.Thread(target=queue.work, name=f"antpath-legs-{k}", daemon=True)
                    for k in range(n)]
         try:
             for t in threads:
@@ -191,11 +150,64 @@ def run_jobs(problem: Problem, jobs: Sequence[Job], *, workers: int,
                 while t.is_alive():
                     t.join(0.1)
         finally:  # an interrupt in the caller's thread: the searches stop at their next slice
-            stop.set()
-    if errors:
-        raise errors[0]
-    if state["late"]:
-        done = sum(r is not None for r in results)
+            queue.stop.set()
+    if queue.errors:
+        raise queue.errors[0]
+    if queue.late:
+        done = sum(r is not None for r in queue.results)
         raise LegTimeLimit(f"the leg searches did not finish within the time limit "
                            f"({done} of {len(jobs)} searches done)")
-    return results, int(state["expanded"])
+    return queue.results, int(queue.expanded)
+
+
+class _Queue:
+    """The jobs of one :func:`run_jobs` call, claimed one at a time by its threads
+    (:meth:`work`), with what they share: the results, the count of expansions, the stop
+    request and the first error."""
+
+    def __init__(self, problem: Problem, jobs: Sequence[Job], deadline, progress, stop_when):
+        self.problem, self.jobs, self.deadline = problem, jobs, deadline
+        self.progress, self.stop_when = progress, stop_when
+        self.results: list = [None] * len(jobs)
+        self.lock = threading.Lock()
+        self.stop = threading.Event()
+        self.next, self.expanded, self.late = 0, 0, False
+        self.errors: list[BaseException] = []
+
+    def should_stop(self) -> bool:
+        """Whether the searches stop now: a stop was asked, or the deadline passed."""
+        if self.stop.is_set():
+            return True
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            self.late = True
+            self.stop.set()
+            return True
+        return False
+
+    def work(self) -> None:
+        """One thread's share: the next unclaimed job until none is left or a stop is
+        asked (a failed job asks for one, after keeping its error)."""
+        ws = None
+        while True:
+            with self.lock:
+                i = self.next
+                self.next += 1
+            if i >= len(self.jobs) or self.should_stop():
+                return
+            if ws is None:
+                ws = _Workspace(self.problem.blocked.shape[0])
+            try:
+                out, expanded = _search(self.problem, self.jobs[i], ws, self.should_stop)
+            except _Stopped:
+                return
+            except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
+                self.errors.append(exc)
+                self.stop.set()
+                return
+            self.results[i] = out
+            with self.lock:
+                self.expanded += expanded
+            if self.stop_when is not None and self.stop_when(i, out):
+                self.stop.set()
+            if self.progress is not None:
+                self.progress(1)

@@ -44,7 +44,7 @@ from ..errors import InvalidParameterError, InvalidProblemError
 from ..grid import VoxelGrid
 from ..problem import Problem
 from ..validate import PathInvalid
-from .colony import _default_workers
+from .colony import default_workers
 from .leg_search import Job, LegTimeLimit, octile_bounds, run_jobs
 
 __all__ = ["CANDIDATES", "LegMatrix", "LegTimeLimit", "STRATEGIES",
@@ -311,7 +311,7 @@ def leg_matrix(problem: Problem, cells, names, *, workers: int | None = None,
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 3)
     check_waypoints(problem.grid, cells, names)
     n = len(cells)
-    workers = max(1, min(workers or _default_workers(), max(1, n * (n - 1) // 2)))
+    workers = max(1, min(workers or default_workers(), max(1, n * (n - 1) // 2)))
     chosen = strategy
     legs = LegMatrix(problem, cells, names, workers=workers, strategy=chosen,
                      requested=strategy, deadline=deadline, progress=progress)

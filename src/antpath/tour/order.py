@@ -26,7 +26,7 @@ import numpy as np
 from .. import _kernels
 from ..errors import InvalidParameterError
 from .colony import TOUR_PRESETS, TourColony
-from .heldkarp import HELD_KARP_MAX_NODES, _matrix, held_karp
+from .heldkarp import HELD_KARP_MAX_NODES, cost_matrix, held_karp
 
 __all__ = ["Ordering", "solve_order", "EXACT_MAX_NODES", "METHODS", "check_order_size",
            "max_order_nodes"]
@@ -155,7 +155,7 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
     ([1, 0, 3, 2], 3.0)
     """
     t0 = time.perf_counter()
-    d = _matrix(costs)
+    d = cost_matrix(costs)
     n = d.shape[0]
     check_order_size(n, method=method, closed=closed)
     if start is not None and not 0 <= int(start) < n:
@@ -195,4 +195,4 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
 
 def closed_tour_cost(costs, tour) -> float:
     """The compiled cost of a closed tour (for tests and benchmarks)."""
-    return float(_kernels.tour_cost(_matrix(costs), np.asarray(tour, dtype=np.int64)))
+    return float(_kernels.tour_cost(cost_matrix(costs), np.asarray(tour, dtype=np.int64)))
