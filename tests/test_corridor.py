@@ -43,7 +43,7 @@ def compiled(problem: ap.Problem, flat_cells: np.ndarray, radius: int):
 def test_the_compiled_corridor_search_finds_the_twins_optimum(seed, radius):
     rng = np.random.default_rng(seed)
     occ = rng.random((9, 8, 4)) < 0.25
-    occ[0, 0, 0] = occ[8, 7, 3] = False
+    occ[0, 0, 0] = occ[8, 7, 3] = occ[8, 0, 0] = False
     cost = ap.CostModel(float(seed % 3), climb="abs" if seed % 2 else "ascent")
     problem = ap.Problem(ap.VoxelGrid(occ, cell_size=0.5), (0, 0, 0), (8, 7, 3), cost=cost,
                          corner=("strict", "loose")[seed % 2])
@@ -60,8 +60,12 @@ def test_the_compiled_corridor_search_finds_the_twins_optimum(seed, radius):
     flat = problem.to_flat(path)
     cells, w = compiled(problem, flat, radius)
     twin = corridor_twin(problem, flat, radius)
-    assert twin is not None  # the path itself lies in its corridor
-    assert cells.shape[0] > 0
+    assert (twin is None) == (cells.shape[0] == 0)
+    if radius >= 1:  # the path lies in its corridor, the cells its corners need too
+        assert twin is not None
+    if twin is None:  # radius 0 under the strict rule: a diagonal needs cells off the path
+        assert radius == 0 and problem.corner == "strict"
+        return
     assert w == pytest.approx(twin[1], rel=1e-12)
     assert w <= problem.cost.path_cost(path, problem.grid.cell_size).cost + 1e-9
     ap.validate_path(problem, problem.from_flat(cells).reshape(-1, 3), w)
