@@ -29,10 +29,10 @@ tabu list ``ant(k).visited``            ``_kernels.walk_ant`` (a set of cells pe
 dead end (no allowed cell)              ``_kernels.walk_ant``: backtrack or discard
                                         (``Construction.dead_end``), step cap
                                         :meth:`AntColony._step_cap`, after the first tour
-                                        ``Construction.cap_factor`` (``_kernels.run_colony``)
+                                        ``Construction.cap_factor`` (``_kernels.run._step_cap``)
 m ants per iteration                    ``_kernels.run._walk_in_parallel`` (threads) or
                                         ``_kernels.construct`` (one by one)
-iteration-best path                     ``_kernels.run_colony`` (the cheapest ant, first of
+iteration-best path                     ``_kernels.run._walk`` (the cheapest ant, first of
                                         equal costs; then the corridor local search
                                         ``_kernels.corridor_search``)
 eq. 4  ``p_ij = tau^a eta^b / sum``     weights ``_kernels.candidate_weights``, with
@@ -52,10 +52,12 @@ eq. 10 ``W = L + h k``                  :class:`antpath.cost.CostModel` (the edg
                                         ``Problem.move_costs``, summed per tour in
                                         ``_kernels.walk_ant``)
 initial ``tau0`` / ``tau_max``          :meth:`AntColony._initial_pheromone`
-``tau_max``, ``tau_min`` (MAX-MIN)      ``MaxMinBounds.tau_max`` / ``tau_min``, computed
-                                        the same way in ``_kernels.run_colony`` whenever
-                                        the best improves; the clamp in
-                                        ``_kernels.global_update`` (``_kernels.clamp``)
+``tau_max``, ``tau_min`` (MAX-MIN)      ``_kernels.tau_max_of`` / ``tau_min_of``, the one
+                                        compiled rule behind ``MaxMinBounds.tau_max`` /
+                                        ``tau_min`` and the run's update whenever the best
+                                        improves; the clamp in ``_kernels.global_update``
+stop rule (target cost, patience)       ``_kernels.stop_code`` in the run (and the tour
+                                        colony), the reason ``StopRule.reason``
 ======================================  ===================================================
 """
 
