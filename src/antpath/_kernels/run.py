@@ -203,7 +203,7 @@ def _one_tour(cells, dirs, n, cost):
                  np.ones(1, np.bool_), np.array([cost], np.float64))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step_cap(run, ints):
     """The most moves an ant of this iteration makes: ``run.max_steps``, and once a tour
     has arrived no more than ``run.cap_factor`` times the best tour's moves."""
@@ -213,14 +213,18 @@ def _step_cap(run, ints):
     return cap
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _walk(tables, pheromone, rule, crew, tours, state, cap, seeds, threads, crossed, guide):
     """One iteration's ants, ant ``k`` with seed ``seeds[k]`` (``threads`` and ``crossed``
     as in :func:`run_colony`), their moves counted in ``state``.
 
     Returns ``(pheromone, tours, cells, dirs, length, cost)``: the store and the tours (new
     when they grew) and the iteration-best tour (the cheapest ant's, the first of equal
-    costs by ant index; ``length`` 0 and ``cost`` inf when no ant arrived)."""
+    costs by ant index; ``length`` 0 and ``cost`` inf when no ant arrived).
+
+    Inlined into :func:`run_colony`, as its other steps are: numba prunes the ``None``
+    branches after inlining, and a compilation of its own would cost more than the call
+    saves."""
     ints = state.ints
     stamp = ints[NEXT_STAMP]
     ants = seeds.shape[0]
@@ -273,7 +277,7 @@ def _corridor_improved(tables, run, radius, cells, dirs, length, cost):
     return cells, dirs, length, cost
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _keep_best(run, state, iteration, cells, dirs, length, cost):
     """The best tour so far after ``iteration`` (0-based), whose best tour was ``cells`` /
     ``dirs`` (``length`` cells, cost ``cost``), and the MAX-MIN bounds that follow it
@@ -303,7 +307,7 @@ def _keep_best(run, state, iteration, cells, dirs, length, cost):
     return RunState(best_cells, best_dirs, ints, floats)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _update_pheromone(tables, run, pheromone, tours, state, cells, dirs, length, cost):
     """The global update (eqs. 7-9) by the run's depositors -- every ant that arrived, the
     iteration-best tour ``cells`` / ``dirs`` (``length`` cells, cost ``cost``) or the best
@@ -326,7 +330,7 @@ def _update_pheromone(tables, run, pheromone, tours, state, cells, dirs, length,
     return pheromone
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _record(row, state, pheromone, tours, ants, cost):
     """The history row of an iteration (the columns of :data:`HISTORY`) whose best tour
     cost ``cost``: the pheromone's range is the MAX-MIN bounds once they are set, else the
