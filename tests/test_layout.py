@@ -475,38 +475,7 @@ def structure_violations() -> list[Violation]:
 #: branches (Problem/space, the mission pipeline, the records, the kernel state, the test
 #: reorganisation).  The lead empties this list after merging them; an entry that no
 #: longer matches a violation fails test_the_allow_list_is_current.
-KNOWN: set[str] = {
-    # the mission pipeline (cli/plan.py, cli/tour.py): run() becomes argv -> one call -> print
-    "long-function src/antpath/cli/plan.py::run",
-    "long-command src/antpath/cli/plan.py::run",
-    "long-function src/antpath/cli/tour.py::run",
-    "long-command src/antpath/cli/tour.py::run",
-    "private-import src/antpath/cli/tour.py::antpath.cli.plan._home",
-    "private-import src/antpath/cli/tour.py::antpath.cli.plan._modifier_rules",
-    # the kernel state with names (_kernels/run.py, colony/engine.py)
-    "long-function src/antpath/_kernels/run.py::run_colony",
-    "long-function src/antpath/colony/engine.py::_solve",
-    # export.py is to import antpath.io.text.read_text_file (public now; io.movingai keeps
-    # _read_text as an alias until then)
-    "private-import src/antpath/export.py::antpath.io.movingai._read_text",
-    # the study row's schema written once (study/tasks.py's _row, used by study/engine.py)
-    "private-import src/antpath/study/engine.py::antpath.study.tasks._row",
-    "long-function src/antpath/study/paper.py::run_paper_experiment",
-    # tours (tour/*): plan_tour through the mission pipeline, the tour colony, the legs
-    "long-function src/antpath/tour/api.py::plan_tour",
-    "private-import src/antpath/tour/api.py::antpath.result._plain",
-    "long-function src/antpath/tour/colony.py::solve",
-    "private-import src/antpath/tour/colony.py::antpath.tour.heldkarp._matrix",
-    "long-function src/antpath/tour/leg_search.py::run_jobs",
-    "private-import src/antpath/tour/legs.py::antpath.tour.colony._default_workers",
-    "private-import src/antpath/tour/order.py::antpath.tour.heldkarp._matrix",
-    # the flight loop of antpath fly (fly/flight.py, newly merged; its owner splits it)
-    "long-function src/antpath/fly/flight.py::fly",
-    # dead code and tests by what they test
-    "dead-module src/antpath/colony/local_search.py::antpath.colony.local_search",
-    "review-named tests/test_colony_review.py::test_colony_review.py",
-    "issue-citation tests/test_colony_review.py::module docstring",
-}
+KNOWN: set[str] = set()
 
 
 def test_the_structure_check_passes():

@@ -200,10 +200,10 @@ def test_tour_warns_like_plan_when_the_clearance_blocks_no_cell(capsys):
 def test_the_study_row_has_the_columns_of_the_table_in_order():
     from antpath.study.spec import Rules
     from antpath.study.store import SCHEMA
-    from antpath.study.tasks import ROW_COLUMNS, _row, query_task
+    from antpath.study.tasks import ROW_COLUMNS, query_task, task_row
 
     task = query_task("lab", "k", "q", (0, 0, 0), (1, 0, 0), "astar", {}, None,
                       Rules("strict", 1.0, "ascent"))
-    row = _row(task)
+    row = task_row(task)
     assert list(row) == [n for n, _ in ROW_COLUMNS] == SCHEMA.names
     assert row["status"] == "error" and row["success"] is False and row["gap"] is None

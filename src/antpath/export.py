@@ -34,6 +34,7 @@ import numpy as np
 
 from .errors import InvalidParameterError, MapFormatError
 from .io.atomic import atomic_write, write_text_atomic
+from .io.text import read_text_file
 
 __all__ = ["EXPORT_SUFFIXES", "GeoReference", "check_export_target", "export_waypoints",
            "waypoints_of",
@@ -254,24 +255,10 @@ def export_waypoints(obj, path, *, geo: GeoReference | None = None,
 
 
 # ------------------------------------------------------------------ readers (round trip)
-def _read_text(path: Path) -> str:
-    """The UTF-8 text of an exported file, or a MapFormatError naming it in one line."""
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapFormatError("no such file", path=str(path)) from None
-    except IsADirectoryError:
-        raise MapFormatError("is a folder, not a file", path=str(path)) from None
-    except UnicodeDecodeError:
-        raise MapFormatError("not a text file", path=str(path)) from None
-    except OSError as exc:
-        raise MapFormatError(f"cannot read: {exc.strerror}", path=str(path)) from None
-
-
 def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
     """Home ``(lat, lon, alt)`` and the (lat, lon, rel_alt) of every takeoff/waypoint item."""
     path = Path(path)
-    text = _read_text(path)
+    text = read_text_file(path)
     try:
         doc = json.loads(text)
         if doc.get("fileType") != "Plan":
@@ -290,7 +277,7 @@ def read_plan(path) -> tuple[tuple[float, float, float], np.ndarray]:
 def read_qgc_wpl(path) -> tuple[tuple[float, float, float], np.ndarray]:
     """Home and the (lat, lon, rel_alt) of every takeoff/waypoint item of a ``QGC WPL`` file."""
     path = Path(path)
-    lines = _read_text(path).splitlines()
+    lines = read_text_file(path).splitlines()
     if not lines or not lines[0].startswith("QGC WPL 110"):
         raise MapFormatError("not a QGC WPL 110 file", path=str(path), line=1)
     home = None

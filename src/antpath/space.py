@@ -25,6 +25,7 @@ from collections.abc import Callable, Hashable
 import numpy as np
 
 from . import _kernels
+from ._kernels import MOVES  # the 26 unit moves (dx, dy, dz), one order for every planner
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid, as_index
@@ -33,10 +34,6 @@ __all__ = ["Space", "CORNER_RULES", "MOVES", "SearchArrays"]
 
 CORNER_RULES = ("strict", "loose")
 
-#: The 26 unit moves (dx, dy, dz), in a fixed order shared by every planner.
-MOVES = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if d != (0, 0, 0)],
-                 dtype=np.int64)
-MOVES.setflags(write=False)
 
 
 def box_cells(d) -> list[tuple[int, int, int]]:

@@ -21,10 +21,6 @@ from .text import read_text_file
 __all__ = ["read_3dmap", "write_3dmap", "Scenario", "load_scenarios"]
 
 
-_read_text = read_text_file   # export.py's old name, until its issue-17 branch imports
-                              # io.text.read_text_file
-
-
 def _ints(fields, path, lineno, what):
     try:
         return [int(f) for f in fields]

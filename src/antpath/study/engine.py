@@ -402,7 +402,7 @@ def make_executor(workers: int | None = None, scheduler: str | None = None):
 
 # ------------------------------------------------------------------ the driver loop
 def _lost_task(task: Task, attempts: int) -> TaskOutcome:
-    row = worker._row(task)
+    row = worker.task_row(task)
     row["error"] = f"WorkerLost: the worker running this task died {attempts} times"
     return TaskOutcome(row)
 

@@ -216,7 +216,7 @@ ROW_COLUMNS = (
 )
 
 
-def _row(task: Task) -> dict:
+def task_row(task: Task) -> dict:
     """The row of ``task`` before it runs: what the task says, status ``error`` (until the
     run says otherwise) and no measurement."""
     row = dict.fromkeys(name for name, _ in ROW_COLUMNS)
@@ -233,7 +233,7 @@ def _row(task: Task) -> dict:
 def run_task(task: Task, *, keep_result: bool = False) -> TaskOutcome:
     """Run one task in this worker; never raises (a failure is a row with status
     ``error``)."""
-    row = _row(task)
+    row = task_row(task)
     try:
         problem = _problem(task)
         planner = _planner(task)

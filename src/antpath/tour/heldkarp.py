@@ -17,8 +17,8 @@ HELD_KARP_MAX_NODES = 16
 
 
 def cost_matrix(dist) -> np.ndarray:
-    """``dist`` as a contiguous float64 matrix, checked: square, non-empty, finite and
-    non-negative (every ordering method reads it so)."""
+    """``dist`` as a C-contiguous float64 matrix, checked: square, non-empty, finite and
+    non-negative (:class:`~antpath.errors.InvalidParameterError` otherwise)."""
     d = np.ascontiguousarray(dist, dtype=np.float64)
     if d.ndim != 2 or d.shape[0] != d.shape[1] or d.shape[0] == 0:
         raise InvalidParameterError(f"a cost matrix must be square and non-empty, got shape "
