@@ -89,11 +89,17 @@ def test_docstring_examples_run(name):
     assert attempted > 0 and failed == 0
 
 
-def test_readme_library_example_runs():
+def test_readme_library_examples_run(tmp_path, monkeypatch):
+    """Every python block of the README, in order, in one namespace, as a reader would."""
     text = README.read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
-    assert blocks, "README has no python example"
+    assert len(blocks) >= 3, "README lost a python example"
+    monkeypatch.chdir(tmp_path)   # the mission example writes its export here
     namespace: dict = {}
-    exec(compile(blocks[0], str(README), "exec"), namespace)
+    for block in blocks:
+        exec(compile(block, str(README), "exec"), namespace)
     result = namespace["result"]
     assert result.solved and result.cost == pytest.approx(10.7067, abs=1e-4)
+    assert namespace["costs"][0] == pytest.approx(result.cost, abs=1e-12)
+    assert namespace["changed"].tolist() == [[3, 3, 0]]
+    assert (tmp_path / "mission.csv").exists()
