@@ -27,7 +27,7 @@ def weighing_floor(problem, reps: int = 200_000) -> float:
         state = np.uint64(1)
         for k in range(reps):
             n = _kernels.candidate_weights(tables, pheromone, rule, ws, u, at, goal_at, k + 1,
-                                           ws.moves, ws.weights)
+                                           ws.moves, ws.weights, None)
             i, state = _kernels.choose(ws.weights, n, rule.q0, state)
             acc += i
         return acc

@@ -67,6 +67,11 @@ def complex_spec(folder: Path, shared: Path, n: int) -> Path:
     seeds = 2
     count = max(1, n // seeds)
     lines = [i * (10000 // count) + 7 for i in range(count)]   # spread over the file
+    return _complex(folder, shared, seeds, lines, "paper_ls")
+
+
+def _complex(folder: Path, shared: Path, seeds: int, lines: list[int], planner: str) -> Path:
+    """A spec of Moving AI Complex scenarios (k = 0, the benchmark's rules)."""
     mai = shared / "benchmarks" / "movingai3d"
     return _spec(folder, f"""
 [study]
@@ -77,7 +82,7 @@ path = "{mai / 'Complex.3dmap'}"
 scenarios = "{mai / 'Complex.3dmap.3dscen'}"
 lines = {lines}
 [[planners]]
-name = "paper_ls"
+name = "{planner}"
 """)
 
 
@@ -121,18 +126,7 @@ named = ["case1", "case2"]
 [[planners]]
 name = "astar"
 """)
-    lines = list(range(1, n + 1))
-    return _spec(folder, f"""
-[study]
-seeds = 1
-climb_weight = 0.0
-[[maps]]
-path = "{mai / 'Complex.3dmap'}"
-scenarios = "{mai / 'Complex.3dmap.3dscen'}"
-lines = {lines}
-[[planners]]
-name = "astar"
-""")
+    return _complex(folder, shared, 1, list(range(1, n + 1)), "astar")
 
 
 def measure_spaces(spec_path: Path, per_scenario: bool) -> dict:
