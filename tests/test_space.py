@@ -69,9 +69,14 @@ def test_update_reports_the_cells_that_changed_and_leaves_the_grid_alone():
     assert changed.tolist() == [[1, 1, 0]] and space.version == 1   # the rest was so already
     assert space.update(occupied=[(1, 1, 0)]).shape == (0, 3) and space.version == 1
     assert not g.occupancy[1, 1, 0] and space.grid.occupancy[1, 1, 0]  # the grid is not touched
+    assert space.grid is space.grid and space.grid.cell_size == g.cell_size
+    assert not space.is_free((1, 1, 0)) and space.is_free((0, 0, 0))
+    assert not space.is_free((5, 0, 0)) and not space.is_free((0, 0))
     assert space.blocked[space.to_flat((1, 1, 0))] == 1
     assert not g.padded_blocked()[space.to_flat((1, 1, 0))]
-    assert sorted(space.update(free=[(1, 1, 0), (2, 2, 0)]).tolist()) == [[1, 1, 0], [2, 2, 0]]
+    assert space.update(free=[(2, 2, 0), (1, 1, 0)]).tolist() == [[1, 1, 0], [2, 2, 0]]
+    both = space.update(occupied=[(4, 0, 0), (4, 1, 0)], free=[(4, 0, 0)])  # free wins
+    assert both.tolist() == [[4, 1, 0]] and space.is_free((4, 0, 0))
     with pytest.raises(InvalidProblemError, match="occupied cell 5,0,0 is outside the 5x4x2"):
         space.update(occupied=[(5, 0, 0)])
     # a query made before the change sees the new map

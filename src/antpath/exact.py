@@ -63,7 +63,7 @@ class _ExactPlanner:
                           path=np.empty((0, 3), np.int64), cost=math.nan, length=math.nan,
                           climb=math.nan, seed=seed, params=self.get_params(),
                           elapsed_s=elapsed, stats={"expanded": expanded})
-        parts = problem.cost.path_cost(path, problem.grid.cell_size)
+        parts = problem.cost.path_cost(path, problem.space.cell_size)
         return Result(status="solved", planner=self.name, problem=problem, path=path,
                       cost=cost, length=parts.length, climb=parts.climb, seed=seed,
                       params=self.get_params(), elapsed_s=elapsed,

@@ -104,7 +104,8 @@ class Space:
                 f"corner rule must be one of {', '.join(CORNER_RULES)}, got {corner!r}")
         if cost is not None and not isinstance(cost, CostModel):
             raise InvalidParameterError(f"cost must be a CostModel, got {type(cost).__name__}")
-        self.grid = grid
+        self._grid: VoxelGrid | None = grid
+        self._placement = (grid.cell_size, grid.origin, grid.name)
         self.cost = cost if cost is not None else CostModel()
         self.corner = corner
         #: bumped by every :meth:`update` that changed a cell
@@ -115,13 +116,14 @@ class Space:
 
     # ----------------------------------------------------------- kernel tables
     def _build_tables(self) -> None:
-        nx, ny, nz = self.grid.shape
+        nx, ny, nz = self._grid.shape
+        self.shape = (nx, ny, nz)
         self.padded_shape = (nx + 2, ny + 2, nz + 2)
         px, py, _ = self.padded_shape
         self.strides = np.array([1, px, px * py], dtype=np.int64)
         # Blocked border: anything outside the grid counts as occupied.  The grid's own
         # read-only array until the first update, then the space's copy.
-        self.blocked = self.grid.padded_blocked()
+        self.blocked = self._grid.padded_blocked()
         self.move_offsets = MOVES @ self.strides
         checks = np.zeros((26, 7), dtype=np.int64)
         counts = np.zeros(26, dtype=np.int64)
@@ -131,7 +133,7 @@ class Space:
             checks[i, :len(cells)] = np.asarray(cells, dtype=np.int64) @ self.strides
         self.check_offsets = checks
         self.check_counts = counts
-        cs = self.grid.cell_size
+        cs = self._grid.cell_size
         self.move_lengths = np.sqrt((MOVES * MOVES).sum(axis=1).astype(float)) * cs
         self.move_climbs = self.cost.step_climb(MOVES[:, 2]) * cs
         self.move_costs = self.cost.edge_costs(MOVES, cs)
@@ -139,6 +141,24 @@ class Space:
         for table in (self.strides, self.move_offsets, self.check_offsets,
                       self.check_counts, self.move_lengths, self.move_climbs, self.move_costs):
             table.setflags(write=False)
+
+    @property
+    def cell_size(self) -> float:
+        """Edge length of a cell in metres (the grid's, read without making a grid)."""
+        return self._placement[0]
+
+    @property
+    def grid(self) -> VoxelGrid:
+        """The map as it is now: the grid the space was built on until an :meth:`update`
+        changes a cell, then a new grid of the changed map, made when first asked for (16 ms
+        on Moving AI Complex's 7.8 M cells: hot paths read :attr:`shape`, :attr:`cell_size`
+        and ``blocked`` instead)."""
+        if self._grid is None:
+            interior = self.blocked.reshape(self.padded_shape, order="F")[1:-1, 1:-1, 1:-1]
+            cell_size, origin, name = self._placement
+            self._grid = VoxelGrid(interior.astype(bool), cell_size=cell_size, origin=origin,
+                                   name=name)
+        return self._grid
 
     def tables(self, start_flat: int, goal_flat: int) -> _kernels.Tables:
         """The kernels' tables for one query between two flat cells: ``blocked``, the flat
@@ -153,7 +173,7 @@ class Space:
     def bound_terms(self) -> tuple[float, float, bool]:
         """``(cell_size, climb_weight, climb_abs)``: the cost model as the kernels' lower
         bound and search take it."""
-        return (float(self.grid.cell_size), float(self.cost.climb_weight),
+        return (float(self.cell_size), float(self.cost.climb_weight),
                 self.cost.climb == "abs")
 
     # ----------------------------------------------------------------- cells
@@ -175,28 +195,33 @@ class Space:
         c = as_index(cell)
         if c is None or len(c) != 3:
             raise InvalidProblemError(f"{what} must be three integers x,y,z, got {cell!r}")
-        grid = self.grid
-        if not grid.contains(c):
+        shape = self.shape
+        if not all(0 <= v < n for v, n in zip(c, shape, strict=True)):
             raise InvalidProblemError(
-                f"{what} {c[0]},{c[1]},{c[2]} is outside the {'x'.join(map(str, grid.shape))} "
-                f"grid (valid x 0..{grid.shape[0] - 1}, y 0..{grid.shape[1] - 1}, "
-                f"z 0..{grid.shape[2] - 1})")
-        if grid.occupancy[c]:
+                f"{what} {c[0]},{c[1]},{c[2]} is outside the {'x'.join(map(str, shape))} "
+                f"grid (valid x 0..{shape[0] - 1}, y 0..{shape[1] - 1}, "
+                f"z 0..{shape[2] - 1})")
+        if self.blocked[self.to_flat(c)]:
+            number = 1 + c[0] + c[1] * shape[0] + c[2] * shape[0] * shape[1]  # formulas 1-2
             raise InvalidProblemError(
-                f"{what} {c[0]},{c[1]},{c[2]} (cell number {grid.cell_to_number(c)}) "
-                f"is inside an obstacle")
+                f"{what} {c[0]},{c[1]},{c[2]} (cell number {number}) is inside an obstacle")
         return c  # type: ignore[return-value]
 
     def is_legal_move(self, a, b) -> bool:
         """Whether the single move from cell ``a`` to cell ``b`` is legal (plain Python)."""
-        if not (self.grid.is_free(a) and self.grid.is_free(b)):
-            return False
         a = np.asarray(a, dtype=np.int64)
         d = np.asarray(b, dtype=np.int64) - a
-        if np.abs(d).max() != 1:
+        if d.shape != (3,) or np.abs(d).max() != 1 or not (self.is_free(a) and self.is_free(b)):
             return False
         boxes = box_cells(tuple(d)) if self.corner == "strict" else [tuple(d)]
-        return all(self.grid.is_free(a + np.asarray(c)) for c in boxes)
+        return all(self.is_free(a + np.asarray(c)) for c in boxes)
+
+    def is_free(self, cell) -> bool:
+        """Whether ``cell`` lies inside the grid and is free, on the map as it is now."""
+        c = as_index(cell)
+        return c is not None and len(c) == 3 and \
+            all(0 <= v < n for v, n in zip(c, self.shape, strict=True)) and \
+            not self.blocked[self.to_flat(c)]
 
     # ---------------------------------------------------------------- search
     def search_arrays(self):
@@ -237,42 +262,45 @@ class Space:
         """
         occ_cells = self._cells_inside(occupied, "occupied")
         free_cells = self._cells_inside(free, "free")
-        new = self.grid.occupancy.copy()
-        new[tuple(occ_cells.T)] = True
-        new[tuple(free_cells.T)] = False
-        changed = np.argwhere(new != self.grid.occupancy).astype(np.int64)
-        if len(changed) == 0:
-            return changed
-        self.grid = self.grid.with_occupancy(new)
+        flat = self.to_flat(np.concatenate([occ_cells, free_cells])).reshape(-1)
+        state = np.r_[np.ones(len(occ_cells), np.uint8), np.zeros(len(free_cells), np.uint8)]
+        # one state per cell, the last named winning (so a cell in both lists ends free)
+        cells, last = np.unique(flat[::-1], return_index=True)
+        state = state[::-1][last]
+        moved = self.blocked[cells] != state
+        cells, state = cells[moved], state[moved]
+        if len(cells) == 0:
+            return np.zeros((0, 3), np.int64)
         if not self.blocked.flags.writeable:  # still the grid's shared array: copy on write
             self.blocked = self.blocked.copy()
-        flat = self.to_flat(changed)
-        self.blocked[flat] = new[tuple(changed.T)].astype(np.uint8)
+        self.blocked[cells] = state
+        self._grid = None  # made again from ``blocked`` when asked for
         mask = self._derived.get("move_mask")
         self._derived = {}
         if mask is not None:  # a cell's legal moves depend on its 26 neighbours only
-            mask[(flat[:, None] + np.append(self.move_offsets, 0)[None, :]).ravel()] = 0
+            mask[(cells[:, None] + np.append(self.move_offsets, 0)[None, :]).ravel()] = 0
             self._derived["move_mask"] = mask
         self.version += 1
-        return changed
+        changed = self.from_flat(cells).reshape(-1, 3)
+        return changed[np.lexsort(changed.T[::-1])]
 
     def _cells_inside(self, cells, what: str) -> np.ndarray:
         arr = np.asarray(cells, dtype=np.int64).reshape(-1, 3) if len(cells) else \
             np.zeros((0, 3), np.int64)
-        shape = np.asarray(self.grid.shape)
+        shape = np.asarray(self.shape)
         bad = ((arr < 0) | (arr >= shape)).any(axis=1)
         if bad.any():
             c = arr[np.argmax(bad)]
             raise InvalidProblemError(
                 f"{what} cell {c[0]},{c[1]},{c[2]} is outside the "
-                f"{'x'.join(map(str, self.grid.shape))} grid")
+                f"{'x'.join(map(str, self.shape))} grid")
         return arr
 
     def to_dict(self) -> dict:
         """The space as plain data (recorded in every result with its query)."""
-        g = self.grid
-        return {"map": g.name, "shape": list(g.shape), "cell_size": g.cell_size,
-                "origin": g.origin.tolist(), "corner": self.corner, **self.cost.to_dict()}
+        cell_size, origin, name = self._placement
+        return {"map": name, "shape": list(self.shape), "cell_size": cell_size,
+                "origin": origin.tolist(), "corner": self.corner, **self.cost.to_dict()}
 
     def __repr__(self) -> str:
         return f"Space({self.grid!r}, corner={self.corner!r}, {self.cost})"
