@@ -129,6 +129,7 @@ class VoxelGrid:
         occ.setflags(write=False)
         self._occ = occ
         self._n_occupied = None
+        self._padded: np.ndarray | None = None
         self.cell_size = _check_positive("cell_size", cell_size)
         org = np.asarray(origin, dtype=float).reshape(-1)
         if org.shape != (3,) or not np.all(np.isfinite(org)):
@@ -252,15 +253,19 @@ class VoxelGrid:
     def padded_blocked(self) -> np.ndarray:
         """Occupancy with a one-cell blocked border, flat, x fastest, as ``uint8``, read-only.
 
-        The kernels' view of the map; a :class:`~antpath.space.Space` makes it once and every
-        query on the space shares it.
+        The kernels' view of the map, made once per grid (a grid never changes) and shared by
+        every :class:`~antpath.space.Space` built on it -- also the one-query spaces of
+        ``Problem(grid, ...)``, which on a 7.8 M-cell map would otherwise pad it again for
+        every query.  A space that changes its map copies it first.
         """
-        nx, ny, nz = self.shape
-        pad = np.ones((nx + 2, ny + 2, nz + 2), dtype=np.uint8, order="F")
-        pad[1:-1, 1:-1, 1:-1] = self._occ
-        flat = pad.ravel(order="F")  # a view: x varies fastest
-        flat.setflags(write=False)
-        return flat
+        if self._padded is None:
+            nx, ny, nz = self.shape
+            pad = np.ones((nx + 2, ny + 2, nz + 2), dtype=np.uint8, order="F")
+            pad[1:-1, 1:-1, 1:-1] = self._occ
+            flat = pad.ravel(order="F")  # a view: x varies fastest
+            flat.setflags(write=False)
+            self._padded = flat
+        return self._padded
 
     # --------------------------------------------------------------- helpers
     def with_occupancy(self, occupancy, *, name: str | None = None) -> VoxelGrid:

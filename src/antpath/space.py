@@ -44,26 +44,36 @@ def box_cells(d) -> list[tuple[int, int, int]]:
 
 
 class SearchArrays(threading.local):
-    """The exact search's arrays (``state``, ``g``, ``parent``), one set per thread.
+    """The exact search's arrays (``state``, ``g``, ``parent``), one set per thread, shared
+    by every space of the process: a query made with ``Problem(grid, ...)`` builds a space of
+    its own, and a study, a benchmark or a script asking many such queries on one big map
+    must not pay for fresh arrays each time.
 
     The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
     the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
-    the search itself.  They live as long as the space.
+    the search itself (Complex, 4 queries: 16 ms kept against 36-70 ms fresh).  Maps under
+    ``MIN_CELLS`` get fresh arrays (cheap there); the kept set follows the last big map.
     """
 
-    def __init__(self, n: int):
-        self.n = n
+    MIN_CELLS = 1 << 20
+
+    def __init__(self):
         self.arrays = None
 
-    def get(self):
-        if self.arrays is None:
-            self.arrays = fresh_search_arrays(self.n)
+    def get(self, n: int):
+        if n < self.MIN_CELLS:
+            return fresh_search_arrays(n)
+        if self.arrays is None or self.arrays[0].shape[0] != n:
+            self.arrays = fresh_search_arrays(n)
         return self.arrays
 
 
 def fresh_search_arrays(n: int):
     """New ``(state, g, parent)`` arrays for an exact search over ``n`` flat cells."""
     return np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64)
+
+
+_SEARCH = SearchArrays()
 
 
 class Space:
@@ -112,7 +122,6 @@ class Space:
         self.version = 0
         self._derived: dict = {}
         self._build_tables()
-        self._search = SearchArrays(self.blocked.shape[0])
 
     # ----------------------------------------------------------- kernel tables
     def _build_tables(self) -> None:
@@ -225,9 +234,9 @@ class Space:
 
     # ---------------------------------------------------------------- search
     def search_arrays(self):
-        """The exact search's ``(state, g, parent)`` arrays for this thread, kept with the
-        space (see :class:`SearchArrays`)."""
-        return self._search.get()
+        """The exact search's ``(state, g, parent)`` arrays for this thread, of this space's
+        size (kept across spaces on big maps: see :class:`SearchArrays`)."""
+        return _SEARCH.get(self.blocked.shape[0])
 
     # --------------------------------------------------------- derived state
     def derived(self, key: Hashable, build: Callable[[], object]):
