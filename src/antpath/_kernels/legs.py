@@ -35,8 +35,8 @@ def search_slice(tables, cell_size, climb_weight, climb_abs, use_heuristic, targ
     counters[4] = counters[3] + budget
     parent = np.empty(0, np.int64)
     while True:
-        _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets,
-                      state, g, parent, out, hf, hg, hn, touched, counters)
+        _search_steps(tables, (cell_size, climb_weight, climb_abs), use_heuristic, targets,
+                      (state, g, parent, out, hf, hg, hn, touched), counters)
         if counters[0] == 0 or counters[2] == 0:
             _untouch(state, touched, counters[1])
             counters[5] = 1

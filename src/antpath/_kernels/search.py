@@ -53,19 +53,23 @@ def _index_of(sorted_cells, u):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets, state,
-                  g, parent, out, hf, hg, hn, touched, counters):
+def _search_steps(tables, bound, use_heuristic, targets, work, counters):
     """The loop of :func:`_search`: settle cells in order of ``g`` (+ the lower bound to
     ``tables.goal`` with ``use_heuristic``) until every cell of ``targets`` is settled, the
     heap is empty, the heap or ``touched`` may overflow in the next expansion, or
     ``expanded`` reaches its limit (so a caller in Python can look at the clock or a
     cancellation between two slices of one search: :func:`search_slice`).
 
-    A settled target's cost goes to ``out``; ``parent`` (when not empty) records each
-    cell's predecessor.  ``counters`` = (heap size, cells touched, targets remaining,
-    expanded, expansion limit), read and written back."""
+    ``bound`` is the cost model as the lower bound takes it, ``(cell_size, climb_weight,
+    climb_abs)``; ``work`` the search's arrays, ``(state, g, parent, out, hf, hg, hn,
+    touched)``: the workspace (``state``, ``g``, and ``parent``, which when not empty records
+    each cell's predecessor), the targets' costs as they settle (``out``), the heap and the
+    cells touched.  ``counters`` = (heap size, cells touched, targets remaining, expanded,
+    expansion limit), read and written back."""
     (blocked, px, pxy, _, goal, move_offsets, check_offsets, check_counts,
      move_costs) = tables
+    cell_size, climb_weight, climb_abs = bound
+    state, g, parent, out, hf, hg, hn, touched = work
     size, n_touched, remaining, expanded = counters[0], counters[1], counters[2], counters[3]
     limit = counters[4]
     record = parent.shape[0] > 0
@@ -146,8 +150,8 @@ def _search(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets, 
     hf[0], hg[0], hn[0] = h0, 0.0, start
     counters = np.array([1, 1, targets.shape[0], 0, _NO_LIMIT], np.int64)
     while True:
-        _search_steps(tables, cell_size, climb_weight, climb_abs, use_heuristic, targets,
-                      state, g, parent, out, hf, hg, hn, touched, counters)
+        _search_steps(tables, (cell_size, climb_weight, climb_abs), use_heuristic, targets,
+                      (state, g, parent, out, hf, hg, hn, touched), counters)
         if counters[0] == 0 or counters[2] == 0:
             break
         hf, hg, hn, touched = _room(hf, hg, hn, touched, counters[0], counters[1])
