@@ -45,6 +45,7 @@ _HOME = {
     "candidate_weights": "colony", "choose": "colony", "clamp": "colony", "construct": "colony",
     "deposit": "colony", "ensure_row": "colony", "evaporate": "colony", "global_update": "colony",
     "local_update": "colony", "new_pheromone": "colony", "reset_pheromone": "colony",
+    "reset_rows": "colony",
     "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
     "corridor_search": "corridor",
     "DStar": "dstar", "dstar_cost": "dstar", "dstar_init": "dstar", "dstar_move_start": "dstar",
@@ -92,6 +93,7 @@ __all__ += [
 __all__ += [
     "Crew", "HISTORY", "MOVES", "RunRule", "RunState", "bounded_cost_to_go", "corridor_search",
     "launch_threads", "new_pheromone", "new_run_state", "on_threads", "reset_pheromone",
+    "reset_rows",
     "row_of", "run_colony", "seed_pheromone", "tabu_size", "worker_count",
     "GO_ON", "STOP_PATIENCE", "STOP_REASONS", "STOP_TARGET_COST", "stop_code", "tau_max_of",
     "tau_min_of",

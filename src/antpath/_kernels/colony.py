@@ -136,6 +136,19 @@ def reset_pheromone(pheromone, background):
     return Pheromone(index, pheromone.row_cells, pheromone.rows, 0, background)
 
 
+@njit(cache=True)
+def reset_rows(pheromone, cells, value):
+    """Every out-edge of each cell of ``cells`` (flat indices) back to ``value`` (rows
+    created as needed): the repair of a store around cells whose state changed.  Returns
+    the pheromone store."""
+    for i in range(cells.shape[0]):
+        pheromone, r = ensure_row(pheromone, cells[i])
+        rows = pheromone.rows
+        for d in range(26):
+            rows[r, d] = value
+    return pheromone
+
+
 @njit(cache=True, inline="always")
 def _tabu_slot(v, mask):
     """Home slot of cell ``v`` in a tabu set of ``mask + 1`` slots: the cell itself when the

@@ -51,7 +51,7 @@ eq. 9  ``delta^k = Q / L(k)``           ``_kernels.deposit`` (model 0, ant-cycle
 eq. 10 ``W = L + h k``                  :class:`antpath.cost.CostModel` (the edge costs
                                         ``Problem.move_costs``, summed per tour in
                                         ``_kernels.walk_ant``)
-initial ``tau0`` / ``tau_max``          :meth:`AntColony._initial_pheromone`
+initial ``tau0`` / ``tau_max``          :meth:`AntColony.initial_pheromone`
 ``tau_max``, ``tau_min`` (MAX-MIN)      ``_kernels.tau_max_of`` / ``tau_min_of``, the one
                                         compiled rule behind ``MaxMinBounds.tau_max`` /
                                         ``tau_min`` and the run's update whenever the best
@@ -75,6 +75,7 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError
 from ..problem import Problem
 from ..result import Result
+from .crew import new_crew
 from .guidance import coarse_guide, coarse_route_path
 from .rules import (
     OPTIONAL_RULES,
@@ -275,8 +276,23 @@ class AntColony:
             ``"solved"`` with the best path found, or ``"not_found"`` when no ant reached the
             goal (which proves nothing about reachability).
         """
+        return self.solve_with_pheromone(problem, None, seed=seed, callback=callback,
+                                         threads=threads)[0]
+
+    def solve_with_pheromone(self, problem: Problem, pheromone: Pheromone | None, *,
+                             seed: int | None = None, callback=None,
+                             threads: int | None = None) -> tuple[Result, Pheromone | None]:
+        """:meth:`solve` starting from the store ``pheromone`` (a copy is used; ``None``:
+        the cold start of :meth:`solve`, the same result bit for bit) instead of
+        :meth:`initial_pheromone` everywhere; returns the result and the run's final store
+        (``None`` when start is goal).  The run's best tour and MAX-MIN bounds start
+        unset, as in a cold start: the bounds follow the first tour found on ``problem``
+        and clamp the store from the first update on (docs/fly.md, "The colony that
+        remembers")."""
         started = time.perf_counter()
         _check_solve_arguments(problem, callback, threads)
+        if pheromone is not None and not isinstance(pheromone, _kernels.Pheromone):
+            raise InvalidParameterError("pheromone must be a store a run handed back")
         seed = resolve_seed(seed)
         params = self.get_params()
         if problem.start == problem.goal:
@@ -285,8 +301,8 @@ class AntColony:
                           climb=0.0, seed=seed, params=params,
                           elapsed_s=time.perf_counter() - started,
                           stats={"iterations": 0, "best_iteration": 0,
-                                 "stop_reason": "start_is_goal"})
-        run = self._start(problem, threads)
+                                 "stop_reason": "start_is_goal"}), None
+        run = self._start(problem, threads, pheromone)
         history, stop_reason = self._iterate(run, np.random.default_rng(seed), callback,
                                              started)
         ints, floats = run.state.ints, run.state.floats
@@ -298,7 +314,7 @@ class AntColony:
         best = (float(floats[_kernels.BEST_COST]), run.state.cells[:n_best].copy()) \
             if n_best else None
         return self._result(problem, best, _history_arrays(history), stats, seed, params,
-                            started)
+                            started), run.pheromone
 
     def may_share_ants(self, problem: Problem) -> bool:
         """Whether a run on ``problem`` may walk its ants on several threads (so that a
@@ -312,24 +328,27 @@ class AntColony:
                 and _kernels.worker_count(self.ants) > 1)
 
     # ------------------------------------------------------------ the run, call by call
-    def _start(self, problem: Problem, threads: int | None) -> _Run:
-        """A run before its first iteration: its rules, the initial pheromone (the
-        ``guided`` start's seeded tour), the ants' scratch space and their thread count."""
-        initial_pheromone = self._initial_pheromone(problem)
+    def _start(self, problem: Problem, threads: int | None, warm: Pheromone | None) -> _Run:
+        """A run before its first iteration: its rules, the initial pheromone (a copy of
+        ``warm`` if given; the ``guided`` start's seeded tour), the ants' scratch space and
+        their thread count."""
+        initial_pheromone = self.initial_pheromone(problem)
         free_cells = problem.grid.n_cells - problem.grid.n_occupied  # a count over the map
         max_steps = self._step_cap(problem, free_cells)
         rule = self._tour_rule(problem, initial_pheromone, max_steps)
         run_rule = self._run_rule(problem, max_steps)
-        pheromone = _kernels.new_pheromone(initial_pheromone)
+        pheromone = _kernels.new_pheromone(initial_pheromone) if warm is None else \
+            _kernels.Pheromone(warm.index.copy(), warm.row_cells.copy(), warm.rows.copy(),
+                               warm.nrows, warm.background)
         # a tour is a simple path, so its stack never holds more than the free cells
         stack = min(max_steps, free_cells) + 1
         crossed = max_steps if self.local_update is not None else 0
         pace = walkers(run_rule.parallel, self.ants, prior_iteration_s(problem, self.ants),
                        threads)
-        crew, tours = _new_crew(problem, stack, self.ants, 1, crossed)
+        crew, tours = new_crew(problem, stack, self.ants, 1, crossed)
         state = _kernels.new_run_state()
         if self.guidance is not None:
-            pheromone, state = self._seeded(problem, pheromone, state)
+            pheromone, state = self._seeded(problem, pheromone, state, warm is not None)
         return _Run(problem, rule, run_rule, pace, stack, crossed, pheromone, crew, tours,
                     state)
 
@@ -371,7 +390,7 @@ class AntColony:
         the next call's budget; the work it measured goes to the run's pace."""
         threads = run.pace.next()
         if threads > run.crew.best_ant.shape[0]:
-            run.crew = _new_crew(run.problem, run.stack, self.ants, threads, run.crossed)[0]
+            run.crew = new_crew(run.problem, run.stack, self.ants, threads, run.crossed)[0]
         t0, before, moves = time.perf_counter(), done, int(run.state.ints[_kernels.MOVES_MADE])
         with _kernels.on_threads(threads):
             run.pheromone, run.tours, run.state = _kernels.run_colony(
@@ -391,7 +410,7 @@ class AntColony:
         return done, budget
 
     # ------------------------------------------------------------ the steps of solve
-    def _initial_pheromone(self, problem: Problem) -> float:
+    def initial_pheromone(self, problem: Problem) -> float:
         """Pheromone on every edge before the first iteration (sec. 3.3).
 
         With MAX-MIN bounds ``tau_max`` of the lower bound ``W_lb`` from start to goal;
@@ -404,10 +423,11 @@ class AntColony:
             return float(self.bounds.tau_max(deposit.q, deposit.rho, lower_bound))
         return float(self.tau0 if self.tau0 is not None else deposit.q / lower_bound)
 
-    def _seeded(self, problem: Problem, pheromone: Pheromone, state: RunState):
+    def _seeded(self, problem: Problem, pheromone: Pheromone, state: RunState, warm: bool):
         """The ``guided`` start: the best tour so far is the optimum inside the tube around
         the coarse route, and (with bounds) its moves hold tau_max while every other edge
-        starts at tau_min -- the state a colony would be in had an ant found it."""
+        starts at tau_min -- the state a colony would be in had an ant found it (a
+        ``warm`` store is kept instead, clamped to those bounds)."""
         block = self.guidance.block
         seed = coarse_route_path(problem, block, 2 * block)
         if seed is None:
@@ -419,8 +439,11 @@ class AntColony:
             deposit = self.global_update
             tau_max = self.bounds.tau_max(deposit.q, deposit.rho, cost)
             tau_min = self.bounds.tau_min(tau_max, n - 1)
-            pheromone, dirs = _kernels.seed_pheromone(_kernels.new_pheromone(tau_min),
-                                                      problem.tables, cells, tau_max)
+            base = _kernels.new_pheromone(tau_min) if not warm else pheromone._replace(
+                background=min(max(pheromone.background, tau_min), tau_max))
+            if warm:
+                _kernels.clamp(base.rows, base.nrows, tau_min, tau_max)
+            pheromone, dirs = _kernels.seed_pheromone(base, problem.tables, cells, tau_max)
             floats[_kernels.TAU_MIN], floats[_kernels.TAU_MAX] = tau_min, tau_max
             ints[_kernels.BOUNDS_SET] = 1
         else:
@@ -549,31 +572,6 @@ def _check_solve_arguments(problem, callback, threads) -> None:
     if threads is not None and (isinstance(threads, bool) or not isinstance(
             threads, int | np.integer) or threads < 1):
         raise InvalidParameterError(f"threads must be a whole number >= 1, got {threads!r}")
-
-
-def _new_crew(problem: Problem, stack: int, ants: int, workers: int,
-              crossed: int) -> tuple[Crew, Tours]:
-    """The ants' scratch space for ``workers`` threads (a tour stack of ``stack`` cells each,
-    room for ``crossed`` edges for the local update) and the store of an iteration's
-    tours."""
-    mask = problem.space.move_mask  # kept with the map, across runs and queries
-    size = _kernels.tabu_size(stack, problem.blocked.shape[0])
-    crew = _kernels.Crew(tabu_cells=np.empty((workers, size), np.int64),
-                tabu_stamps=np.zeros((workers, size), np.int64), move_mask=mask,
-                cells=np.empty((workers, stack), np.int64),
-                dirs=np.empty((workers, stack), np.int64),
-                # rows padded past a cache line: each thread writes its own row at every step
-                moves=np.empty((workers, 26 + 8), np.int64),
-                weights=np.empty((workers, 26 + 8), np.float64),
-                best_cells=np.empty((workers, stack), np.int64),
-                best_dirs=np.empty((workers, stack), np.int64),
-                best_ant=np.empty(workers, np.int64), lengths=np.empty(ants, np.int64),
-                steps=np.zeros(ants, np.int64), crossed=np.empty(crossed, np.int64),
-                ticket=np.zeros(8, np.int64))
-    tours = _kernels.Tours(cells=np.empty(1024, np.int64), dirs=np.empty(1024, np.int64),
-                  offsets=np.zeros(ants + 1, np.int64), reached=np.zeros(ants, np.bool_),
-                  costs=np.empty(ants, np.float64))
-    return crew, tours
 
 
 @dataclass
