@@ -43,6 +43,7 @@ from ..io.movingai import load_scenarios
 from ..io.text import read_text_limited
 from ..planners import EXACT_PLANNERS, make_planner, planner_names
 from ..problem import CORNER_RULES
+from .flights import FlightSetting, flight_grid_size, flight_settings
 
 __all__ = ["MAX_SPEC_BYTES", "MAX_TASKS", "MapEntry", "PlannerSetting", "Query", "Rules",
            "StudySpec", "load_spec", "setting_json"]
@@ -125,6 +126,8 @@ class StudySpec:
     rules: Rules
     maps: list[MapEntry] = field(default_factory=list)
     settings: list[PlannerSetting] = field(default_factory=list)
+    #: the ``[[flights]]`` settings (:mod:`.flights`): ``fly`` tasks
+    flights: list[FlightSetting] = field(default_factory=list)
 
 
 def setting_json(params: dict) -> str:
@@ -181,7 +184,7 @@ def load_spec(path, *, max_tasks: int = MAX_TASKS) -> StudySpec:
         raise MapFormatError("not valid TOML: it is nested too deeply",
                              path=str(path)) from None
     w = _Where(path)
-    w.unknown_keys("top level", doc, {"study", "maps", "planners"})
+    w.unknown_keys("top level", doc, {"study", "maps", "planners", "flights"})
     head = doc.get("study", {})
     if not isinstance(head, dict):
         raise w.bad("study", "must be a table ([study])")
@@ -192,11 +195,12 @@ def load_spec(path, *, max_tasks: int = MAX_TASKS) -> StudySpec:
     maps = doc.get("maps")
     if not isinstance(maps, list) or not maps or not all(isinstance(m, dict) for m in maps):
         raise w.bad("maps", "the study needs at least one [[maps]] table")
-    planners = doc.get("planners")
-    if not isinstance(planners, list) or not planners \
-            or not all(isinstance(p, dict) for p in planners):
-        raise w.bad("planners", "the study needs at least one [[planners]] table")
-    bound.per_query = len(spec.seeds) * sum(_grid_size(p) for p in planners)
+    planners, flights = _tables(w, doc, "planners"), _tables(w, doc, "flights")
+    if not planners and not flights:
+        raise w.bad("planners", "the study needs at least one [[planners]] or [[flights]] "
+                                "table")
+    bound.per_query = len(spec.seeds) * (sum(_grid_size(p) for p in planners)
+                                         + sum(flight_grid_size(f) for f in flights))
     bound.check(bound.per_query, "seeds x settings")
     for i, m in enumerate(maps):
         spec.maps.append(_map_entry(w, f"maps[{i}]", m, rules, bound))
@@ -216,7 +220,20 @@ def load_spec(path, *, max_tasks: int = MAX_TASKS) -> StudySpec:
                                               f"planners[{seen[key]}]")
             seen[key] = i
             spec.settings.append(s)
+    for i, f in enumerate(flights):
+        for s in flight_settings(w.bad, f"flights[{i}]", f, i, path.parent, spec.maps):
+            if any(s.params == o.params for o in spec.flights):
+                raise w.bad(f"flights[{i}]", f"setting {s.label!r} is listed twice")
+            spec.flights.append(s)
     return spec
+
+
+def _tables(w: _Where, doc: dict, name: str) -> list[dict]:
+    """The ``[[name]]`` tables of a spec (none when absent)."""
+    tables = doc.get(name, [])
+    if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
+        raise w.bad(name, f"must be [[{name}]] tables")
+    return tables
 
 
 def _rules(w: _Where, head: dict) -> Rules:

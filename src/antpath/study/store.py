@@ -25,7 +25,7 @@ import pyarrow.parquet as pq
 
 from ..errors import InvalidParameterError
 from ..io.atomic import atomic_write
-from .tasks import ROW_COLUMNS
+from .tasks import FLIGHT_COLUMNS, ROW_COLUMNS
 
 __all__ = ["SCHEMA", "Store", "read_table"]
 
@@ -54,6 +54,11 @@ def _read_part(path: Path) -> pa.Table | None:
 
     try:
         t = pq.read_table(path)
+        for name in FLIGHT_COLUMNS:   # a part written before flights came
+            if name not in t.column_names:
+                value = "plan" if name == "kind" else None
+                t = t.append_column(name, pa.array([value] * t.num_rows,
+                                                   SCHEMA.field(name).type))
         missing = [n for n in SCHEMA.names if n not in t.column_names]
         if missing:
             raise ValueError(f"no column {missing[0]!r}")

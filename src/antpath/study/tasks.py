@@ -33,10 +33,11 @@ from ..problem import Problem
 from ..result import Result, gap_to_optimum
 from ..space import Space
 from ..validate import PathInvalid, validate_path
+from .flights import EXACT_FLIGHTS, run_flight
 from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
 
-__all__ = ["ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
+__all__ = ["FLIGHT_COLUMNS", "ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
            "install_maps", "query_task", "reference_task", "run_batch", "run_task", "task_id"]
 
 #: bump when the meaning of a row changes, so old part files are not taken for new tasks
@@ -92,21 +93,25 @@ class Task:
     seed: int | None
     rules: Rules
     optimum: float | None = None
+    #: ``"plan"`` (one solve) or ``"fly"`` (a flight, :mod:`.flights`; ``params`` its setting)
+    kind: str = "plan"
 
 
 def task_id(map_name: str, map_key: str, scenario: str, start, goal, listed_optimum,
-            planner: str, params: str, seed, rules: Rules) -> str:
+            planner: str, params: str, seed, rules: Rules, kind: str = "plan") -> str:
     """A stable id from the content of a task (the same task in any later run)."""
     content = [ROW_VERSION, map_name, map_key, scenario, list(start), list(goal),
                listed_optimum, planner, params, seed, dataclasses.astuple(rules)]
+    if kind != "plan":   # a plan task's id is what it was before flights came
+        content.insert(0, kind)
     return hashlib.sha256(json.dumps(content).encode()).hexdigest()[:20]
 
 
-def _task(map_name, map_key, q, planner, given, params, seed, rules) -> Task:
+def _task(map_name, map_key, q, planner, given, params, seed, rules, kind="plan") -> Task:
     tid = task_id(map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
-                  params, seed, rules)
+                  params, seed, rules, kind)
     return Task(tid, map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
-                given, params, seed, rules)
+                given, params, seed, rules, kind=kind)
 
 
 def query_task(map_name: str, map_key: str, label: str, start, goal, planner: str,
@@ -126,8 +131,9 @@ def reference_task(map_name: str, map_key: str, query, rules: Rules) -> Task:
 
 def build_tasks(spec: StudySpec, keys: dict[str, str]) -> tuple[list[Task], list[Task]]:
     """``(tasks, references)`` of a study: every planner task in the table's order (map,
-    scenario, setting, seed; exact planners once per scenario) and one A* reference task
-    per scenario.  ``keys[map name]`` is its grid's :attr:`MapPayload.key`."""
+    scenario, setting, seed; exact planners once per scenario), then the scenario's
+    flights (setting, seed; ``dstar`` and ``astar`` once), and one A* reference task per
+    scenario.  ``keys[map name]`` is its grid's :attr:`MapPayload.key`."""
     tasks, refs = [], []
     for m in spec.maps:
         key = keys[m.name]
@@ -138,6 +144,10 @@ def build_tasks(spec: StudySpec, keys: dict[str, str]) -> tuple[list[Task], list
                 for seed in seeds:
                     tasks.append(_task(m.name, key, q, s.planner, s.given, s.params, seed,
                                        spec.rules))
+            for f in spec.flights:
+                seeds = [None] if f.planner in EXACT_FLIGHTS else spec.seeds
+                tasks += [_task(m.name, key, q, f.planner, f.given, f.params, seed,
+                                spec.rules, "fly") for seed in seeds]
     return tasks, refs
 
 
@@ -212,8 +222,14 @@ ROW_COLUMNS = (
     ("climb", "float"), ("cells", "int"), ("optimum", "float"), ("gap", "float"),
     ("success", "bool"), ("listed_optimum", "float"), ("elapsed_s", "float"),
     ("iterations", "int"), ("best_iteration", "int"), ("stop_reason", "text"),
-    ("valid", "bool"),
+    ("valid", "bool"), ("kind", "text"), ("ratio", "float"), ("replans", "int"),
+    ("steps", "int"), ("planning_s", "float"), ("replan_p50_s", "float"),
+    ("replan_p95_s", "float"), ("replan_max_s", "float"),
 )
+#: the columns only ``fly`` rows fill (null in a plan row); a part file written before
+#: they existed is read with them null and ``kind`` "plan"
+FLIGHT_COLUMNS = ("kind", "ratio", "replans", "steps", "planning_s", "replan_p50_s",
+                  "replan_p95_s", "replan_max_s")
 
 
 def task_row(task: Task) -> dict:
@@ -224,7 +240,7 @@ def task_row(task: Task) -> dict:
         task_id=task.task_id, map=task.map, scenario=task.scenario, start=list(task.start),
         goal=list(task.goal), planner=task.planner, setting=task.given, params=task.params,
         seed=task.seed, corner=task.rules.corner, climb_weight=task.rules.climb_weight,
-        climb_mode=task.rules.climb, status="error", success=False,
+        climb_mode=task.rules.climb, status="error", success=False, kind=task.kind,
         optimum=_finite(task.optimum) if task.optimum is not None else None,
         listed_optimum=task.listed_optimum)
     return row
@@ -234,6 +250,8 @@ def run_task(task: Task, *, keep_result: bool = False) -> TaskOutcome:
     """Run one task in this worker; never raises (a failure is a row with status
     ``error``)."""
     row = task_row(task)
+    if task.kind == "fly":
+        return _fly(task, row)
     try:
         problem = _problem(task)
         planner = _planner(task)
@@ -252,6 +270,20 @@ def run_task(task: Task, *, keep_result: bool = False) -> TaskOutcome:
     _measure(task, result, problem, row)
     out = dataclasses.replace(result, problem=None) if keep_result else None
     return TaskOutcome(row, out)
+
+
+def _fly(task: Task, row: dict) -> TaskOutcome:
+    """A ``fly`` task's row (:func:`.flights.run_flight`); a colony flight's kernels are
+    loaded on a 3-cell problem first, so that the planning times hold no compilation."""
+    try:
+        if task.planner not in EXACT_FLIGHTS and (task.planner, task.given) not in _WARM:
+            colony = json.loads(task.params)["params"]
+            warm_up(make_planner(task.planner, **colony), _problem(task))
+            _WARM.add((task.planner, task.given))
+        run_flight(task, _GRIDS[task.map_key], row)
+    except Exception as exc:  # noqa: BLE001 -- any failure of one task is its row
+        row.update(status="error", error=f"{type(exc).__name__}: {exc}")
+    return TaskOutcome(row)
 
 
 def _measure(task: Task, result: Result, problem: Problem, row: dict) -> None:
