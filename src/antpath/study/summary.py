@@ -43,7 +43,8 @@ def summarise(table: Sequence[dict]) -> list[dict]:
     ``(value, (low, high))``."""
     groups: dict[tuple, list[dict]] = {}
     for r in table:
-        groups.setdefault((r["map"], r["planner"], r["setting"]), []).append(r)
+        if r.get("kind", "plan") == "plan":
+            groups.setdefault((r["map"], r["planner"], r["setting"]), []).append(r)
     out = []
     for (m, planner, setting), rows in groups.items():
         ok = [r for r in rows if r["status"] != "error"]
@@ -88,8 +89,9 @@ def summary_markdown(table: Sequence[dict], spec: StudySpec, *,
                  else ", ".join(map(str, seeds)))
     L = [f"# Study `{spec.path.name}`", "",
          f"{len(table)} tasks: {len(spec.maps)} map{'s' * (len(spec.maps) != 1)}, "
-         f"{n_scen} scenarios, {len(spec.settings)} planner settings, seeds {seed_text} "
-         f"(exact planners run once per scenario). Rules: {r.corner} corners, W = L + k·h "
+         f"{n_scen} scenarios, {len(spec.settings)} planner settings"
+         + (f", {len(spec.flights)} flight settings" if spec.flights else "")
+         + f", seeds {seed_text} (exact planners run once per scenario). Rules: {r.corner} corners, W = L + k·h "
          f"with k = {r.climb_weight:g} ({r.climb}). Every path was checked by "
          f"`validate_path`; the optimum is A*'s under these rules, computed once per "
          f"scenario. A run *succeeds* when its cost equals the optimum within a relative "
@@ -124,11 +126,50 @@ def summary_markdown(table: Sequence[dict], spec: StudySpec, *,
                      f"{_with_ci(g['median_time'], fmt_ms)} | "
                      f"{_with_ci(g['p95_time'], fmt_ms)} |")
         L.append("")
+    L += _flight_lines(table)
     if figures:
         L += ["## Figures", ""]
         for caption, file in figures:
             L += [f"![{caption}]({file})", ""]
     return "\n".join(L)
+
+
+def _median(values) -> float | None:
+    v = [x for x in values if x is not None]
+    return float(np.median(v)) if v else None
+
+
+def _flight_lines(table: Sequence[dict]) -> list[str]:
+    """The flights' table: per map x planner x setting, flights, errors, solved, the
+    flown cost over the optimum (median and p95, with intervals), replans and planning."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in table:
+        if r.get("kind") == "fly":
+            groups.setdefault((r["map"], r["planner"], r["setting"]), []).append(r)
+    if not groups:
+        return []
+    L = ["## Flights", "",
+         "Flown cost over the omniscient optimum (solved flights); planning per replan is "
+         "the median over flights of each flight's p95 and max.", "",
+         "| map | planner | setting | flights | errors | solved | median ratio | p95 ratio "
+         "| median replans | planning per flight, median | per replan p95 / max |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (m, planner, setting), rows in groups.items():
+        ok = [r for r in rows if r["status"] != "error"]
+        ratios = [r["ratio"] for r in ok if r["ratio"] is not None]
+        given = ", ".join(f"{k} = {v}" for k, v in json.loads(setting).items()
+                          if k != "planner")
+        med, p = _median([r["planning_s"] for r in ok]), _median([r["replans"] for r in ok])
+        p95s, maxs = (_median([r[k] for r in ok]) for k in ("replan_p95_s", "replan_max_s"))
+        L.append(f"| {m} | {planner} | {given or '–'} | {len(rows)} | {len(rows) - len(ok)} | "
+                 f"{sum(r['status'] == 'solved' for r in ok)} | "
+                 f"{_with_ci(_ci(ratios, np.median), lambda x: f'{x:.4f}')} | "
+                 f"{_with_ci(_ci(ratios, p95), lambda x: f'{x:.4f}')} | "
+                 f"{'–' if p is None else f'{p:g}'} | "
+                 f"{'–' if med is None else fmt_ms(med)} | "
+                 f"{'–' if p95s is None else fmt_ms(p95s)} / "
+                 f"{'–' if maxs is None else fmt_ms(maxs)} |")
+    return L + [""]
 
 
 def _safe(text: str) -> str:
@@ -180,7 +221,8 @@ def write_summary(table: Sequence[dict], spec: StudySpec, out, *,
     gaps: dict[str, list[float]] = {}
     points: dict[str, tuple[list[float], list[float]]] = {}
     for r in table:
-        if r["planner"] not in {g["planner"] for g in colony} or r["status"] == "error":
+        if r["planner"] not in {g["planner"] for g in colony} or r["status"] == "error" \
+                or r.get("kind", "plan") != "plan":
             continue
         key = _label(r["planner"], r["setting"]) if by_setting else r["planner"]
         if r["gap"] is not None:
