@@ -113,7 +113,10 @@ def replay(grid, start, goal, events, preset: str, seed: int, iterations: int,
         for n, pilot in pilots.items():
             t0 = time.perf_counter()
             p = pilot.plan(at, changed)
-            row[n] = _reached(pilot.last.history["best_cost"], optimum, iterations)
+            best = np.nan_to_num(pilot.last.history["best_cost"], nan=np.inf)
+            row[n] = _reached(best, optimum, iterations)
+            row[n + "_gap5"] = best[min(4, len(best) - 1)] / optimum - 1
+            row[n + "_gap"] = best[-1] / optimum - 1
             row[n + "_s"] = time.perf_counter() - t0
             row[n + "_found"] = p.found
         if i > 0:
@@ -127,11 +130,16 @@ def _median_iters(vals, iterations: int) -> str:
     return "–" if np.isnan(m) else (f"> {iterations}" if np.isinf(m) else f"{m:g}")
 
 
-def _wins(rows, rule: str, iterations: int) -> tuple[int, int]:
+def _wins(rows, rule: str, iterations: int) -> tuple[int, int, int]:
     big = iterations + 1
     fewer = sum((r[rule] or big) < (r["restart"] or big) for r in rows)
     ties = sum((r[rule] or big) == (r["restart"] or big) for r in rows)
-    return fewer, ties
+    return fewer, ties, len(rows) - fewer - ties
+
+
+def _gap(rows, key: str) -> str:
+    v = np.array([r[key] for r in rows], float)
+    return "–" if not len(v) else f"{100 * np.median(v):.2f} %"
 
 
 def summary_rows(label: str, rows: list[dict], iterations: int) -> list[str]:
@@ -141,10 +149,11 @@ def summary_rows(label: str, rows: list[dict], iterations: int) -> list[str]:
         secs = np.mean([r[rule + "_s"] for r in rows]) * 1e3 if rows else np.nan
         cell = "–"
         if rule != "restart" and rows:
-            fewer, ties = _wins(rows, rule, iterations)
-            cell = f"{fewer} ({100 * fewer / len(rows):.0f} %), ties {ties}"
+            fewer, ties, more = _wins(rows, rule, iterations)
+            cell = f"{fewer} ({100 * fewer / len(rows):.0f} %) / {ties} / {more}"
         out.append(f"| {label} | {rule} | {len(rows)} | {reached} | "
                    f"{_median_iters([r[rule] for r in rows], iterations)} | {cell} | "
+                   f"{_gap(rows, rule + '_gap5')} | {_gap(rows, rule + '_gap')} | "
                    f"{secs:.1f} |")
     return out
 
@@ -196,8 +205,9 @@ def main() -> None:
           f"event after the first ({args.seeds} seeds x events; at most {args.iterations} "
           f"iterations, patience off)\n")
     print("| preset, map, events | rule | events | reached 1 % | median iterations | "
-          "fewer than cold (share), ties | ms per replan |")
-    print("|---|---|---|---|---|---|---|")
+          "fewer than cold (share) / as many / more | median gap after 5 iterations | "
+          f"median gap after {args.iterations} | ms per replan |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for preset in args.presets.split(","):
         every = []
         for (p, name, kind), rows in table.items():

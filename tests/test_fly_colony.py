@@ -6,8 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from antpath import CostModel, InvalidParameterError, Problem, VoxelGrid, validate_path
-from antpath import _kernels
+from antpath import (
+    CostModel,
+    InvalidParameterError,
+    Problem,
+    VoxelGrid,
+    _kernels,
+    validate_path,
+)
 from antpath.colony import preset
 from antpath.fly import ColonyReplanner, Keep, KnownMap, Reset, Restart, fly, repair_rule
 from antpath.io.maps import load_scene

@@ -25,6 +25,7 @@ from .replan import DStarLite, Plan, RepeatedAStar
 from .sensor import Sensor
 
 __all__ = ["DEFAULT_REPAIR", "FLY_PLANNERS", "REPAIRS", "REPLAN_RULES", "STATUSES",
-           "UNKNOWN_RULES", "ColonyReplanner", "DStarLite", "Event", "Flight", "Keep", "KnownMap", "Plan",
+           "UNKNOWN_RULES", "ColonyReplanner", "DStarLite", "Event", "Flight", "Keep",
+           "KnownMap", "Plan",
            "Repair", "RepeatedAStar", "Reset", "Restart", "Sensor", "fly", "read_events",
            "repair_rule"]

@@ -91,7 +91,8 @@ def summary_markdown(table: Sequence[dict], spec: StudySpec, *,
          f"{len(table)} tasks: {len(spec.maps)} map{'s' * (len(spec.maps) != 1)}, "
          f"{n_scen} scenarios, {len(spec.settings)} planner settings"
          + (f", {len(spec.flights)} flight settings" if spec.flights else "")
-         + f", seeds {seed_text} (exact planners run once per scenario). Rules: {r.corner} corners, W = L + k·h "
+         + f", seeds {seed_text} (exact planners run once per scenario). Rules: "
+         f"{r.corner} corners, W = L + k·h "
          f"with k = {r.climb_weight:g} ({r.climb}). Every path was checked by "
          f"`validate_path`; the optimum is A*'s under these rules, computed once per "
          f"scenario. A run *succeeds* when its cost equals the optimum within a relative "

@@ -37,8 +37,9 @@ from .flights import EXACT_FLIGHTS, run_flight
 from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
 
-__all__ = ["FLIGHT_COLUMNS", "ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome", "build_tasks", "grid_payload",
-           "install_maps", "query_task", "reference_task", "run_batch", "run_task", "task_id"]
+__all__ = ["FLIGHT_COLUMNS", "ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome", "build_tasks",
+           "grid_payload", "install_maps", "query_task", "reference_task", "run_batch",
+           "run_task", "task_id"]
 
 #: bump when the meaning of a row changes, so old part files are not taken for new tasks
 ROW_VERSION = 1
