@@ -13,7 +13,8 @@ An *event* is a replan after the known map changed.  Two kinds, on the same maps
 Every event is replayed by one :class:`antpath.fly.ColonyReplanner` per repair rule --
 ``restart`` (the cold start), ``reset`` (radius 2), ``keep`` -- side by side on one known
 map, each carrying its own pheromone from event to event, all with the same seed per event
-(the replanner draws it from ``(seed, event number)``).  For each event and rule: the first
+(the replanner draws it from ``(seed, event number)``), the first of the three to run
+taking turns from event to event.  For each event and rule: the first
 iteration whose best cost is within 1 % of the A* optimum on the known map (``--iterations``
 at most, patience off, so the count is not cut short; a run that never gets there counts
 as not reaching it).  The first replan of a flight or door sequence has no pheromone to
@@ -110,7 +111,9 @@ def replay(grid, start, goal, events, preset: str, seed: int, iterations: int,
         changed = known.set_cells(cells, True) if len(cells) else np.empty((0, 3), np.int64)
         optimum = AStar().solve(known.problem(at)).cost
         row = {"event": i, "changed": len(changed), "optimum": optimum}
-        for n, pilot in pilots.items():
+        names = list(pilots)
+        for n in names[i % 3:] + names[:i % 3]:   # in turns: none always pays the first
+            pilot = pilots[n]                      # pass over cells the change touched
             t0 = time.perf_counter()
             p = pilot.plan(at, changed)
             best = np.nan_to_num(pilot.last.history["best_cost"], nan=np.inf)

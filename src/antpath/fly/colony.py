@@ -108,8 +108,11 @@ class Keep:
 Repair = Restart | Reset | Keep
 #: the repair rules by name
 REPAIRS = {"restart": Restart, "reset": Reset, "keep": Keep}
-#: the rule a colony replanner uses unless told (chosen by ``benchmarks/fly_colony.py``)
-DEFAULT_REPAIR = Restart()
+#: the rule a colony replanner uses unless told, chosen by ``benchmarks/fly_colony.py``
+#: (docs/benchmarks.md): of 270 ``paper`` events it needed fewer iterations than a cold
+#: start on 25 and more on 7 (``keep``: 38 and 19, and a median of 17 iterations against 5
+#: when a door closes on the lab's old best path); ``guided`` ties on all but two events
+DEFAULT_REPAIR = Reset(2)
 
 
 def repair_rule(name: str, *, radius: int | None = None) -> Repair:
