@@ -3,17 +3,29 @@ import ...``, like :mod:`graph_oracle`); the fixtures are in ``conftest.py``."""
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
+import tempfile
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from antpath import MapFormatError, Problem, VoxelGrid
+from antpath import MapFormatError, Problem, Result, VoxelGrid
 from antpath.io import load_map, load_scene
+
+#: the repository (``docs/``, ``README.md``) and the Moving AI maps shared beside it
+REPO = Path(__file__).resolve().parents[1]
+MOVINGAI = REPO.parent / "shared" / "benchmarks" / "movingai3d"
 
 #: for tests of OctoMap files, which need the optional ``pyoctomap`` binding
 needs_pyoctomap = pytest.mark.skipif(importlib.util.find_spec("pyoctomap") is None,
                                      reason="OctoMap files need the pyoctomap package")
+#: for tests on the Moving AI maps, read from the shared folder (never copied in)
+needs_movingai = pytest.mark.skipif(not (MOVINGAI / "Complex.3dmap").is_file(),
+                                    reason="needs ../shared/benchmarks/movingai3d")
 
 
 # ------------------------------------------------------------------ problems and grids
@@ -41,6 +53,34 @@ def some_grid() -> VoxelGrid:
     return grid((3, 4, 2), blocked=[(0, 1, 1), (2, 3, 0)], name="some")
 
 
+class Cheat:
+    """A planner that breaks the rules: one jump from start to goal, called solved."""
+
+    def solve(self, problem, *, seed=None, callback=None):
+        path = np.array([problem.start, problem.goal])        # one giant leap: not a move
+        c = problem.cost.path_cost(path)
+        return Result(status="solved", planner="cheat", problem=problem, path=path,
+                      cost=c.cost, length=c.length, climb=c.climb, seed=seed, params={},
+                      elapsed_s=0.0)
+
+
+def tsplib_coords(rows, kind="EUC_2D", name="c") -> str:
+    """A TSPLIB file of the cities at ``rows`` (one coordinate tuple per city)."""
+    body = "\n".join(f"{i} {' '.join(map(str, r))}" for i, r in enumerate(rows, 1))
+    return (f"NAME : {name}\nTYPE : TSP\nDIMENSION : {len(rows)}\nEDGE_WEIGHT_TYPE : {kind}\n"
+            f"NODE_COORD_SECTION\n{body}\nEOF\n")
+
+
+def without_timings(value):
+    """A record without what a rerun measures rather than computes (its wall times)."""
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items()
+                if k not in ("elapsed_s", "time_mean_s", "time_to_best_mean_s")}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+
+
 # ------------------------------------------------------------------ the command line
 def without_compile_note(err: str) -> str:
     """``err`` without the line that says kernels are being compiled (only a cold numba
@@ -56,6 +96,52 @@ def run(capsys, *argv):
     code = cli.main([str(a) for a in argv])
     out, err = capsys.readouterr()
     return code, out, err
+
+
+def refused(code, out, err, *must, absent=()):
+    """The contract's exit 2: one ``antpath: error:`` line holding every ``must``, and no
+    file of ``absent`` written."""
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("antpath: error: "), err
+    for m in must:
+        assert m in err, err
+    for f in absent:
+        assert not Path(f).exists(), f
+
+
+#: argument endings that name a file of the run (made in its temporary folder)
+_FILE_ENDINGS = (".json", ".csv", ".plan", ".waypoints", ".txt", ".md", ".npy", ".toml",
+                 ".html")
+
+
+@contextlib.contextmanager
+def cli_in_a_folder(argv, files=None, seconds=60):
+    """Run the CLI in-process in a temporary folder holding ``files`` ({name: text}), file
+    arguments made to point into it, and check the contract whatever the outcome: exit 0,
+    1 or 2 within ``seconds``, no traceback, and on 2 one ``antpath: error:`` line and
+    nothing written.  Yields (code, stdout, stderr, folder) while the folder exists."""
+    from antpath import cli
+
+    files = files or {}
+    with tempfile.TemporaryDirectory() as name:
+        d = Path(name)
+        for file, text in files.items():
+            (d / file).write_text(text, encoding="utf-8", errors="surrogateescape")
+        argv = [str(d / a) if a.split("/")[0] in files or a.endswith(_FILE_ENDINGS)
+                or a.startswith("out") else a for a in argv]
+        out, err = io.StringIO(), io.StringIO()
+        t = time.perf_counter()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = cli.main(argv)
+        assert time.perf_counter() - t < seconds
+        e = err.getvalue()
+        assert code in (0, 1, 2), (argv, code, e)
+        assert "Traceback" not in e, e
+        if code == 2:
+            assert e.count("\n") == 1 and e.startswith("antpath: error: "), (argv, e)
+            made = [p for p in d.rglob("*") if p.name not in files]
+            assert not made, (argv, made)
+        yield code, out.getvalue(), e, d
 
 
 # ------------------------------------------------------------------ map files

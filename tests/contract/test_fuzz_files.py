@@ -1,11 +1,13 @@
-"""Property-based fuzzing of the contract: every reader's input mutated, random
-``plan`` flag sets; only the contract is asserted -- exits 0/1/2, one stderr line on 2, no
-file on 2, bounded time and memory."""
+"""Property-based fuzzing of the contract with damaged input files: every map reader's input
+mutated (bounded time and memory, one line naming the file), TSPLIB and waypoint files for
+``tour`` and study specs for ``study`` (exit 0/1/2, one line on 2, no file on 2, and the
+answers at exit 0 right: a tour's length is the sum of its legs, never negative; every
+waypoint row is a waypoint).  Random flag sets are in test_fuzz_flags.py."""
 
 from __future__ import annotations
 
-import contextlib
-import io
+import json
+import re
 import tempfile
 import time
 import tracemalloc
@@ -16,8 +18,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pypcd4 import Encoding, PointCloud
 
-from antpath import MapFormatError, VoxelGrid, cli
+from antpath import MapFormatError, VoxelGrid
 from antpath.io import load_scene, save_map
+from antpath.io.tsplib import parse_tsplib, tour_length
+from helpers import cli_in_a_folder
 
 SUFFIXES = (".toml", ".3dmap", ".npy", ".binvox", ".bt", ".ot", ".ply", ".pcd", ".xyz", ".las",
             ".laz")
@@ -100,111 +104,108 @@ def test_every_reader_takes_any_mutation_within_the_contract(case):
         assert peak < READ_BYTES
 
 
-# ------------------------------------------------------------------ random flag sets
-VALUES = {
-    "--planner": st.sampled_from(["astar", "dijkstra", "paper", "nosuch"]),
-    "--pair": st.sampled_from(["case1", "case2", "nope"]),
-    "--start": st.sampled_from(["7,1,0", "0,0,0", "99,0,0", "-1,2,3", "a,b,c", "1,2"]),
-    "--goal": st.sampled_from(["2,6,1", "9,9,4", "5,5,5", "1e9,0,0"]),
-    "--start-cell": st.sampled_from(["18", "0", "501", "9" * 30]),
-    "--corner": st.sampled_from(["strict", "loose", "sideways"]),
-    "--climb-weight": st.sampled_from(["0", "1", "2.5", "-1", "nan", "1e308", "1e400"]),
-    "--climb": st.sampled_from(["ascent", "abs"]),
-    "--seed": st.sampled_from(["0", "7", "-3", "x"]),
-    "--iterations": st.sampled_from(["1", "3", "0", "1e3"]),
-    "--ants": st.sampled_from(["2", "5", "0"]),
-    "--uav-radius": st.sampled_from(["0", "0.1", "0.6", "5", "inf"]),
-    "--margin": st.sampled_from(["0", "0.2", "-1"]),
-    "--clearance-measure": st.sampled_from(["centre", "cell"]),
-    "--smooth": st.sampled_from(["none", "shortcut", "spline", "bogus"]),
-    "--export": st.sampled_from(["w.csv", "w.plan", "w.waypoints", "w.txt", "r.json"]),
-    "--home": st.sampled_from(["47.3,8.5,400", "91,0,0", "x"]),
-    "--heading": st.sampled_from(["30", "nan"]),
-    "--out": st.sampled_from(["r.json", "-", "sub/r.json", "w.csv"]),
-    "--resolution": st.sampled_from(["0.5", "0"]),
-    "--plann": st.just("astar"),
+# ------------------------------------------------------------------ tour and study inputs
+ABSURD_NUMBERS = ["1e308", "-1e308", "nan", "inf", "-inf", "9" * 25, "-1", "0", "1e300",
+                  "4e18", "1.5", "+7", "--1", "\u00b2", "", "\x00", "\xff"]
+
+
+TSP_SEEDS = {
+    "coords": "NAME : c\nTYPE : TSP\nDIMENSION : 5\nEDGE_WEIGHT_TYPE : {kind}\n"
+              "NODE_COORD_SECTION\n1 0 0\n2 3 0\n3 3 4\n4 0 4\n5 1 2\nEOF\n",
+    "full": "NAME : f\nTYPE : {tsp}\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
+            "EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n0 3 5 4\n3 0 4 5\n"
+            "5 4 0 3\n4 5 3 0\nEOF\n",
+    "upper": "NAME : u\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
+             "EDGE_WEIGHT_FORMAT : UPPER_ROW\nEDGE_WEIGHT_SECTION\n3 5 4\n4 5\n3\nEOF\n",
 }
-FLAGS = sorted(VALUES)
+
+
+def _mutate_numbers(draw, text: str) -> str:
+    """Some numbers of ``text`` replaced by absurd ones, some lines dropped or repeated."""
+    tokens = re.split(r"(\s+)", text)
+    numeric = [i for i, t in enumerate(tokens) if re.fullmatch(r"-?\d+(\.\d+)?", t)]
+    for _ in range(draw(st.integers(0, 3))):
+        if numeric:
+            tokens[draw(st.sampled_from(numeric))] = draw(st.sampled_from(ABSURD_NUMBERS))
+    lines = "".join(tokens).split("\n")
+    for _ in range(draw(st.integers(0, 2))):
+        i = draw(st.integers(0, len(lines) - 1))
+        kind = draw(st.sampled_from(["drop", "repeat", "cut"]))
+        if kind == "drop":
+            del lines[i]
+        elif kind == "repeat":
+            lines[i:i] = [lines[i]] * draw(st.integers(1, 3))
+        else:
+            lines[i] = lines[i][: len(lines[i]) // 2]
+    return "\n".join(lines)
 
 
 @st.composite
-def flag_sets(draw):
-    argv = ["plan", draw(st.sampled_from(["lab", "nosuchscene"]))]
-    for flag in draw(st.lists(st.sampled_from(FLAGS), max_size=6, unique=True)):
-        argv += [flag, draw(VALUES[flag])]
-    if draw(st.booleans()):
-        argv.append("--quiet")
-    return argv
-
-
-def mostly(good, bad):
-    """Values of one flag: a good one three times in four."""
-    return st.one_of(st.sampled_from(good), st.sampled_from(good), st.sampled_from(good),
-                     st.sampled_from(bad))
-
-
-TOUR_WAYPOINT = mostly(["7,1,0", "2,6,1", "0,0,0", "1,9,0", "9,2,2"], ["99,0,0", "a,b,c", "1,2"])
-TOUR_VALUES = {
-    "--waypoint": TOUR_WAYPOINT,
-    "--waypoints": st.sampled_from(["w.csv", "nosuch.csv"]),
-    "--start": mostly(["6,0,0", "9,9,4"], ["-1,0,0"]),
-    "--open": None,
-    "--method": mostly(["auto", "exact", "colony"], ["greedy"]),
-    "--preset": mostly(["mmas", "acs"], ["as"]),
-    "--corner": mostly(["strict", "loose"], ["sideways"]),
-    "--climb-weight": mostly(["0", "1", "2.5"], ["-1", "nan", "1e400"]),
-    "--seed": mostly(["0", "7"], ["-3"]),
-    "--time-limit": mostly(["1", "5"], ["0", "-1", "inf"]),
-    "--workers": mostly(["0", "1", "2"], ["-1"]),
-    "--uav-radius": mostly(["0", "0.1", "0.4"], ["5", "inf"]),
-    "--smooth": mostly(["none", "shortcut", "spline"], ["bogus"]),
-    "--export": mostly(["t.csv", "t.plan"], ["t.txt", "r.json"]),
-    "--home": mostly(["47.3,8.5,400"], ["91,0,0"]),
-    "--out": mostly(["r.json", "-", "sub/r.json"], ["t.csv"]),
-}
-TOUR_FLAGS = sorted(TOUR_VALUES)
+def tsplib_files(draw):
+    key = draw(st.sampled_from(sorted(TSP_SEEDS)))
+    text = TSP_SEEDS[key].format(
+        kind=draw(st.sampled_from(["EUC_2D", "CEIL_2D", "ATT", "MAN_2D", "MAX_2D", "GEO"])),
+        tsp=draw(st.sampled_from(["TSP", "ATSP"])))
+    return _mutate_numbers(draw, text)
 
 
 @st.composite
-def tour_flag_sets(draw):
-    argv = ["tour", draw(mostly(["lab"], ["nosuchscene"]))]
-    for flag in draw(st.lists(st.sampled_from(TOUR_FLAGS), max_size=6, unique=True)):
-        argv += [flag] if TOUR_VALUES[flag] is None else [flag, draw(TOUR_VALUES[flag])]
-    for _ in range(draw(st.integers(1, 4))):  # more waypoints, repeats allowed
-        argv += ["--waypoint", draw(TOUR_WAYPOINT)]
-    if draw(st.booleans()):
-        argv.append("--quiet")
-    return argv
+def waypoint_files(draw):
+    rows = [draw(st.sampled_from(["x,y,z", "X;Y;Z", "# a comment", ""]))]
+    for _ in range(draw(st.integers(1, 6))):
+        rows.append(draw(st.sampled_from(["7,1,0", "6,0,0", "2,6,1", "1,9,0", "7,1,0"])))
+    return _mutate_numbers(draw, "\n".join(rows) + "\n")
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(flag_sets())
-def test_random_flag_sets_keep_the_contract(argv):
-    _keeps_the_contract(argv)
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(tsplib_files())
+def test_mutated_tsplib_files_keep_the_contract_and_answer_right(text):
+    with cli_in_a_folder(["tour", "t.tsp", "--out", "r.json", "-q"],
+                         {"t.tsp": text}) as (code, out, err, d):
+        assert code in (0, 2), err
+        if code != 0:
+            return
+        rec = json.loads((d / "r.json").read_text())
+        inst = parse_tsplib((d / "t.tsp").read_text(encoding="utf-8"))
+        assert sorted(rec["order"]) == list(range(inst.dimension))
+        assert rec["length"] == tour_length(inst.matrix, rec["order"]) >= 0
+        assert "warning" not in err
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(tour_flag_sets())
-def test_random_tour_flag_sets_keep_the_contract(argv):
-    _keeps_the_contract(argv, inputs={"w.csv": "x,y,z\n7,1,0\n2,6,1\n1,9,0\n"})
+@given(waypoint_files())
+def test_mutated_waypoint_files_never_lose_a_row(text):
+    with cli_in_a_folder(["tour", "lab", "--waypoints", "w.csv", "--out", "r.json", "-q"],
+                         {"w.csv": text}) as (code, out, err, d):
+        if code != 0:
+            return
+        rec = json.loads((d / "r.json").read_text())
+        data_rows = [ln for ln in text.splitlines()
+                     if re.search(r"\d", ln.split("#", 1)[0])]
+        assert len(rec["waypoints"]) == len(data_rows), (text, rec["waypoints"])
 
 
-def _keeps_the_contract(argv, inputs=None):
-    """Exit 0, 1 or 2 within 30 s; on 2 exactly one ``antpath: error:`` line and no file
-    written.  ``inputs`` are files made in the temporary folder before the run."""
-    with tempfile.TemporaryDirectory() as d:
-        for name, text in (inputs or {}).items():
-            (Path(d) / name).write_text(text)
-        argv = [a if not a.endswith((".json", ".csv", ".plan", ".waypoints", ".txt"))
-                else str(Path(d) / a) for a in argv]
-        out, err = io.StringIO(), io.StringIO()
-        t = time.perf_counter()
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            code = cli.main(argv)
-        assert time.perf_counter() - t < 30
-        e = err.getvalue()
-        assert code in (0, 1, 2), (argv, code, e)
-        if code == 2:
-            assert e.count("\n") == 1 and e.startswith("antpath: error: "), (argv, e)
-            made = [p for p in Path(d).rglob("*") if p.name not in (inputs or {})]
-            assert not made, (argv, made)
+SPEC = """[study]
+seeds = 2
+corner = "strict"
+[[maps]]
+path = "lab"
+named = ["case1"]
+random_pairs = 1
+random_seed = 3
+[[planners]]
+name = "paper"
+params = { ants = [3, 4], iterations = 2 }
+[[planners]]
+name = "astar"
+"""
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_study_specs_keep_the_contract(data):
+    text = _mutate_numbers(data.draw, SPEC)
+    with cli_in_a_folder(["study", "s.toml", "--out", "out", "--max-tasks", "40",
+                          "--workers", "1", "-q"], {"s.toml": text}) as (code, out, err, d):
+        if code == 0:
+            assert (d / "out" / "results.parquet").is_file()

@@ -1,156 +1,113 @@
-"""Property-based fuzzing of the contract for the commands besides ``plan``:
-mutated TSPLIB files and waypoint files for ``tour``, mutated study specs, random flag sets
-of ``compare``, ``convert``, ``study`` and ``experiment``.  Beside the contract (exit 0/1/2,
-one line on 2, no file on 2) the answers at exit 0 are checked: a tour's length is the sum
-of its legs, never negative; every waypoint row is a waypoint."""
+"""Property-based fuzzing of the contract with random flag sets of ``plan``, ``tour``,
+``compare``, ``convert`` and ``experiment``: exit 0/1/2, one stderr line on 2, no file on 2,
+in bounded time.  Damaged input files are in test_fuzz_files.py."""
 
 from __future__ import annotations
-
-import contextlib
-import io
-import json
-import re
-import tempfile
-import time
-from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from antpath import cli
-from antpath.io.tsplib import parse_tsplib, tour_length
-
-ABSURD = ["1e308", "-1e308", "nan", "inf", "-inf", "9" * 25, "-1", "0", "1e300", "4e18",
-          "1.5", "+7", "--1", "\u00b2", "", "\x00", "\xff"]
-
-TSP_SEEDS = {
-    "coords": "NAME : c\nTYPE : TSP\nDIMENSION : 5\nEDGE_WEIGHT_TYPE : {kind}\n"
-              "NODE_COORD_SECTION\n1 0 0\n2 3 0\n3 3 4\n4 0 4\n5 1 2\nEOF\n",
-    "full": "NAME : f\nTYPE : {tsp}\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
-            "EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n0 3 5 4\n3 0 4 5\n"
-            "5 4 0 3\n4 5 3 0\nEOF\n",
-    "upper": "NAME : u\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
-             "EDGE_WEIGHT_FORMAT : UPPER_ROW\nEDGE_WEIGHT_SECTION\n3 5 4\n4 5\n3\nEOF\n",
-}
-
-
-def _mutate_numbers(draw, text: str) -> str:
-    """Some numbers of ``text`` replaced by absurd ones, some lines dropped or repeated."""
-    tokens = re.split(r"(\s+)", text)
-    numeric = [i for i, t in enumerate(tokens) if re.fullmatch(r"-?\d+(\.\d+)?", t)]
-    for _ in range(draw(st.integers(0, 3))):
-        if numeric:
-            tokens[draw(st.sampled_from(numeric))] = draw(st.sampled_from(ABSURD))
-    lines = "".join(tokens).split("\n")
-    for _ in range(draw(st.integers(0, 2))):
-        i = draw(st.integers(0, len(lines) - 1))
-        kind = draw(st.sampled_from(["drop", "repeat", "cut"]))
-        if kind == "drop":
-            del lines[i]
-        elif kind == "repeat":
-            lines[i:i] = [lines[i]] * draw(st.integers(1, 3))
-        else:
-            lines[i] = lines[i][: len(lines[i]) // 2]
-    return "\n".join(lines)
-
-
-@st.composite
-def tsplib_files(draw):
-    key = draw(st.sampled_from(sorted(TSP_SEEDS)))
-    text = TSP_SEEDS[key].format(
-        kind=draw(st.sampled_from(["EUC_2D", "CEIL_2D", "ATT", "MAN_2D", "MAX_2D", "GEO"])),
-        tsp=draw(st.sampled_from(["TSP", "ATSP"])))
-    return _mutate_numbers(draw, text)
-
-
-@st.composite
-def waypoint_files(draw):
-    rows = [draw(st.sampled_from(["x,y,z", "X;Y;Z", "# a comment", ""]))]
-    for _ in range(draw(st.integers(1, 6))):
-        rows.append(draw(st.sampled_from(["7,1,0", "6,0,0", "2,6,1", "1,9,0", "7,1,0"])))
-    return _mutate_numbers(draw, "\n".join(rows) + "\n")
-
-
-def _run(argv, files: dict[str, str]):
-    """Run the CLI in a temporary folder holding ``files``: (code, stdout, stderr, folder
-    listing after the run, the folder)."""
-    d = tempfile.mkdtemp()
-    for name, text in files.items():
-        (Path(d) / name).write_text(text, encoding="utf-8", errors="surrogateescape")
-    argv = [str(Path(d) / a) if a.split("/")[0] in files or a.endswith(
-        (".json", ".csv", ".md", ".npy", ".toml", ".html")) or a.startswith("out")
-        else a for a in argv]
-    out, err = io.StringIO(), io.StringIO()
-    t = time.perf_counter()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = cli.main(argv)
-    assert time.perf_counter() - t < 60
-    e = err.getvalue()
-    assert code in (0, 1, 2), (argv, code, e)
-    if code == 2:
-        assert e.count("\n") == 1 and e.startswith("antpath: error: "), (argv, e)
-        made = [p for p in Path(d).rglob("*") if p.name not in files]
-        assert not made, (argv, made)
-    assert "Traceback" not in e, e
-    return code, out.getvalue(), e, Path(d)
-
-
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(tsplib_files())
-def test_mutated_tsplib_files_keep_the_contract_and_answer_right(text):
-    code, out, err, d = _run(["tour", "t.tsp", "--out", "r.json", "-q"], {"t.tsp": text})
-    assert code in (0, 2), err
-    if code == 0:
-        rec = json.loads((d / "r.json").read_text())
-        inst = parse_tsplib((d / "t.tsp").read_text(encoding="utf-8"))
-        assert sorted(rec["order"]) == list(range(inst.dimension))
-        assert rec["length"] == tour_length(inst.matrix, rec["order"]) >= 0
-        assert "warning" not in err
-
-
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(waypoint_files())
-def test_mutated_waypoint_files_never_lose_a_row(text):
-    code, out, err, d = _run(["tour", "lab", "--waypoints", "w.csv", "--out", "r.json", "-q"],
-                             {"w.csv": text})
-    if code == 0:
-        rec = json.loads((d / "r.json").read_text())
-        data_rows = [ln for ln in text.splitlines()
-                     if re.search(r"\d", ln.split("#", 1)[0])]
-        assert len(rec["waypoints"]) == len(data_rows), (text, rec["waypoints"])
-
-
-SPEC = """[study]
-seeds = 2
-corner = "strict"
-[[maps]]
-path = "lab"
-named = ["case1"]
-random_pairs = 1
-random_seed = 3
-[[planners]]
-name = "paper"
-params = { ants = [3, 4], iterations = 2 }
-[[planners]]
-name = "astar"
-"""
-
-
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.data())
-def test_mutated_study_specs_keep_the_contract(data):
-    text = _mutate_numbers(data.draw, SPEC)
-    code, out, err, d = _run(["study", "s.toml", "--out", "out", "--max-tasks", "40",
-                              "--workers", "1", "-q"], {"s.toml": text})
-    if code == 0:
-        assert (d / "out" / "results.parquet").is_file()
+from helpers import cli_in_a_folder
 
 
 def mostly(good, bad):
+    """Values of one flag: a good one three times in four."""
     return st.one_of(st.sampled_from(good), st.sampled_from(good), st.sampled_from(good),
                      st.sampled_from(bad))
 
 
+# ------------------------------------------------------------------ plan and tour
+VALUES = {
+    "--planner": st.sampled_from(["astar", "dijkstra", "paper", "nosuch"]),
+    "--pair": st.sampled_from(["case1", "case2", "nope"]),
+    "--start": st.sampled_from(["7,1,0", "0,0,0", "99,0,0", "-1,2,3", "a,b,c", "1,2"]),
+    "--goal": st.sampled_from(["2,6,1", "9,9,4", "5,5,5", "1e9,0,0"]),
+    "--start-cell": st.sampled_from(["18", "0", "501", "9" * 30]),
+    "--corner": st.sampled_from(["strict", "loose", "sideways"]),
+    "--climb-weight": st.sampled_from(["0", "1", "2.5", "-1", "nan", "1e308", "1e400"]),
+    "--climb": st.sampled_from(["ascent", "abs"]),
+    "--seed": st.sampled_from(["0", "7", "-3", "x"]),
+    "--iterations": st.sampled_from(["1", "3", "0", "1e3"]),
+    "--ants": st.sampled_from(["2", "5", "0"]),
+    "--uav-radius": st.sampled_from(["0", "0.1", "0.6", "5", "inf"]),
+    "--margin": st.sampled_from(["0", "0.2", "-1"]),
+    "--clearance-measure": st.sampled_from(["centre", "cell"]),
+    "--smooth": st.sampled_from(["none", "shortcut", "spline", "bogus"]),
+    "--export": st.sampled_from(["w.csv", "w.plan", "w.waypoints", "w.txt", "r.json"]),
+    "--home": st.sampled_from(["47.3,8.5,400", "91,0,0", "x"]),
+    "--heading": st.sampled_from(["30", "nan"]),
+    "--out": st.sampled_from(["r.json", "-", "sub/r.json", "w.csv"]),
+    "--resolution": st.sampled_from(["0.5", "0"]),
+    "--plann": st.just("astar"),
+}
+
+
+FLAGS = sorted(VALUES)
+
+
+@st.composite
+def flag_sets(draw):
+    argv = ["plan", draw(st.sampled_from(["lab", "nosuchscene"]))]
+    for flag in draw(st.lists(st.sampled_from(FLAGS), max_size=6, unique=True)):
+        argv += [flag, draw(VALUES[flag])]
+    if draw(st.booleans()):
+        argv.append("--quiet")
+    return argv
+
+
+TOUR_WAYPOINT = mostly(["7,1,0", "2,6,1", "0,0,0", "1,9,0", "9,2,2"], ["99,0,0", "a,b,c", "1,2"])
+
+
+TOUR_VALUES = {
+    "--waypoint": TOUR_WAYPOINT,
+    "--waypoints": st.sampled_from(["w.csv", "nosuch.csv"]),
+    "--start": mostly(["6,0,0", "9,9,4"], ["-1,0,0"]),
+    "--open": None,
+    "--method": mostly(["auto", "exact", "colony"], ["greedy"]),
+    "--preset": mostly(["mmas", "acs"], ["as"]),
+    "--corner": mostly(["strict", "loose"], ["sideways"]),
+    "--climb-weight": mostly(["0", "1", "2.5"], ["-1", "nan", "1e400"]),
+    "--seed": mostly(["0", "7"], ["-3"]),
+    "--time-limit": mostly(["1", "5"], ["0", "-1", "inf"]),
+    "--workers": mostly(["0", "1", "2"], ["-1"]),
+    "--uav-radius": mostly(["0", "0.1", "0.4"], ["5", "inf"]),
+    "--smooth": mostly(["none", "shortcut", "spline"], ["bogus"]),
+    "--export": mostly(["t.csv", "t.plan"], ["t.txt", "r.json"]),
+    "--home": mostly(["47.3,8.5,400"], ["91,0,0"]),
+    "--out": mostly(["r.json", "-", "sub/r.json"], ["t.csv"]),
+}
+
+
+TOUR_FLAGS = sorted(TOUR_VALUES)
+
+
+@st.composite
+def tour_flag_sets(draw):
+    argv = ["tour", draw(mostly(["lab"], ["nosuchscene"]))]
+    for flag in draw(st.lists(st.sampled_from(TOUR_FLAGS), max_size=6, unique=True)):
+        argv += [flag] if TOUR_VALUES[flag] is None else [flag, draw(TOUR_VALUES[flag])]
+    for _ in range(draw(st.integers(1, 4))):  # more waypoints, repeats allowed
+        argv += ["--waypoint", draw(TOUR_WAYPOINT)]
+    if draw(st.booleans()):
+        argv.append("--quiet")
+    return argv
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(flag_sets())
+def test_random_flag_sets_keep_the_contract(argv):
+    with cli_in_a_folder(argv, seconds=30):
+        pass
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(tour_flag_sets())
+def test_random_tour_flag_sets_keep_the_contract(argv):
+    with cli_in_a_folder(argv, {"w.csv": "x,y,z\n7,1,0\n2,6,1\n1,9,0\n"}, seconds=30):
+        pass
+
+
+# ------------------------------------------------------------------ compare, convert, experiment
 COMPARE_VALUES = {
     "--pair": mostly(["case1", "case2"], ["nope"]),
     "--start": mostly(["7,1,0", "2,6,1"], ["99,0,0", "a,b,c", "9" * 25 + ",0,0"]),
@@ -180,7 +137,8 @@ def compare_flag_sets(draw):
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(compare_flag_sets())
 def test_random_compare_flag_sets_keep_the_contract(argv):
-    _run(argv, {})
+    with cli_in_a_folder(argv):
+        pass
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -189,9 +147,9 @@ def test_random_compare_flag_sets_keep_the_contract(argv):
                         "out/sub/x.npy", "/dev/null"]))
 def test_random_convert_arguments_keep_the_contract(src, dst):
     files = {"m.toml": "[map]\nsize = [3, 3, 2]\n", "bad.toml": "[map\nsize = ["}
-    code, out, err, d = _run(["convert", src, dst], files)
-    if code == 0 and dst.endswith(".npy") and dst != "/dev/null":
-        assert (d / dst).is_file()
+    with cli_in_a_folder(["convert", src, dst], files) as (code, out, err, d):
+        if code == 0 and dst.endswith(".npy") and dst != "/dev/null":
+            assert (d / dst).is_file()
 
 
 EXPERIMENT_BAD = {
@@ -215,5 +173,5 @@ def test_bad_experiment_flags_are_one_line_and_write_nothing(flags, data):
     argv = ["experiment", "paper", "--seeds", "1", "--out", "out"]
     for f in flags:
         argv += [f, data.draw(EXPERIMENT_BAD[f])]
-    code, out, err, d = _run(argv, {})
-    assert code == 2, (argv, err)
+    with cli_in_a_folder(argv) as (code, out, err, d):
+        assert code == 2, (argv, err)
