@@ -90,12 +90,13 @@ def without_compile_note(err: str) -> str:
 
 
 def run(capsys, *argv):
-    """Run the CLI in-process: (exit code, stdout, stderr)."""
+    """Run the CLI in-process: (exit code, stdout, stderr less the compile note, which only
+    a cold numba cache prints)."""
     from antpath import cli
 
     code = cli.main([str(a) for a in argv])
     out, err = capsys.readouterr()
-    return code, out, err
+    return code, out, without_compile_note(err)
 
 
 def refused(code, out, err, *must, absent=()):

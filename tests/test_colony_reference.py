@@ -1,6 +1,7 @@
 """The ant colony against the paper's sec. 3, checked from outside: a plain-Python reference
 of the pheromone bookkeeping (eqs. 7-9), hand computations of eqs. 6-9 and the MAX-MIN
-bounds, reproducibility, edge cases, parameter validation and the colony's CLI flags.
+bounds, reproducibility, edge cases and parameter validation (the colony's flags of ``plan``
+are tested in cli/test_plan_options.py).
 """
 
 from __future__ import annotations
@@ -14,12 +15,11 @@ import numpy as np
 import pytest
 
 import antpath as ap
-from antpath import _kernels, cli
-from antpath.colony import FLAT_PARAMS, AntColony, eta_pow_table
-from antpath.colony.presets import preset, preset_names
+from antpath import _kernels
+from antpath.colony import AntColony, eta_pow_table
+from antpath.colony.presets import preset
 from antpath.colony.rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.errors import InvalidParameterError
-from helpers import without_compile_note
 
 
 def lab(case="case1", cost=None):
@@ -461,74 +461,3 @@ def test_default_step_cap_lets_an_ant_through_a_long_corridor():
     assert ap.AStar().solve(problem).cost == 1400.0
     r = preset("paper", ants=2, iterations=2).solve(problem, seed=0)
     assert r.solved and r.cost == 1400.0
-
-
-# ================================================================== CLI
-def run(capsys, *argv):
-    """``main(argv)``'s exit code, stdout and stderr -- less the line that says kernels are
-    being compiled, which only a cold numba cache prints (whatever the machine's load)."""
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, without_compile_note(err)
-
-
-BASE = ("plan", "lab", "--pair", "case1", "--planner", "aco", "--quiet")
-
-
-def test_cli_flags_reach_the_colony_and_the_json(capsys, tmp_path):
-    out = tmp_path / "r.json"
-    code, _, err = run(capsys, *BASE, "--preset", "max_min_ant_system", "--ants", 4,
-                       "--iterations", 3, "--alpha", 2, "--beta", 3, "--rho", 0.6, "--q", 7,
-                       "--q0", 0.25, "--xi", 0.2, "--p-best", 0.1, "--reinit-after", 2,
-                       "--max-steps", 300, "--target-cost", 0, "--deposit", "ant_density",
-                       "--depositors", "best_so_far", "--dead-end", "discard",
-                       "--local-search", 1, "--seed", 5, "--out", out)
-    assert code == 0 and err == ""
-    data = json.loads(out.read_text())
-    p = data["params"]
-    assert p["name"] == "max_min_ant_system"
-    assert (p["ants"], p["iterations"], p["alpha"], p["beta"], p["rho"], p["q"], p["q0"],
-            p["xi"], p["p_best"], p["reinit_after"], p["max_steps"], p["target_cost"]) == \
-        (4, 3, 2.0, 3.0, 0.6, 7.0, 0.25, 0.2, 0.1, 2, 300, 0.0)
-    assert (p["deposit"], p["depositors"], p["dead_end"], p["local_search"],
-            p["local_search_radius"], p["local_update"], p["bounds"]) == \
-        ("ant_density", "best_so_far", "discard", True, 1, True, True)
-    assert set(data["history"]) == {"best_cost", "iteration_best_cost", "mean_cost",
-                                    "n_reached", "tau_min", "tau_max"}
-    assert all(len(v) == data["stats"]["iterations"] for v in data["history"].values())
-    # the JSON rebuilds the colony
-    again = AntColony().with_params(**p)
-    assert again.get_params() == p
-
-
-@pytest.mark.parametrize("argv", [
-    ("--ants", "0"), ("--ants", "1.5"), ("--rho", "1"), ("--rho", "0"), ("--q0", "1.01"),
-    ("--xi", "1"), ("--alpha", "nan"), ("--beta", "inf"), ("--time-limit", "0"),
-    ("--preset", "ant_farm"), ("--p-best", "1"), ("--patience", "-3"), ("--q", "0"),
-])
-def test_cli_bad_colony_values_are_one_line_exit_2(capsys, argv):
-    code, out, err = run(capsys, *BASE, *argv)
-    assert code == 2 and out == ""
-    assert len(err.strip().splitlines()) == 1, err
-
-
-@pytest.mark.parametrize("flag", ["--ants", "--max-steps"])
-def test_cli_huge_counts_are_bad_input(capsys, flag):
-    code, out, err = run(capsys, *BASE, "--iterations", 1, flag, 10**20)
-    assert code == 2 and len(err.strip().splitlines()) == 1, err
-
-
-def test_every_colony_parameter_has_a_cli_flag():
-    parser = cli.build_parser()
-    plan = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction") \
-        .choices["plan"]
-    dests = {a.dest for a in plan._actions}
-    missing = [k for k in FLAT_PARAMS if f"aco_{k}" not in dests]
-    assert missing == []
-
-
-@pytest.mark.parametrize("name", preset_names())
-def test_preset_names_are_planners_in_the_cli(capsys, name):
-    code, out, err = run(capsys, "plan", "lab", "--pair", "case2", "--planner", name,
-                         "--ants", 3, "--iterations", 2, "--seed", 1)
-    assert code == 0 and without_compile_note(err) == "" and out.startswith(f"{name}: solved")

@@ -215,35 +215,6 @@ def test_compare_rejects_unknown_planner(capsys):
     assert "unknown planner" in capsys.readouterr().err
 
 
-def test_plan_plot_and_html(tmp_path, capsys):
-    figs = tmp_path / "figs"
-    html = tmp_path / "view.html"
-    code = main(["plan", "lab", "--pair", "case1", "--planner", "paper", "--iterations", "8",
-                 "--plot", str(figs), "--html", str(html)])
-    assert code == 0
-    out = capsys.readouterr().out
-    names = sorted(p.name for p in figs.iterdir())
-    assert names == ["convergence.png", "convergence.svg", "path3d.png", "path3d.svg",
-                     "top_view.png", "top_view.svg"]
-    assert f"wrote {html}" in out
-    assert "antpath-view" in html.read_text()
-
-
-def test_plan_plot_for_an_exact_planner_has_no_convergence(tmp_path, capsys):
-    figs = tmp_path / "figs"
-    assert main(["plan", "lab", "--pair", "case2", "--planner", "astar", "--quiet",
-                 "--plot", str(figs), "--plot-formats", "png"]) == 0
-    assert capsys.readouterr().out == ""
-    assert sorted(p.name for p in figs.iterdir()) == ["path3d.png", "top_view.png"]
-
-
-def test_bad_plot_format_is_a_one_line_error(tmp_path, capsys):
-    assert main(["plan", "lab", "--pair", "case2", "--planner", "astar",
-                 "--plot", str(tmp_path), "--plot-formats", "gif"]) == 2
-    err = capsys.readouterr().err
-    assert "formats" in err and len(err.strip().splitlines()) == 1
-
-
 def test_progress_is_quiet_when_not_a_terminal(capsys):
     assert not progress_enabled(quiet=True)
 

@@ -1,5 +1,6 @@
 """Export: CSV/NPY in metres, QGroundControl .plan and QGC WPL 110 missions that parse back
-to the same waypoints, the geodetic conversion, and the CLI flags."""
+to the same waypoints and the geodetic conversion
+(the command line's --export, --home and --heading: cli/test_plan_outputs.py)."""
 
 import json
 import math
@@ -10,7 +11,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from antpath import AStar, InvalidParameterError
-from antpath.cli import main
 from antpath.export import (
     GeoReference,
     export_waypoints,
@@ -174,35 +174,4 @@ def test_export_errors_leave_no_file(tmp_path):
         export_waypoints(WPTS, tmp_path / "m.kml")
     with pytest.raises(InvalidParameterError):
         export_waypoints(np.zeros((0, 3)), tmp_path / "m.csv")
-    assert list(tmp_path.iterdir()) == []
-
-
-# ------------------------------------------------------------------ CLI
-def test_cli_plan_smooth_export(tmp_path, capsys):
-    out, plan = tmp_path / "r.json", tmp_path / "m.plan"
-    rc = main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--smooth", "shortcut",
-               "--export", str(plan), "--home", "47.3977419,8.545594,487.989",
-               "--heading", "30", "--out", str(out)])
-    assert rc == 0
-    data = json.loads(out.read_text())
-    sm = data["stats"]["smoothing"]
-    assert sm["method"] == "shortcut"
-    assert sm["length"] <= sm["length_before"] + 1e-9
-    assert sm["length_before"] == pytest.approx(data["length"])
-    assert np.allclose(read_waypoints_file(plan, heading_deg=30), sm["waypoints_m"], atol=1e-6)
-    assert "exported" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize("extra, match", [
-    (["--export", "m.plan"], "--home"),
-    (["--export", "m.kml"], "suffix"),
-    (["--home", "1,2"], "LAT,LON,ALT"),
-    (["--smooth", "bezier"], "invalid choice"),
-])
-def test_cli_bad_export_arguments(tmp_path, capsys, monkeypatch, extra, match):
-    monkeypatch.chdir(tmp_path)
-    rc = main(["plan", "lab", "--pair", "case1", "--planner", "astar"] + extra)
-    assert rc == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and match in err
     assert list(tmp_path.iterdir()) == []

@@ -3,11 +3,11 @@
 The distance checked is exactly the one :mod:`antpath.inflate` documents: Euclidean distance
 from a free cell's centre (``measure="centre"``) or from any point of its cube
 (``measure="cell"``) to the nearest point of an originally occupied closed cube.  The oracle
-below computes it from that definition by brute force over every pair of cells, with the
-nearest point of a box found by clamping, sharing no code with the module.
+(inflate_oracle.py) computes it from that definition by brute force over every pair of
+cells, with the nearest point of a box found by clamping, sharing no code with the module.
+The command line's clearance options are tested in cli/test_plan_options.py.
 """
 
-import itertools
 import math
 from fractions import Fraction
 
@@ -19,45 +19,7 @@ from hypothesis.extra.numpy import arrays
 
 from antpath import InvalidParameterError, VoxelGrid
 from antpath.inflate import distance_to_obstacles, inflate
-
-
-def box_gap_1d(lo1, hi1, lo2, hi2):
-    """Distance between intervals [lo1, hi1] and [lo2, hi2] (0 when they overlap)."""
-    return max(lo2 - hi1, lo1 - hi2, 0.0)
-
-
-def oracle_distance_sq(free_cell, occ_cell, cell_size, measure) -> Fraction:
-    """Exact squared distance in m² between a free cell (its centre, or its cube) and an
-    occupied cube, in rationals so that ties are decided right."""
-    cs = Fraction(cell_size)
-    total = Fraction(0)
-    for f, o in zip(free_cell, occ_cell, strict=True):
-        o_lo, o_hi = o * cs, (o + 1) * cs
-        if measure == "centre":
-            p = (f + Fraction(1, 2)) * cs
-            g = Fraction(box_gap_1d(p, p, o_lo, o_hi))
-        else:
-            g = Fraction(box_gap_1d(f * cs, (f + 1) * cs, o_lo, o_hi))
-        total += g * g
-    return total
-
-
-def oracle_distance(free_cell, occ_cell, cell_size, measure):
-    """Distance in metres between a free cell (its centre, or its cube) and an occupied cube."""
-    return math.sqrt(oracle_distance_sq(free_cell, occ_cell, cell_size, measure))
-
-
-def oracle_inflate(occ, r, cell_size, measure):
-    out = occ.copy()
-    occupied = list(zip(*np.nonzero(occ), strict=True))
-    for c in itertools.product(*(range(n) for n in occ.shape)):
-        if occ[c]:
-            continue
-        if any(oracle_distance_sq(c, o, cell_size, measure) < Fraction(r) ** 2
-               for o in occupied):
-            out[c] = True
-    return out
-
+from inflate_oracle import oracle_distance, oracle_distance_sq, oracle_inflate
 
 grids = arrays(bool, st.tuples(st.integers(1, 6), st.integers(1, 6), st.integers(1, 4)),
                elements=st.booleans().map(lambda b: b and True) | st.just(False))
@@ -186,52 +148,3 @@ def test_bad_parameters(kwargs):
     g = VoxelGrid(np.ones((2, 2, 2), bool))
     with pytest.raises(InvalidParameterError):
         inflate(g, **kwargs)
-
-
-# ------------------------------------------------------------------ CLI
-def test_cli_endpoint_inside_the_inflated_zone(capsys):
-    from antpath.cli import main
-
-    # lab case1's goal 2,6,1 sits right above the bench: its centre is 0.5 m from it
-    rc = main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.4",
-               "--margin", "0.2"])
-    assert rc == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1
-    assert "goal 2,6,1" in err and "0.500 m" in err and "clearance 0.6 m" in err
-    assert "uav radius 0.4 m + margin 0.2 m" in err
-
-
-@pytest.mark.parametrize("measure", ["centre", "cell"])
-def test_cli_path_keeps_the_clearance(tmp_path, measure):
-    import json
-
-    from antpath.cli import main
-    from antpath.io import scenes
-
-    out = tmp_path / "r.json"
-    rc = main(["plan", "lab", "--start", "5,0,0", "--goal", "0,9,0", "--planner", "astar",
-               "--uav-radius", "0.3", "--margin", "0.2", "--clearance-measure", measure,
-               "--smooth", "shortcut", "--out", str(out), "-q"])
-    assert rc == 0
-    data = json.loads(out.read_text())
-    assert data["stats"]["inflation"]["clearance"] == 0.5
-    lab = scenes.get("lab").grid
-    occupied = list(zip(*np.nonzero(lab.occupancy), strict=True))
-    for cell in data["path"]:
-        d = min(oracle_distance(cell, o, lab.cell_size, measure) for o in occupied)
-        assert d >= 0.5
-
-
-def test_plan_warns_when_the_centre_clearance_blocks_no_cell(capsys):
-    from antpath.cli import main
-    code = main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.3",
-                 "--margin", "0.1", "-q"])
-    err = capsys.readouterr().err
-    assert code == 0
-    assert err == ("antpath: warning: clearance 0.4 m blocks no extra cell at 1 m cells with "
-                   "--clearance-measure centre; use --clearance-measure cell for a guarantee "
-                   "at every point\n")
-    # more than half a cell blocks cells: no warning
-    main(["plan", "lab", "--pair", "case1", "--planner", "astar", "--uav-radius", "0.6", "-q"])
-    assert "warning" not in capsys.readouterr().err

@@ -174,29 +174,6 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-@pytest.mark.parametrize("extra, match", [
-    (["--home", "47,8,400"], "--home needs --export"),
-    (["--heading", "30"], "--heading needs --export"),
-    (["--plot-formats", "png"], "--plot-formats needs --plot"),
-    (["--clearance-measure", "cell"], "--clearance-measure needs --uav-radius"),
-])
-@pytest.mark.parametrize("command", [["plan", "lab", "--pair", "case1"],
-                                     ["tour", "lab", "--waypoint", "7,1,0",
-                                      "--waypoint", "2,6,1"]])
-def test_plan_and_tour_refuse_a_modifier_without_its_base_alike(capsys, command, extra, match):
-    code, out, err = _run(capsys, *command, "--quiet", *extra)
-    assert code == 2 and out == "" and err.count("\n") == 1 and match in err, err
-
-
-def test_tour_warns_like_plan_when_the_clearance_blocks_no_cell(capsys):
-    code, _, err = _run(capsys, "tour", "lab", "--waypoint", "7,1,0", "--waypoint", "2,6,1",
-                        "--uav-radius", "0.1", "--quiet")
-    assert code == 0
-    assert err == ("antpath: warning: clearance 0.1 m blocks no extra cell at 1 m cells with "
-                   "--clearance-measure centre; use --clearance-measure cell for a guarantee "
-                   "at every point\n")
-
-
 def test_the_study_row_has_the_columns_of_the_table_in_order():
     from antpath.study.spec import Rules
     from antpath.study.store import SCHEMA

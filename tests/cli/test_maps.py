@@ -1,12 +1,11 @@
-"""The map commands of the CLI (convert, voxelize, scenes) and plan's map options
-(--resolution, --unknown): exit codes, files written or not, one-line errors."""
+"""The map commands of the CLI (``antpath.cli.maps``: convert, voxelize, scenes): exit
+codes, files written or not, one-line errors (plan's own --resolution and --unknown are in
+test_plan_options.py)."""
 
-import json
 
 import pytest
 
 from antpath.io import load_map, load_scene
-from antpath.io.pointcloud import read_pointcloud
 from helpers import needs_pyoctomap, run, write
 
 SMALL = """\
@@ -96,51 +95,6 @@ def test_voxelize_resolution_on_a_voxel_map_is_refused(tmp_path, capsys):
     target = tmp_path / "lab.npy"
     code, out, err = run(capsys, "voxelize", "lab", target, "--resolution", "0.5")
     assert code == 2 and err.count("\n") == 1 and not target.exists()
-
-
-# ------------------------------------------------------------------ plan on a point cloud
-def test_cli_plan_and_voxelize_at_a_resolution(tmp_path, capsys):
-    # a wall of points between two free areas, at 0.5 m cells
-    pts = [(x * 0.5 + 0.25, 1.25, z * 0.5 + 0.25) for x in range(0, 5) for z in range(0, 2)]
-    pts += [(0.1, 0.1, 0.1), (2.4, 2.4, 0.9)]  # corners that fix the extent
-    cloud = write(tmp_path / "room.xyz", "".join(f"{x} {y} {z}\n" for x, y, z in pts))
-    code, out, _ = run(capsys, "voxelize", cloud, tmp_path / "room.npy", "--resolution", "0.5")
-    assert code == 0
-    assert "5x5x2 cells of 0.5 m" in out
-    g = read_pointcloud(cloud, resolution=0.5)
-    assert g.occupancy[:, 2, :].all()
-    out = tmp_path / "r.json"
-    rc = run(capsys, "plan", cloud, "--resolution", "0.5", "--start", "1,0,0", "--goal",
-             "1,4,0", "--planner", "astar", "--out", out, "-q")[0]
-    assert rc == 1  # the wall spans the room: no path, proven by A*
-    assert out.exists()
-    code, _, err = run(capsys, "plan", "lab", "--resolution", "0.5", "--pair", "case1",
-                       "--planner", "astar")
-    assert code == 2
-    assert "apply to OctoMap" in err
-
-
-def test_plan_resolution_on_a_point_cloud_is_used(tmp_path, capsys):
-    cloud = write(tmp_path / "c.xyz", "0.5 0.5 0.5\n2.5 2.5 1.5\n")
-    out = tmp_path / "r.json"
-    code = run(capsys, "plan", cloud, "--resolution", "1", "--planner", "astar",
-               "--start", "0,1,0", "--goal", "1,0,0", "--out", out, "-q")[0]
-    assert code == 0
-    assert json.loads(out.read_text())["problem"]["cell_size"] == 1.0
-
-
-def test_plan_resolution_is_used_for_a_large_point_cloud(tmp_path, capsys):
-    cloud = write(tmp_path / "hall.xyz", "5 5 5\n605 605 65\n")  # 600 m: too many 0.1 m cells
-    code, out, err = run(capsys, "plan", cloud, "--resolution", "10", "--planner", "astar",
-                         "--start", "1,1,0", "--goal", "3,3,0", "-q")
-    assert (code, err) == (0, "")
-
-
-def test_plan_refuses_unknown_on_a_point_cloud(tmp_path, capsys):
-    cloud = write(tmp_path / "c.xyz", "0 0 0\n2 2 1\n")
-    code, _, err = run(capsys, "plan", cloud, "--resolution", "1", "--unknown", "occupied",
-                       "--planner", "astar", "--start", "0,1,0", "--goal", "1,0,0")
-    assert code == 2 and err.count("\n") == 1 and "--unknown does not apply" in err
 
 
 # ------------------------------------------------------------------ scenes

@@ -1,17 +1,21 @@
-"""The command line, tested in-process: exit codes, output files, one-line errors (the map
-commands convert, voxelize and scenes are in test_cli_maps.py)."""
+"""``antpath plan``, tested in-process: the endpoints (a pair, cells, cell numbers), the
+summary, the record file, exit codes 0, 1, 2 and 3, one-line errors on bad input and bad
+values.  Its other options are in test_plan_options.py, its outputs beside the record in
+test_plan_outputs.py, the record's keys in test_plan_record.py; what every command shares is
+in tests/contract/."""
 
 import json
 import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from antpath import AStar, Result, cli
+from antpath import AStar, Result
 from antpath.planners import PLANNERS
-from helpers import run, write
+from helpers import Cheat, run, write
 
 WALLED = """\
 name = "walled"
@@ -29,18 +33,7 @@ goal = [4, 1, 1]
 PLAN = ["plan", "lab", "--pair", "case1", "--planner", "astar", "--quiet"]
 
 
-class Cheat:
-    """A planner that breaks the rules: one jump from start to goal, called solved."""
-
-    def solve(self, problem, *, seed=None, callback=None):
-        path = np.array([problem.start, problem.goal])        # one giant leap: not a move
-        c = problem.cost.path_cost(path)
-        return Result(status="solved", planner="cheat", problem=problem, path=path,
-                      cost=c.cost, length=c.length, climb=c.climb, seed=seed, params={},
-                      elapsed_s=0.0)
-
-
-# ------------------------------------------------------------------ plan
+# ------------------------------------------------------------------ endpoints and exit codes
 def test_plan_case1_with_astar(capsys):
     code, out, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar")
     assert code == 0 and err == ""
@@ -158,13 +151,6 @@ def test_an_impossibly_large_map_is_bad_input(capsys, tmp_path, name, text):
     assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
 
 
-def test_unwritable_output_is_exit_2(capsys, tmp_path):
-    (tmp_path / "file").write_text("x")
-    code, _, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
-                       "--out", tmp_path / "file" / "r.json")
-    assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
-
-
 def test_the_record_is_composed_and_the_planners_result_is_not_edited(capsys, monkeypatch,
                                                                      tmp_path):
     seen = []
@@ -197,19 +183,12 @@ def test_a_planner_breaking_the_rules_is_never_handed_out(capsys, monkeypatch, t
     assert not f.exists()
 
 
-CHEAT = """
+CHEAT = f"""
 import sys
-import numpy as np
-from antpath import AStar, Result, cli
+sys.path.insert(0, {str(Path(__file__).resolve().parents[1])!r})
+from antpath import cli
 from antpath.planners import PLANNERS
-
-class Cheat:
-    def solve(self, problem, *, seed=None, callback=None):
-        path = np.array([problem.start, problem.goal])
-        c = problem.cost.path_cost(path)
-        return Result(status="solved", planner="cheat", problem=problem, path=path,
-                      cost=c.cost, length=c.length, climb=c.climb, seed=seed, params={},
-                      elapsed_s=0.0)
+from helpers import Cheat
 
 PLANNERS["cheat"] = Cheat
 sys.exit(cli.main(["plan", "lab", "--pair", "case1", "--planner", "cheat"]))
@@ -220,19 +199,6 @@ def test_a_broken_path_exits_3_as_a_process():
     p = subprocess.run([sys.executable, "-c", CHEAT], capture_output=True, text=True,
                        timeout=120)
     assert p.returncode == 3, p.stderr
-
-
-def test_every_command_is_in_the_one_table(capsys):
-    parser = cli.build_parser()
-    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
-    assert sorted(sub.choices) == sorted(cli.COMMANDS)
-    assert run(capsys, "scenes")[0] == 0
-
-
-def test_module_entry_point_runs():
-    p = subprocess.run([sys.executable, "-m", "antpath.cli", "scenes"], capture_output=True,
-                       text=True, timeout=120)
-    assert p.returncode == 0 and "lab: 10x10x5" in p.stdout
 
 
 def test_negative_values_stay_with_their_option(capsys, tmp_path):
@@ -288,61 +254,3 @@ def test_southern_home_after_a_flag_option(tmp_path, capsys):
                          "--export", mission, "--quiet", "--home", "-33.86,151.2,20")
     assert (code, err) == (0, "")
     assert mission.exists()
-
-
-# ------------------------------------------------------------------ output files
-def test_long_but_legal_out_name_is_written(tmp_path, capsys):
-    out_json = tmp_path / ("r" * 245 + ".json")  # 250 characters: allowed by the OS
-    try:
-        (tmp_path / ("s" * 245 + ".json")).write_text("")
-    except OSError:
-        pytest.skip("this file system does not allow 250-character names")
-    code, out, err = run(capsys, *PLAN, "--out", out_json)
-    assert (code, err) == (0, "")
-    assert json.loads(out_json.read_text())["status"] == "solved"
-
-
-def test_write_error_names_the_users_file(capsys, unwritable):
-    code, out, err = run(capsys, *PLAN, "--out", unwritable)
-    assert code == 2 and err.count("\n") == 1
-    assert ".tmp" not in err
-
-
-def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys, unwritable):
-    export = tmp_path / "m.csv"
-    code, out, err = run(capsys, *PLAN, "--export", export, "--out", unwritable)
-    assert code == 2 and err.count("\n") == 1
-    assert not export.exists()
-
-
-@pytest.mark.parametrize("flag", ["--html", "--plot"])
-def test_cli_unwritable_view_output_leaves_no_export_file(tmp_path, capsys, flag):
-    blocker = tmp_path / "blocker"
-    if flag == "--html":
-        blocker.mkdir()       # a folder where the HTML file should go
-    else:
-        blocker.write_text("x")  # a file where the figure folder should go
-    out = tmp_path / "mission.csv"
-    code, _, err = run(capsys, *PLAN, "--export", out, flag, blocker)
-    assert code == 2
-    assert len(err.strip().splitlines()) == 1
-    assert not out.exists()
-
-
-def test_cli_html_into_a_folder_names_the_given_path(tmp_path, capsys):
-    folder = tmp_path / "view"
-    folder.mkdir()
-    code, _, err = run(capsys, *PLAN, "--html", folder)
-    assert code == 2
-    assert ".tmp" not in err and str(folder) in err
-    assert [p.name for p in tmp_path.iterdir()] == ["view"]
-
-
-# ------------------------------------------------------------------ compare
-def test_compare_never_hands_out_an_invalid_path(tmp_path, monkeypatch, capsys):
-    monkeypatch.setitem(PLANNERS, "cheat", Cheat)
-    folder = tmp_path / "cmp"
-    code, out, err = run(capsys, "compare", "lab", "--pair", "case1", "--planners",
-                         "astar,cheat", "--out", folder, "-q")
-    assert code == 3
-    assert not (folder / "compare.json").exists()

@@ -240,21 +240,6 @@ def test_twenty_identical_waypoints_are_a_tour_of_cost_0(capsys, tmp_path):
 WPS = ["--waypoint", FREE[0], "--waypoint", FREE[1]]
 
 
-@pytest.mark.parametrize("opts, needs", [
-    (["--home", "47,8,400"], "--export"), (["--heading", "30"], "--export"),
-    (["--firmware", "ardupilot"], "--export"), (["--plot-formats", "png"], "--plot"),
-    (["--clearance-measure", "cell"], "--uav-radius"),
-])
-def test_tour_refuses_modifiers_without_their_base(capsys, opts, needs):
-    code, out, err = run(capsys, "tour", "lab", *WPS, *opts)
-    refused(code, out, err, needs)
-
-
-def test_tour_warns_when_the_clearance_blocks_no_cell(capsys):
-    code, out, err = run(capsys, "tour", "lab", *WPS, "--uav-radius", "0.1", "-q")
-    assert code == 0 and "blocks no extra cell" in err
-
-
 @pytest.mark.parametrize("opts", [["--climb-weight", "0"], ["--smooth", "spline"],
                                   ["--unknown", "occupied"], ["--uav-radius", "0.2"],
                                   ["--corner", "loose"], ["--resolution", "0.5"]])
@@ -263,49 +248,6 @@ def test_map_options_on_a_tsplib_file_are_refused_not_ignored(capsys, tmp_path, 
     f.write_text(coords("EUC_2D", [(0, 0), (1, 0), (1, 1)]))
     code, out, err = run(capsys, "tour", f, *opts)
     refused(code, out, err, opts[0], "TSPLIB")
-
-
-@pytest.mark.parametrize("cmd, folder_opt, other, name", [
-    (["tour", "lab", *WPS], "--plot", "--html", "tour.png"),
-    (["tour", "lab", *WPS], "--plot", "--out", "tour.svg"),
-    (["tour", "lab", *WPS], "--plot", "--export", "tour_convergence.png"),
-    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "--plot", "--html",
-     "top_view.svg"),
-    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "--plot", "--out",
-     "path3d.png"),
-    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html",
-     "compare_paths.png"),
-    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html",
-     "compare.json"),
-])
-def test_a_file_the_figure_folder_receives_is_refused_as_another_output(capsys, tmp_path, cmd,
-                                                                        folder_opt, other,
-                                                                        name):
-    d = tmp_path / "D"
-    code, out, err = run(capsys, *cmd, folder_opt, d, other, d / name)
-    refused(code, out, err, other, folder_opt)
-    assert not d.exists()
-
-
-@pytest.mark.parametrize("cmd, folder_opt, other", [
-    (["tour", "lab", *WPS], "--plot", "--out"),
-    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html"),
-])
-def test_a_file_output_where_the_folder_goes_is_refused(capsys, tmp_path, cmd, folder_opt,
-                                                        other):
-    d = tmp_path / "D"
-    code, out, err = run(capsys, *cmd, folder_opt, d / "sub", other, d)
-    refused(code, out, err, "needs a folder")
-    code, out, err = run(capsys, *cmd, folder_opt, d, other, d)
-    assert code == 2 and not d.exists()
-
-
-def test_other_files_in_the_figure_folder_are_fine(capsys, tmp_path):
-    d = tmp_path / "D"
-    code, out, err = run(capsys, "tour", "lab", *WPS, "--plot", d, "--html", d / "view.html",
-                         "--plot-formats", "png", "-q")
-    assert code == 0, err
-    assert sorted(p.name for p in d.iterdir()) == ["tour.png", "view.html"]
 
 
 def test_the_record_leaves_out_a_leg_matrix_past_the_bound(monkeypatch):

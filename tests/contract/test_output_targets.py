@@ -1,34 +1,24 @@
-"""The CLI contract (docs/contract.md): output targets, signals and pipes,
-messages and options.  In-process where possible; real processes for signals and pipes."""
+"""The contract's output targets (docs/contract.md) for every command: links, pipes and
+devices written as streams, ``--out -``, two options naming one file, an output onto the
+input, a figure folder and the files in it, stale partial files, unwritable targets, and a
+failure after the work removing what the run wrote."""
 
 from __future__ import annotations
 
 import json
 import os
-import signal
 import stat
-import subprocess
-import sys
 import threading
-import time
 from pathlib import Path
 
 import pytest
 
-from antpath import __version__
-from helpers import run, without_compile_note
+from helpers import refused, run
 
-SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"
-needs_movingai = pytest.mark.skipif(not (SHARED / "Complex.3dmap").is_file(),
-                                    reason="needs ../shared/benchmarks/movingai3d")
 ASTAR = ["plan", "lab", "--pair", "case1", "--planner", "astar"]
-
-
-def refused(code, out, err, *files):
-    assert code == 2, err
-    assert err.count("\n") == 1 and err.startswith("antpath: error: "), err
-    for f in files:
-        assert not Path(f).exists(), f
+PLAN = [*ASTAR, "--quiet"]
+#: a tour of two free cells of the lab scene
+WPS = ["--waypoint", "7,1,0", "--waypoint", "6,0,0"]
 
 
 # ------------------------------------------------------------------ output targets
@@ -82,7 +72,7 @@ def test_out_dash_writes_the_record_to_stdout_and_the_summary_to_stderr(capsys):
 ])
 def test_two_options_naming_one_file_are_refused(capsys, tmp_path, monkeypatch, opts):
     monkeypatch.chdir(tmp_path)
-    refused(*run(capsys, *ASTAR, *opts), *[o for o in opts if not o.startswith("--")])
+    refused(*run(capsys, *ASTAR, *opts), absent=[o for o in opts if not o.startswith("--")])
 
 
 def test_an_output_onto_the_input_map_is_refused(capsys, tmp_path):
@@ -105,133 +95,145 @@ def test_stale_partial_files_are_named_as_such_and_cleaned(capsys, tmp_path):
     assert code == 0 and not stale.exists() and mine.exists()
 
 
-# ------------------------------------------------------------------ messages and options
-@pytest.mark.parametrize("opts, needs", [
-    (["--home", "47,8,400"], "--export"), (["--heading", "30"], "--export"),
-    (["--firmware", "ardupilot"], "--export"), (["--plot-formats", "png"], "--plot"),
-    (["--clearance-measure", "cell"], "--uav-radius"),
+# ------------------------------------------------------------------ a failure after the work
+@pytest.mark.parametrize("cmd, late", [
+    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "antpath.mission.record.to_json"),
+    (["tour", "lab", *WPS], "antpath.mission.record.to_json"),
 ])
-def test_modifier_options_are_refused_without_their_base(capsys, opts, needs):
-    code, out, err = run(capsys, *ASTAR, *opts)
-    refused(code, out, err)
-    assert needs in err
+def test_a_failure_after_the_work_removes_what_the_run_wrote(capsys, tmp_path, monkeypatch,
+                                                             cmd, late):
+    def fails(*a, **k):
+        raise OSError(28, "No space left on device", str(tmp_path / "r.json"))
+    monkeypatch.setattr(late, fails)
+    old = tmp_path / "old.csv"
+    old.write_text("kept\n")
+    code, out, err = run(capsys, *cmd, "--plot", tmp_path / "new" / "F", "--html",
+                         tmp_path / "v.html", "--export", old, "--out", tmp_path / "r.json")
+    assert code == 2 and err.count("\n") == 1 and "No space left" in err, err
+    # the figures, their new folders and the view are gone; a file the run replaced
+    # cannot come back, but is whole
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.csv"]
+    assert old.read_text().startswith("x_m,y_m,z_m")
 
 
-def test_abbreviations_are_not_guessed(capsys):
-    refused(*run(capsys, "plan", "lab", "--pair", "case1", "--plann", "astar"))
+def test_a_full_disk_is_one_line_naming_the_file(capsys, tmp_path, monkeypatch):
+    import antpath.io.atomic as atomic
+
+    def numpy_like(tmp):  # numpy's tofile on a full disk: an OSError without errno
+        Path(tmp).write_bytes(b"x")
+        raise OSError("1455300 requested and 12160 written")
+    monkeypatch.setattr(atomic, "_disk_full", lambda folder: True)
+    with pytest.raises(OSError) as exc:
+        atomic.atomic_write(tmp_path / "m.npy", numpy_like)
+    assert exc.value.filename == str(tmp_path / "m.npy")
+    assert exc.value.strerror == "No space left on device"
+    assert list(tmp_path.iterdir()) == []
+
+    def enospc(tmp):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr("antpath.io.npy.atomic_write",
+                        lambda path, writer: atomic.atomic_write(path, enospc))
+    code, out, err = run(capsys, "convert", "lab", tmp_path / "m.npy")
+    assert code == 2 and err == f"antpath: error: {tmp_path / 'm.npy'}: No space left on " \
+                                "device\n", err
 
 
-def test_version(capsys):
-    code, out, _ = run(capsys, "--version")
-    assert code == 0 and out.strip() == f"antpath {__version__}"
+
+# ------------------------------------------------------------------ unwritable targets
+def test_unwritable_output_is_exit_2(capsys, tmp_path):
+    (tmp_path / "file").write_text("x")
+    code, _, err = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "astar",
+                       "--out", tmp_path / "file" / "r.json")
+    assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error:")
 
 
-def test_exactly_one_line_on_exit_2_even_after_a_warning(capsys):
-    # --uav-radius 0.1 warns (blocks no cell); the start outside the grid then refuses
-    code, out, err = run(capsys, "plan", "lab", "--start", "99,0,0", "--goal", "2,6,1",
-                         "--planner", "astar", "--uav-radius", "0.1")
-    refused(code, out, err)
-    assert "warning" not in err
+def test_long_but_legal_out_name_is_written(tmp_path, capsys):
+    out_json = tmp_path / ("r" * 245 + ".json")  # 250 characters: allowed by the OS
+    try:
+        (tmp_path / ("s" * 245 + ".json")).write_text("")
+    except OSError:
+        pytest.skip("this file system does not allow 250-character names")
+    code, out, err = run(capsys, *PLAN, "--out", out_json)
+    assert (code, err) == (0, "")
+    assert json.loads(out_json.read_text())["status"] == "solved"
 
 
-def test_every_error_has_one_prefix(capsys):
-    for argv in (["plan"], ["plan", "lab", "--bogus"], ["nosuch"],
-                 ["plan", "lab", "--pair", "case1", "--seed", "x"]):
-        code, out, err = run(capsys, *argv)
-        refused(code, out, err)
-        assert "error::" not in err
+def test_write_error_names_the_users_file(capsys, unwritable):
+    code, out, err = run(capsys, *PLAN, "--out", unwritable)
+    assert code == 2 and err.count("\n") == 1
+    assert ".tmp" not in err
 
 
-def test_out_prints_a_wrote_line_and_spline_prints_the_new_w(capsys, tmp_path):
-    code, out, _ = run(capsys, *ASTAR, "--smooth", "spline", "--out", tmp_path / "r.json")
-    assert code == 0 and f"wrote {tmp_path / 'r.json'}" in out
-    assert "W 10.7067 -> " in out
+def test_no_export_left_behind_when_out_cannot_be_written(tmp_path, capsys, unwritable):
+    export = tmp_path / "m.csv"
+    code, out, err = run(capsys, *PLAN, "--export", export, "--out", unwritable)
+    assert code == 2 and err.count("\n") == 1
+    assert not export.exists()
 
 
-def test_a_stop_reason_other_than_iterations_is_said(capsys):
-    code, out, _ = run(capsys, "plan", "lab", "--pair", "case1", "--planner", "paper",
-                       "--patience", "1")
-    assert code == 0 and "stopped by patience" in out.splitlines()[0]
+@pytest.mark.parametrize("flag", ["--html", "--plot"])
+def test_cli_unwritable_view_output_leaves_no_export_file(tmp_path, capsys, flag):
+    blocker = tmp_path / "blocker"
+    if flag == "--html":
+        blocker.mkdir()       # a folder where the HTML file should go
+    else:
+        blocker.write_text("x")  # a file where the figure folder should go
+    out = tmp_path / "mission.csv"
+    code, _, err = run(capsys, *PLAN, "--export", out, flag, blocker)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
 
 
-@needs_movingai
-def test_scen_line_runs_a_benchmark_line_and_prints_the_listed_optimum(capsys):
-    code, out, err = run(capsys, "plan", SHARED / "Complex.3dmap", "--scen",
-                         SHARED / "Complex.3dmap.3dscen", "--line", "0", "--planner", "astar")
+def test_cli_html_into_a_folder_names_the_given_path(tmp_path, capsys):
+    folder = tmp_path / "view"
+    folder.mkdir()
+    code, _, err = run(capsys, *PLAN, "--html", folder)
+    assert code == 2
+    assert ".tmp" not in err and str(folder) in err
+    assert [p.name for p in tmp_path.iterdir()] == ["view"]
+
+
+
+# ------------------------------------------------------------------ figure folders
+@pytest.mark.parametrize("cmd, folder_opt, other, name", [
+    (["tour", "lab", *WPS], "--plot", "--html", "tour.png"),
+    (["tour", "lab", *WPS], "--plot", "--out", "tour.svg"),
+    (["tour", "lab", *WPS], "--plot", "--export", "tour_convergence.png"),
+    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "--plot", "--html",
+     "top_view.svg"),
+    (["plan", "lab", "--pair", "case1", "--planner", "astar"], "--plot", "--out",
+     "path3d.png"),
+    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html",
+     "compare_paths.png"),
+    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html",
+     "compare.json"),
+])
+def test_a_file_the_figure_folder_receives_is_refused_as_another_output(capsys, tmp_path, cmd,
+                                                                        folder_opt, other,
+                                                                        name):
+    d = tmp_path / "D"
+    code, out, err = run(capsys, *cmd, folder_opt, d, other, d / name)
+    refused(code, out, err, other, folder_opt)
+    assert not d.exists()
+
+
+@pytest.mark.parametrize("cmd, folder_opt, other", [
+    (["tour", "lab", *WPS], "--plot", "--out"),
+    (["compare", "lab", "--pair", "case1", "--planners", "astar"], "--out", "--html"),
+])
+def test_a_file_output_where_the_folder_goes_is_refused(capsys, tmp_path, cmd, folder_opt,
+                                                        other):
+    d = tmp_path / "D"
+    code, out, err = run(capsys, *cmd, folder_opt, d / "sub", other, d)
+    refused(code, out, err, "needs a folder")
+    code, out, err = run(capsys, *cmd, folder_opt, d, other, d)
+    assert code == 2 and not d.exists()
+
+
+def test_other_files_in_the_figure_folder_are_fine(capsys, tmp_path):
+    d = tmp_path / "D"
+    code, out, err = run(capsys, "tour", "lab", *WPS, "--plot", d, "--html", d / "view.html",
+                         "--plot-formats", "png", "-q")
     assert code == 0, err
-    assert "k=0" in out and "listed optimum" in out and "gap +0.00%" in out
-    # coordinates, not 8-digit cell numbers, on a big map
-    assert "cells x,y,z:" in out
-
-
-def test_scen_needs_line_and_refuses_other_rules(capsys, tmp_path):
-    refused(*run(capsys, "plan", "lab", "--scen", tmp_path / "x.3dscen"))
-
-
-# ------------------------------------------------------------------ signals and pipes
-def _cli(*argv, **kw):
-    return subprocess.Popen([sys.executable, "-m", "antpath.cli", *map(str, argv)],
-                            stderr=subprocess.PIPE, text=True, **kw)
-
-
-def _interrupted_after_4_s(p, out, tmp_path):
-    """Four seconds into its work (imports, map, kernels), SIGINT ends ``p`` within a second:
-    exit 130, one line, no output file left behind."""
-    time.sleep(4.0)
-    assert p.poll() is None, p.stderr.read()
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=10)
-    assert time.monotonic() - sent < 1.0 + 0.5  # 0.5 s of slack for a loaded machine
-    assert p.returncode == 130 and err == "antpath: interrupted\n"
-    assert not out.exists() and not list(tmp_path.iterdir())
-
-
-@needs_movingai
-def test_sigint_during_a_compiled_search_exits_130_within_a_second(tmp_path):
-    out = tmp_path / "r.json"
-    p = _cli("plan", SHARED / "DA1.3dmap", "--start", "0,0,0", "--goal", "388,312,0",
-             "--planner", "dijkstra", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
-    _interrupted_after_4_s(p, out, tmp_path)
-
-
-def test_a_closed_stdout_never_costs_the_files(tmp_path):
-    out, figs = tmp_path / "r.json", tmp_path / "figs"
-    p = _cli(*ASTAR, "--out", out, "--plot", figs, "--plot-formats", "png",
-             stdout=subprocess.PIPE)
-    p.stdout.readline()
-    p.stdout.close()  # like | head -1
-    err = p.stderr.read()
-    p.wait(60)
-    assert p.returncode == 0 and without_compile_note(err) == "", err
-    assert json.loads(out.read_text())["status"] == "solved" and list(figs.glob("*.png"))
-
-
-@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
-def test_a_full_stdout_never_costs_the_files(tmp_path):
-    out = tmp_path / "r.json"
-    with open("/dev/full", "w") as full:
-        p = _cli(*ASTAR, "--out", out, stdout=full)
-        _, err = p.communicate(timeout=60)
-    assert p.returncode == 0
-    err = without_compile_note(err)
-    assert err.count("\n") == 1 and "stdout could not be written" in err
-    assert json.loads(out.read_text())["status"] == "solved"
-
-
-def test_sigint_during_a_colony_run_exits_130_within_a_second(tmp_path):
-    out = tmp_path / "r.json"
-    p = _cli("plan", "lab", "--pair", "case2", "--planner", "paper", "--iterations",
-             "100000000", "--out", out, "--quiet", stdout=subprocess.DEVNULL)
-    _interrupted_after_4_s(p, out, tmp_path)
-
-
-def test_sigint_while_the_command_line_loads_is_one_line_and_130():
-    p = subprocess.Popen([sys.executable, "-m", "antpath", "scenes"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    time.sleep(0.15)  # the interpreter is up, the libraries are loading (or just loaded)
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
-    if p.returncode == 0:  # the whole command was already done: nothing to interrupt
-        pytest.skip("the command finished before the signal arrived")
-    assert p.returncode == 130 and err == "antpath: interrupted\n", err
+    assert sorted(p.name for p in d.iterdir()) == ["tour.png", "view.html"]
