@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from antpath.result import to_json
+from antpath.study.claims import evaluate_claims
 from antpath.study.paper import run_paper_experiment
 from antpath.study.report import report_markdown
 
@@ -28,9 +29,11 @@ def _seeded(x, key=""):
     return x
 
 
-def test_report_md_is_the_text_its_results_json_makes():
+def test_report_md_is_the_text_its_results_json_makes_and_its_verdicts_are_recomputed():
     committed = json.loads((DOCS / "results.json").read_text())
     assert report_markdown(committed) == (DOCS / "report.md").read_text()
+    assert [c["verdict"] for c in evaluate_claims(committed)] == \
+        [c["verdict"] for c in committed["claims"]]
 
 
 @pytest.mark.slow

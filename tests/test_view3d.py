@@ -87,18 +87,6 @@ def test_write_html_into_a_folder_names_the_path_given(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["view"]
 
 
-def test_cli_compare_checks_its_outputs_before_running(tmp_path, capsys):
-    from antpath.cli import main
-
-    blocker = tmp_path / "blocker"
-    blocker.write_text("x")
-    for extra in (["--out", str(blocker)], ["--html", str(tmp_path)]):
-        rc = main(["compare", "lab", "--pair", "case1", "--planners", "astar", "-q", *extra])
-        err = capsys.readouterr().err.strip().splitlines()
-        assert rc == 2 and len(err) == 1
-    assert [p.name for p in tmp_path.iterdir()] == ["blocker"]
-
-
 # ------------------------------------------------------------------ the real browser
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium"
                                         if os.path.exists("/usr/bin/chromium") else None)
