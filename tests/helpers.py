@@ -19,6 +19,7 @@ from antpath.io import load_map, load_scene
 #: the repository (``docs/``, ``README.md``) and the Moving AI maps shared beside it
 REPO = Path(__file__).resolve().parents[1]
 MOVINGAI = REPO.parent / "shared" / "benchmarks" / "movingai3d"
+TSPLIB = REPO.parent / "shared" / "benchmarks" / "tsplib"
 
 #: for tests of OctoMap files, which need the optional ``pyoctomap`` binding
 needs_pyoctomap = pytest.mark.skipif(importlib.util.find_spec("pyoctomap") is None,
@@ -69,6 +70,12 @@ def tsplib_coords(rows, kind="EUC_2D", name="c") -> str:
     body = "\n".join(f"{i} {' '.join(map(str, r))}" for i, r in enumerate(rows, 1))
     return (f"NAME : {name}\nTYPE : TSP\nDIMENSION : {len(rows)}\nEDGE_WEIGHT_TYPE : {kind}\n"
             f"NODE_COORD_SECTION\n{body}\nEOF\n")
+
+
+def tsplib_explicit(n, body, fmt="FULL_MATRIX") -> str:
+    """A TSPLIB file of ``n`` nodes whose weights ``body`` is written in ``fmt``."""
+    return (f"NAME : t\nTYPE : TSP\nDIMENSION : {n}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
+            f"EDGE_WEIGHT_FORMAT : {fmt}\nEDGE_WEIGHT_SECTION\n{body}\nEOF\n")
 
 
 def without_timings(value):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from antpath.mission import (
     export_mission,
     fly_tour,
     plan_mission,
+    read_waypoints,
     write_record,
 )
 from antpath.planners import PLANNERS
@@ -184,3 +186,37 @@ def test_the_study_row_has_the_columns_of_the_table_in_order():
     row = task_row(task)
     assert list(row) == [n for n, _ in ROW_COLUMNS] == SCHEMA.names
     assert row["status"] == "error" and row["success"] is False and row["gap"] is None
+
+
+# ------------------------------------------------------------------ waypoint files
+
+@pytest.mark.parametrize("first", ["1.5,0,0", "nan,0,0", "inf,1,0", "1e3,0,0", "--1,0,0",
+                                   "\u00b2,0,0", "0x1,0,0", "1,2", "1,2,3,4"])
+def test_a_first_row_that_is_no_header_by_name_is_never_dropped(tmp_path, first):
+    f = tmp_path / "w.csv"
+    f.write_text(f"{first}\n7,1,0\n6,0,0\n")
+    with pytest.raises(InvalidParameterError, match="line 1") as exc:
+        read_waypoints(f)
+    assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("header", ["x,y,z", "X;Y;Z", "x_cell, y_cell, z_cell", "# c\nx,y,z"])
+def test_a_header_by_name_is_skipped_and_signs_are_read(tmp_path, header):
+    f = tmp_path / "w.csv"
+    f.write_text(f"{header}\n+7,1,0\n\n6,0,0  # a comment\n")
+    assert read_waypoints(f) == [(7, 1, 0), (6, 0, 0)]
+
+
+def test_waypoints_from_a_fifo_are_read_like_a_file(capsys, tmp_path):
+    import threading
+
+    fifo = tmp_path / "w.fifo"
+    os.mkfifo(fifo)
+
+    def writer():
+        with open(fifo, "w") as fh:
+            fh.write("x,y,z\n7,1,0\n6,0,0\n")
+    t = threading.Thread(target=writer)
+    t.start()
+    assert read_waypoints(fifo) == [(7, 1, 0), (6, 0, 0)]
+    t.join()

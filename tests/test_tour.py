@@ -1,17 +1,25 @@
 """Inspection tours: Held-Karp against brute force, the colony against Held-Karp, the flown
-path checked leg by leg, asymmetric legs under the climb weight, and the CLI."""
+path checked leg by leg, asymmetric legs under the climb weight, the limits checked before
+any leg is searched, the tour as a record (the command is tested in cli/test_tour.py)."""
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from antpath import CostModel, InvalidProblemError, PathInvalid, Problem, Space, validate_path
+from antpath import (
+    CostModel,
+    InvalidParameterError,
+    InvalidProblemError,
+    PathInvalid,
+    Problem,
+    Space,
+    validate_path,
+)
 from antpath.io import load_scene
 from antpath.tour import (
     TOUR_PRESETS,
@@ -23,7 +31,7 @@ from antpath.tour import (
     validate_tour,
 )
 from antpath.tour.order import sequence_cost
-from helpers import grid, run
+from helpers import grid
 
 TSPLIB = Path("/work/shared/benchmarks/tsplib")
 
@@ -224,116 +232,7 @@ def test_a_tampered_tour_fails_validation():
         validate_tour(t)
 
 
-# ------------------------------------------------------------------ the command line
-RECORD_KEYS = {"status", "order", "path", "cost", "length", "climb", "legs", "seed", "params",
-               "elapsed_s"}
-LAB_WPS = ["0,0,0", "7,1,0", "2,6,1", "1,9,0", "9,2,2", "4,4,3"]
-
-
-def test_cli_tour_on_lab_writes_the_record(tmp_path, capsys):
-    csv = tmp_path / "w.csv"
-    csv.write_text("x,y,z\n" + "\n".join(LAB_WPS[:4]) + "\n")
-    out = tmp_path / "tour.json"
-    code, stdout, err = run(capsys, "tour", "lab", "--waypoints", csv, "--waypoint",
-                            LAB_WPS[4], "--waypoint", LAB_WPS[5], "--out", out)
-    assert code == 0, err
-    rec = json.loads(out.read_text())
-    assert RECORD_KEYS <= set(rec) and rec["status"] == "solved"
-    assert sorted(rec["order"]) == list(range(6)) and "order" in stdout
-    assert rec["cost"] == pytest.approx(sum(rec["legs"])) and len(rec["legs"]) == 6
-    path = np.array(rec["path"])
-    assert tuple(path[0]) == tuple(path[-1]) == (0, 0, 0)     # closed, from waypoint 0
-    scene = load_scene("lab")
-    assert validate_path(Problem(scene.grid, (0, 0, 0), (0, 0, 0)), path,
-                         rec["cost"]) == pytest.approx(rec["cost"])
-
-
-def test_cli_tour_out_dash_writes_the_record_to_stdout(tmp_path, capsys):
-    args = [a for w in LAB_WPS[:4] for a in ("--waypoint", w)]
-    code, stdout, err = run(capsys, "tour", "lab", *args, "--out", "-")
-    assert code == 0, err
-    rec = json.loads(stdout)                    # stdout is the record and nothing else
-    assert RECORD_KEYS <= set(rec) and sorted(rec["order"]) == list(range(4))
-    assert "order" in err                       # the summary went to stderr
-    f = tmp_path / "t.tsp"
-    f.write_text("NAME : t\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EUC_2D\n"
-                 "NODE_COORD_SECTION\n1 0 0\n2 0 1\n3 1 1\n4 1 0\nEOF\n")
-    code, stdout, err = run(capsys, "tour", f, "--out", "-")
-    assert code == 0 and json.loads(stdout)["length"] == 4 and "length" in err
-
-
-def test_cli_tour_open_with_a_start(tmp_path, capsys):
-    out = tmp_path / "tour.json"
-    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
-    code, _, err = run(capsys, "tour", "lab", *args, "--start", "6,0,0", "--open",
-                       "--climb-weight", "2", "--out", out)
-    assert code == 0, err
-    rec = json.loads(out.read_text())
-    assert rec["path"][0] == [6, 0, 0] and rec["path"][-1] != [6, 0, 0]
-    assert len(rec["legs"]) == 6 and rec["closed"] is False
-    assert rec["path"][-1] == [int(v) for v in LAB_WPS[rec["order"][-1]].split(",")]
-
-
-def test_cli_tour_exit_2_names_the_unreachable_waypoints(tmp_path, capsys):
-    from antpath.io import save_map
-    g = grid((6, 6, 1), blocked=[(x, y, 0) for x in (3, 4, 5) for y in (3, 4, 5)
-                                 if (x, y) != (4, 4)])
-    f = save_map(g, tmp_path / "walled.npy")
-    out = tmp_path / "t.json"
-    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0", "--waypoint", "1,5,0",
-                       "--waypoint", "4,4,0", "--waypoint", "5,0,0", "--out", out)
-    assert code == 2 and "waypoint 2 (4,4,0)" in err and err.count("\n") == 1
-    assert "waypoint 1 " not in err and not out.exists()
-
-
-def test_cli_tour_bad_waypoint_file_is_exit_2(tmp_path, capsys):
-    csv = tmp_path / "w.csv"
-    csv.write_text("x,y,z\n0,0,0\n1,2\n")
-    code, _, err = run(capsys, "tour", "lab", "--waypoints", csv)
-    assert code == 2 and "line 3" in err
-    code, _, err = run(capsys, "tour", "lab")
-    assert code == 2 and "no waypoints" in err
-
-
-def test_cli_tour_figures_html_and_export(tmp_path, capsys):
-    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
-    code, _, err = run(capsys, "tour", "lab", *args, "--plot", tmp_path / "fig",
-                       "--plot-formats", "png", "--html", tmp_path / "t.html", "--export",
-                       tmp_path / "t.plan", "--home", "47.4,8.5,400", "--smooth", "shortcut",
-                       "--out", tmp_path / "t.json")
-    assert code == 0, err
-    assert (tmp_path / "fig" / "tour.png").exists()
-    assert "stops (visiting order)" in (tmp_path / "t.html").read_text()
-    plan = json.loads((tmp_path / "t.plan").read_text())
-    assert plan["fileType"] == "Plan" and len(plan["mission"]["items"]) >= 7
-    rec = json.loads((tmp_path / "t.json").read_text())
-    assert rec["stats"]["smoothing"]["method"] == "shortcut"
-
-
-@pytest.mark.skipif(not TSPLIB.is_dir(), reason="needs the shared TSPLIB files")
-def test_cli_tour_on_a_tsplib_file(tmp_path, capsys):
-    from antpath.io.tsplib import read_tsplib, tour_length
-    out = tmp_path / "e.json"
-    code, stdout, err = run(capsys, "tour", TSPLIB / "eil51.tsp", "--seed", "1",
-                            "--time-limit", "10", "--out", out)
-    assert code == 0, err
-    rec = json.loads(out.read_text())
-    inst = read_tsplib(TSPLIB / "eil51.tsp")
-    assert sorted(rec["order"]) == list(range(51))
-    assert rec["length"] == tour_length(inst.matrix, rec["order"]) <= 426 * 1.01
-    assert isinstance(rec["length"], int) and "length" in stdout
-
-
-def test_cli_tour_tsplib_refuses_map_options(tmp_path, capsys):
-    f = tmp_path / "t.tsp"
-    f.write_text("NAME : t\nTYPE : TSP\nDIMENSION : 4\nEDGE_WEIGHT_TYPE : EUC_2D\n"
-                 "NODE_COORD_SECTION\n1 0 0\n2 0 1\n3 1 1\n4 1 0\nEOF\n")
-    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0")
-    assert code == 2 and "--waypoint" in err
-    out = tmp_path / "t.json"
-    code, _, _ = run(capsys, "tour", f, "--out", out)
-    rec = json.loads(out.read_text())
-    assert code == 0 and rec["length"] == 4 and rec["params"]["method"] == "held_karp"
+# ------------------------------------------------------------------ the leg matrix
 
 
 @pytest.mark.parametrize("climb", ["ascent", "abs"])
@@ -348,19 +247,6 @@ def test_the_leg_matrix_equals_a_star_both_ways(climb):
         for j, b in enumerate(WAYPOINTS):
             want = 0.0 if i == j else AStar().solve(Problem(g, a, b, cost=cost)).cost
             assert m[i, j] == pytest.approx(want, rel=1e-12, abs=1e-12)
-
-
-def test_cli_tour_refuses_two_outputs_on_one_file_and_an_output_onto_its_input(tmp_path,
-                                                                                capsys):
-    wp = tmp_path / "w.csv"
-    wp.write_text("x,y,z\n7,1,0\n2,6,1\n5,2,0\n")
-    same = tmp_path / "r.json"
-    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", same, "--html", same)
-    assert code == 2 and err.count("\n") == 1 and "same file" in err
-    assert not same.exists()
-    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", wp)
-    assert code == 2 and "input" in err
-    assert wp.read_text() == "x,y,z\n7,1,0\n2,6,1\n5,2,0\n"
 
 
 # ------------------------------------------------------------------ the flight as a record
@@ -400,3 +286,53 @@ def test_a_tour_and_its_flight_are_frozen_records():
         t.flight.cost = 0.0
     assert t.flight.planner == "tour" and t.flight.cost == pytest.approx(sum(t.legs))
     assert t.to_dict()["leg_ends"] == t.leg_ends
+
+
+# ------------------------------------------------------------------ limits
+
+def test_negative_costs_are_refused_by_the_library_too():
+    d = np.array([[0, -1, 1], [1, 0, 1], [1, 1, 0]], float)
+    for solve in (held_karp, solve_order):
+        with pytest.raises(InvalidParameterError, match="non-negative"):
+            solve(d)
+
+
+def test_the_colony_stops_at_a_zero_cost_tour():
+    o = solve_order(np.zeros((30, 30)), method="colony", seed=1)
+    assert o.cost == 0 and sorted(o.sequence.tolist()) == list(range(30))
+    assert o.stats["stop_reason"] == "zero_cost"
+
+
+def test_exact_beyond_held_karp_is_refused_before_any_leg(capsys, tmp_path, monkeypatch):
+    import antpath.tour.api as api
+
+    def no_legs(*a, **k):
+        raise AssertionError("legs searched before the method was checked")
+    monkeypatch.setattr(api, "leg_matrix", no_legs)
+    g = grid((6, 6, 1))
+    cells = [(x, y, 0) for x in range(6) for y in range(3)][:17]
+    with pytest.raises(InvalidParameterError, match="Held-Karp takes up to 16"):
+        plan_tour(g, cells, method="exact")
+    with pytest.raises(InvalidParameterError, match="dummy"):  # open: 16 + a dummy node
+        plan_tour(g, cells[:16], method="exact", closed=False)
+
+
+def test_more_stops_than_memory_holds_are_refused_before_any_leg(monkeypatch):
+    import antpath.tour.api as api
+    import antpath.tour.order as order
+
+    monkeypatch.setattr(order, "max_order_nodes", lambda: 5)
+    monkeypatch.setattr(api, "leg_matrix", lambda *a, **k: pytest.fail("legs searched"))
+    g = grid((6, 6, 1))
+    with pytest.raises(InvalidParameterError, match="more than this machine can order"):
+        plan_tour(g, [(x, 0, 0) for x in range(6)])
+
+
+def test_the_record_leaves_out_a_leg_matrix_past_the_bound(monkeypatch):
+    import antpath.tour.api as api
+
+    g = grid((5, 5, 1))
+    t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0)])
+    assert len(t.to_dict()["leg_costs"]) == 3
+    monkeypatch.setattr(api, "RECORD_LEG_COSTS_MAX", 2)
+    assert t.to_dict()["leg_costs"] is None

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 from antpath import MapFormatError
-from antpath.io.tsplib import parse_tsplib, read_tsplib, tour_length
+from antpath.errors import AntpathError
+from antpath.io.tsplib import MAX_TOUR_TOTAL, max_weight, parse_tsplib, read_tsplib, tour_length
+from helpers import tsplib_explicit
 
 TSPLIB = Path("/work/shared/benchmarks/tsplib")
 needs_tsplib = pytest.mark.skipif(not TSPLIB.is_dir(), reason="needs the shared TSPLIB files")
@@ -111,3 +113,14 @@ def test_malformed_files_raise_one_line(tmp_path, text, words):
 def test_a_missing_file_is_a_map_format_error(tmp_path):
     with pytest.raises(MapFormatError, match="cannot read"):
         read_tsplib(tmp_path / "nope.tsp")
+
+
+def test_the_bound_is_just_large_enough_and_the_length_exact():
+    n = 4
+    top = max_weight(n)
+    inst = parse_tsplib(tsplib_explicit(n, f"0 {top} 0 0\n{top} 0 0 0\n0 0 0 {top}\n0 0 {top} 0"))
+    assert inst.matrix.max() == top
+    with pytest.raises(AntpathError, match="above"):
+        parse_tsplib(tsplib_explicit(n, f"0 {top + 1} 0 0\n1 0 0 0\n0 0 0 1\n0 0 1 0"))
+    # a tour of n legs at the bound sums to at most MAX_TOUR_TOTAL: exact in float64 too
+    assert n * top <= MAX_TOUR_TOTAL and float(n * top) == n * top

@@ -1,5 +1,8 @@
-"""``antpath tour``'s inputs: TSPLIB weights and coordinates, waypoint files,
-degenerate instances -- an answer or one line at exit 2, never a wrong answer at exit 0."""
+"""``antpath tour``: a tour on a map (its record, figures, view and export, an open tour from
+a start, unreachable waypoints named) and on a TSPLIB file; its inputs -- TSPLIB weights and
+coordinates, waypoint files, degenerate instances -- an answer or one line at exit 2, never a
+wrong answer at exit 0; its options (map options refused on a TSPLIB file, workers capped).
+The tour library is tested in test_tour.py, the leg searches (--legs) in test_tour_legs.py."""
 
 from __future__ import annotations
 
@@ -9,33 +12,13 @@ import os
 import numpy as np
 import pytest
 
-from antpath.errors import AntpathError, InvalidParameterError
-from antpath.io.tsplib import MAX_TOUR_TOTAL, max_weight, parse_tsplib
-from antpath.mission import read_waypoints
-from antpath.tour import plan_tour, solve_order
-from antpath.tour.heldkarp import held_karp
-from helpers import grid, run
+from antpath import Problem, validate_path
+from antpath.io import load_scene
+from antpath.io.tsplib import max_weight
+from helpers import TSPLIB, grid, refused, run, tsplib_coords, tsplib_explicit
 
-#: two free cells of the lab scene
-FREE = ("7,1,0", "6,0,0")
-
-
-def refused(code, out, err, *must):
-    assert code == 2, err
-    assert err.count("\n") == 1 and err.startswith("antpath: error: "), err
-    for m in must:
-        assert m in err, err
-
-
-def explicit(n, body, fmt="FULL_MATRIX"):
-    return (f"NAME : t\nTYPE : TSP\nDIMENSION : {n}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
-            f"EDGE_WEIGHT_FORMAT : {fmt}\nEDGE_WEIGHT_SECTION\n{body}\nEOF\n")
-
-
-def coords(kind, rows):
-    body = "\n".join(f"{i} {' '.join(map(str, r))}" for i, r in enumerate(rows, 1))
-    return (f"NAME : c\nTYPE : TSP\nDIMENSION : {len(rows)}\nEDGE_WEIGHT_TYPE : {kind}\n"
-            f"NODE_COORD_SECTION\n{body}\nEOF\n")
+#: a tour of two free cells of the lab scene
+WPS = ["--waypoint", "7,1,0", "--waypoint", "6,0,0"]
 
 
 # ------------------------------------------------------------------ TSPLIB weights
@@ -46,7 +29,7 @@ def test_a_weight_that_is_not_finite_non_negative_and_bounded_is_refused(capsys,
     body = {"FULL_MATRIX": f"0 {bad} 1\n1 0 1\n1 1 0", "UPPER_ROW": f"{bad} 1\n1",
             "LOWER_DIAG_ROW": f"0\n{bad} 0\n1 1 0"}[fmt]
     f = tmp_path / "w.tsp"
-    f.write_text(explicit(3, body, fmt))
+    f.write_text(tsplib_explicit(3, body, fmt))
     code, out, err = run(capsys, "tour", f, "--out", tmp_path / "r.json")
     refused(code, out, err, str(f), "node 1", "node 2")
     assert not (tmp_path / "r.json").exists()
@@ -58,28 +41,17 @@ def test_a_weight_that_is_not_finite_non_negative_and_bounded_is_refused(capsys,
 def test_coordinates_whose_distances_could_overflow_a_tour_are_refused(capsys, tmp_path,
                                                                        kind, far):
     f = tmp_path / "far.tsp"
-    f.write_text(coords(kind, [(0, 0), (far, 0), (far, far), (0, far)]))
+    f.write_text(tsplib_coords([(0, 0), (far, 0), (far, far), (0, far)], kind))
     code, out, err = run(capsys, "tour", f)
     refused(code, out, err, str(f), str(max_weight(4)))
     assert "warning" not in err
 
 
-def test_the_bound_is_just_large_enough_and_the_length_exact():
-    n = 4
-    top = max_weight(n)
-    inst = parse_tsplib(explicit(n, f"0 {top} 0 0\n{top} 0 0 0\n0 0 0 {top}\n0 0 {top} 0"))
-    assert inst.matrix.max() == top
-    with pytest.raises(AntpathError, match="above"):
-        parse_tsplib(explicit(n, f"0 {top + 1} 0 0\n1 0 0 0\n0 0 0 1\n0 0 1 0"))
-    # a tour of n legs at the bound sums to at most MAX_TOUR_TOTAL: exact in float64 too
-    assert n * top <= MAX_TOUR_TOTAL and float(n * top) == n * top
-
-
 def test_a_tour_at_the_largest_weights_reports_its_exact_positive_length(capsys, tmp_path):
     top = max_weight(4)
     f = tmp_path / "top.tsp"
-    f.write_text(explicit(4, "\n".join(" ".join("0" if i == j else str(top) for j in range(4))
-                                       for i in range(4))))
+    f.write_text(tsplib_explicit(4, "\n".join(" ".join("0" if i == j else str(top)
+                                                        for j in range(4)) for i in range(4))))
     code, out, err = run(capsys, "tour", f, "--out", "-")
     assert code == 0, err
     assert json.loads(out)["length"] == 4 * top
@@ -101,13 +73,13 @@ def test_malformed_node_coordinates_are_one_line(capsys, tmp_path, body, what):
 @pytest.mark.parametrize("n", [3, 5, 20])
 def test_all_cities_at_one_point_or_a_zero_matrix_is_a_tour_of_length_0(capsys, tmp_path, n):
     f = tmp_path / "same.tsp"
-    f.write_text(coords("EUC_2D", [(1, 1)] * n))
+    f.write_text(tsplib_coords([(1, 1)] * n))
     code, out, err = run(capsys, "tour", f, "--out", "-")
     assert code == 0, err
     rec = json.loads(out)
     assert rec["length"] == 0 and sorted(rec["order"]) == list(range(n))
     z = tmp_path / "zero.tsp"
-    z.write_text(explicit(n, "\n".join(" ".join(["0"] * n) for _ in range(n))))
+    z.write_text(tsplib_explicit(n, "\n".join(" ".join(["0"] * n) for _ in range(n))))
     code, out, err = run(capsys, "tour", z, "--out", "-")
     assert code == 0, err
     assert json.loads(out)["length"] == 0
@@ -127,70 +99,17 @@ def test_binary_bytes_in_a_tsplib_file_are_one_line(capsys, tmp_path):
     refused(code, out, err, str(f), "UTF-8")
 
 
-def test_negative_costs_are_refused_by_the_library_too():
-    d = np.array([[0, -1, 1], [1, 0, 1], [1, 1, 0]], float)
-    for solve in (held_karp, solve_order):
-        with pytest.raises(InvalidParameterError, match="non-negative"):
-            solve(d)
-
-
-def test_the_colony_stops_at_a_zero_cost_tour():
-    o = solve_order(np.zeros((30, 30)), method="colony", seed=1)
-    assert o.cost == 0 and sorted(o.sequence.tolist()) == list(range(30))
-    assert o.stats["stop_reason"] == "zero_cost"
-
-
-def test_exact_beyond_held_karp_is_refused_before_any_leg(capsys, tmp_path, monkeypatch):
-    import antpath.tour.api as api
-
-    def no_legs(*a, **k):
-        raise AssertionError("legs searched before the method was checked")
-    monkeypatch.setattr(api, "leg_matrix", no_legs)
-    g = grid((6, 6, 1))
-    cells = [(x, y, 0) for x in range(6) for y in range(3)][:17]
-    with pytest.raises(InvalidParameterError, match="Held-Karp takes up to 16"):
-        plan_tour(g, cells, method="exact")
-    with pytest.raises(InvalidParameterError, match="dummy"):  # open: 16 + a dummy node
-        plan_tour(g, cells[:16], method="exact", closed=False)
-
-
-def test_more_stops_than_memory_holds_are_refused_before_any_leg(monkeypatch):
-    import antpath.tour.api as api
-    import antpath.tour.order as order
-
-    monkeypatch.setattr(order, "max_order_nodes", lambda: 5)
-    monkeypatch.setattr(api, "leg_matrix", lambda *a, **k: pytest.fail("legs searched"))
-    g = grid((6, 6, 1))
-    with pytest.raises(InvalidParameterError, match="more than this machine can order"):
-        plan_tour(g, [(x, 0, 0) for x in range(6)])
-
-
 def test_a_dimension_beyond_memory_is_refused_by_the_reader(capsys, tmp_path, monkeypatch):
     import antpath.mission.tour as mission_tour
 
     monkeypatch.setattr(mission_tour, "max_order_nodes", lambda: 3)
     f = tmp_path / "four.tsp"
-    f.write_text(coords("EUC_2D", [(0, 0), (1, 0), (1, 1), (0, 1)]))
+    f.write_text(tsplib_coords([(0, 0), (1, 0), (1, 1), (0, 1)]))
     code, out, err = run(capsys, "tour", f)
     refused(code, out, err, "does not fit in memory", "got 4")
 
 
 # ------------------------------------------------------------------ waypoint files
-@pytest.mark.parametrize("first", ["1.5,0,0", "nan,0,0", "inf,1,0", "1e3,0,0", "--1,0,0",
-                                   "\u00b2,0,0", "0x1,0,0", "1,2", "1,2,3,4"])
-def test_a_first_row_that_is_no_header_by_name_is_never_dropped(tmp_path, first):
-    f = tmp_path / "w.csv"
-    f.write_text(f"{first}\n7,1,0\n6,0,0\n")
-    with pytest.raises(InvalidParameterError, match="line 1") as exc:
-        read_waypoints(f)
-    assert "\n" not in str(exc.value)
-
-
-@pytest.mark.parametrize("header", ["x,y,z", "X;Y;Z", "x_cell, y_cell, z_cell", "# c\nx,y,z"])
-def test_a_header_by_name_is_skipped_and_signs_are_read(tmp_path, header):
-    f = tmp_path / "w.csv"
-    f.write_text(f"{header}\n+7,1,0\n\n6,0,0  # a comment\n")
-    assert read_waypoints(f) == [(7, 1, 0), (6, 0, 0)]
 
 
 @pytest.mark.parametrize("content", [b"\xff\xfe,0,0\n", b"99999999999999999999999,0,0\n",
@@ -212,21 +131,6 @@ def test_waypoints_from_dev_zero_are_cut(capsys):
     refused(code, out, err, "/dev/zero", "MiB")
 
 
-def test_waypoints_from_a_fifo_are_read_like_a_file(capsys, tmp_path):
-    import threading
-
-    fifo = tmp_path / "w.fifo"
-    os.mkfifo(fifo)
-
-    def writer():
-        with open(fifo, "w") as fh:
-            fh.write("x,y,z\n7,1,0\n6,0,0\n")
-    t = threading.Thread(target=writer)
-    t.start()
-    assert read_waypoints(fifo) == [(7, 1, 0), (6, 0, 0)]
-    t.join()
-
-
 def test_twenty_identical_waypoints_are_a_tour_of_cost_0(capsys, tmp_path):
     f = tmp_path / "same.csv"
     f.write_text("7,1,0\n" * 20)
@@ -236,8 +140,7 @@ def test_twenty_identical_waypoints_are_a_tour_of_cost_0(capsys, tmp_path):
     assert rec["cost"] == 0 and sorted(rec["order"]) == list(range(20))
 
 
-# ------------------------------------------------------------------ options and targets
-WPS = ["--waypoint", FREE[0], "--waypoint", FREE[1]]
+# ------------------------------------------------------------------ options
 
 
 @pytest.mark.parametrize("opts", [["--climb-weight", "0"], ["--smooth", "spline"],
@@ -245,16 +148,149 @@ WPS = ["--waypoint", FREE[0], "--waypoint", FREE[1]]
                                   ["--corner", "loose"], ["--resolution", "0.5"]])
 def test_map_options_on_a_tsplib_file_are_refused_not_ignored(capsys, tmp_path, opts):
     f = tmp_path / "t.tsp"
-    f.write_text(coords("EUC_2D", [(0, 0), (1, 0), (1, 1)]))
+    f.write_text(tsplib_coords([(0, 0), (1, 0), (1, 1)]))
     code, out, err = run(capsys, "tour", f, *opts)
     refused(code, out, err, opts[0], "TSPLIB")
 
 
-def test_the_record_leaves_out_a_leg_matrix_past_the_bound(monkeypatch):
-    import antpath.tour.api as api
+# ------------------------------------------------------------------ a tour on a map
 
-    g = grid((5, 5, 1))
-    t = plan_tour(g, [(4, 4, 0), (0, 0, 0), (4, 0, 0)])
-    assert len(t.to_dict()["leg_costs"]) == 3
-    monkeypatch.setattr(api, "RECORD_LEG_COSTS_MAX", 2)
-    assert t.to_dict()["leg_costs"] is None
+RECORD_KEYS = {"status", "order", "path", "cost", "length", "climb", "legs", "seed", "params",
+               "elapsed_s"}
+
+
+LAB_WPS = ["0,0,0", "7,1,0", "2,6,1", "1,9,0", "9,2,2", "4,4,3"]
+
+
+def test_cli_tour_on_lab_writes_the_record(tmp_path, capsys):
+    csv = tmp_path / "w.csv"
+    csv.write_text("x,y,z\n" + "\n".join(LAB_WPS[:4]) + "\n")
+    out = tmp_path / "tour.json"
+    code, stdout, err = run(capsys, "tour", "lab", "--waypoints", csv, "--waypoint",
+                            LAB_WPS[4], "--waypoint", LAB_WPS[5], "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    assert RECORD_KEYS <= set(rec) and rec["status"] == "solved"
+    assert sorted(rec["order"]) == list(range(6)) and "order" in stdout
+    assert rec["cost"] == pytest.approx(sum(rec["legs"])) and len(rec["legs"]) == 6
+    path = np.array(rec["path"])
+    assert tuple(path[0]) == tuple(path[-1]) == (0, 0, 0)     # closed, from waypoint 0
+    scene = load_scene("lab")
+    assert validate_path(Problem(scene.grid, (0, 0, 0), (0, 0, 0)), path,
+                         rec["cost"]) == pytest.approx(rec["cost"])
+
+
+def test_cli_tour_out_dash_writes_the_record_to_stdout(tmp_path, capsys):
+    args = [a for w in LAB_WPS[:4] for a in ("--waypoint", w)]
+    code, stdout, err = run(capsys, "tour", "lab", *args, "--out", "-")
+    assert code == 0, err
+    rec = json.loads(stdout)                    # stdout is the record and nothing else
+    assert RECORD_KEYS <= set(rec) and sorted(rec["order"]) == list(range(4))
+    assert "order" in err                       # the summary went to stderr
+    f = tmp_path / "t.tsp"
+    f.write_text(tsplib_coords([(0, 0), (0, 1), (1, 1), (1, 0)], name="t"))
+    code, stdout, err = run(capsys, "tour", f, "--out", "-")
+    assert code == 0 and json.loads(stdout)["length"] == 4 and "length" in err
+
+
+def test_cli_tour_open_with_a_start(tmp_path, capsys):
+    out = tmp_path / "tour.json"
+    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
+    code, _, err = run(capsys, "tour", "lab", *args, "--start", "6,0,0", "--open",
+                       "--climb-weight", "2", "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    assert rec["path"][0] == [6, 0, 0] and rec["path"][-1] != [6, 0, 0]
+    assert len(rec["legs"]) == 6 and rec["closed"] is False
+    assert rec["path"][-1] == [int(v) for v in LAB_WPS[rec["order"][-1]].split(",")]
+
+
+def test_cli_tour_exit_2_names_the_unreachable_waypoints(tmp_path, capsys):
+    from antpath.io import save_map
+    g = grid((6, 6, 1), blocked=[(x, y, 0) for x in (3, 4, 5) for y in (3, 4, 5)
+                                 if (x, y) != (4, 4)])
+    f = save_map(g, tmp_path / "walled.npy")
+    out = tmp_path / "t.json"
+    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0", "--waypoint", "1,5,0",
+                       "--waypoint", "4,4,0", "--waypoint", "5,0,0", "--out", out)
+    assert code == 2 and "waypoint 2 (4,4,0)" in err and err.count("\n") == 1
+    assert "waypoint 1 " not in err and not out.exists()
+
+
+def test_cli_tour_bad_waypoint_file_is_exit_2(tmp_path, capsys):
+    csv = tmp_path / "w.csv"
+    csv.write_text("x,y,z\n0,0,0\n1,2\n")
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", csv)
+    assert code == 2 and "line 3" in err
+    code, _, err = run(capsys, "tour", "lab")
+    assert code == 2 and "no waypoints" in err
+
+
+def test_cli_tour_figures_html_and_export(tmp_path, capsys):
+    args = [a for w in LAB_WPS for a in ("--waypoint", w)]
+    code, _, err = run(capsys, "tour", "lab", *args, "--plot", tmp_path / "fig",
+                       "--plot-formats", "png", "--html", tmp_path / "t.html", "--export",
+                       tmp_path / "t.plan", "--home", "47.4,8.5,400", "--smooth", "shortcut",
+                       "--out", tmp_path / "t.json")
+    assert code == 0, err
+    assert (tmp_path / "fig" / "tour.png").exists()
+    assert "stops (visiting order)" in (tmp_path / "t.html").read_text()
+    plan = json.loads((tmp_path / "t.plan").read_text())
+    assert plan["fileType"] == "Plan" and len(plan["mission"]["items"]) >= 7
+    rec = json.loads((tmp_path / "t.json").read_text())
+    assert rec["stats"]["smoothing"]["method"] == "shortcut"
+
+
+@pytest.mark.skipif(not TSPLIB.is_dir(), reason="needs the shared TSPLIB files")
+def test_cli_tour_on_a_tsplib_file(tmp_path, capsys):
+    from antpath.io.tsplib import read_tsplib, tour_length
+    out = tmp_path / "e.json"
+    code, stdout, err = run(capsys, "tour", TSPLIB / "eil51.tsp", "--seed", "1",
+                            "--time-limit", "10", "--out", out)
+    assert code == 0, err
+    rec = json.loads(out.read_text())
+    inst = read_tsplib(TSPLIB / "eil51.tsp")
+    assert sorted(rec["order"]) == list(range(51))
+    assert rec["length"] == tour_length(inst.matrix, rec["order"]) <= 426 * 1.01
+    assert isinstance(rec["length"], int) and "length" in stdout
+
+
+def test_cli_tour_tsplib_refuses_map_options(tmp_path, capsys):
+    f = tmp_path / "t.tsp"
+    f.write_text(tsplib_coords([(0, 0), (0, 1), (1, 1), (1, 0)], name="t"))
+    code, _, err = run(capsys, "tour", f, "--waypoint", "0,0,0")
+    assert code == 2 and "--waypoint" in err
+    out = tmp_path / "t.json"
+    code, _, _ = run(capsys, "tour", f, "--out", out)
+    rec = json.loads(out.read_text())
+    assert code == 0 and rec["length"] == 4 and rec["params"]["method"] == "held_karp"
+
+
+def test_cli_tour_refuses_two_outputs_on_one_file_and_an_output_onto_its_input(tmp_path,
+                                                                                capsys):
+    wp = tmp_path / "w.csv"
+    wp.write_text("x,y,z\n7,1,0\n2,6,1\n5,2,0\n")
+    same = tmp_path / "r.json"
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", same, "--html", same)
+    assert code == 2 and err.count("\n") == 1 and "same file" in err
+    assert not same.exists()
+    code, _, err = run(capsys, "tour", "lab", "--waypoints", wp, "--out", wp)
+    assert code == 2 and "input" in err
+    assert wp.read_text() == "x,y,z\n7,1,0\n2,6,1\n5,2,0\n"
+
+
+def test_tour_workers_beyond_the_cores_are_capped(capsys, tmp_path):
+    f = tmp_path / "t.tsp"
+    f.write_text(tsplib_coords([(0, 0), (3, 0), (0, 4)], name="t"))
+    code, out, err = run(capsys, "tour", f, "--workers", "1000000")
+    assert code == 0 and "length 12" in out
+    assert "--workers 1000000 is more than this machine's" in err
+
+
+def test_tour_warns_like_plan_when_the_clearance_blocks_no_cell(capsys):
+    code, _, err = run(capsys, "tour", "lab", "--waypoint", "7,1,0", "--waypoint", "2,6,1",
+                        "--uav-radius", "0.1", "--quiet")
+    assert code == 0
+    assert err == ("antpath: warning: clearance 0.1 m blocks no extra cell at 1 m cells with "
+                   "--clearance-measure centre; use --clearance-measure cell for a guarantee "
+                   "at every point\n")
