@@ -1,5 +1,6 @@
-"""``antpath study``: the spec, the tasks and their rows, the executors (process pool, Dask
-LocalCluster, in-process), resume, a killed worker, a killed driver, the summary."""
+"""The study library (``antpath.study``): the spec, the tasks and their rows, the executors
+(process pool, Dask LocalCluster, in-process), resume, a killed worker, a killed driver, the
+summary.  The command is tested in cli/test_study.py."""
 
 from __future__ import annotations
 
@@ -24,7 +25,6 @@ from antpath.study.run import run_study
 from antpath.study.spec import load_spec
 from antpath.study.store import read_table
 from antpath.study.tasks import build_tasks, grid_payload, install_maps, run_task
-from helpers import run
 
 MAI = Path("/work/shared/benchmarks/movingai3d")
 needs_mai = pytest.mark.skipif(not (MAI / "Simple.3dmap").exists(),
@@ -434,18 +434,6 @@ def test_a_driver_killed_with_sigkill_resumes(tmp_path):
     assert len(rows) == len({r["task_id"] for r in rows}) == 2 * (2 * 60 + 1)
     assert f"{len(kept)} from earlier runs" in done.stdout
     assert len(kept) < len(rows)
-
-
-# ------------------------------------------------------------------ the command
-def test_study_command(tmp_path, capsys):
-    spec = spec_file(tmp_path, LAB.format(seeds=1))
-    code, out, err = run(capsys, "study", spec, "--out", tmp_path / "o", "--workers", "1")
-    assert code == 0 and "study: 6 tasks (6 run now, 0 from earlier runs), 0 errors" in out
-    code, out, err = run(capsys, "study", spec, "--out", tmp_path / "o", "--scheduler",
-                         "nowhere")
-    assert code == 2 and "--scheduler" in err and err.count("\n") == 1
-    code, out, err = run(capsys, "study", tmp_path / "none.toml", "--out", tmp_path / "o")
-    assert code == 2 and "no such file" in err
 
 
 def test_execute_hands_every_outcome_over_once(tmp_path):

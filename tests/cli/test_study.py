@@ -1,7 +1,8 @@
-"""``antpath study`` (and the engine options ``compare``/``experiment`` share) keep the
-contract: one line on exit 2, nothing created on exit 2, a task bound checked
-before anything is built, corrupt parts rerun, Dask addresses checked before connecting, a
-lost cluster one line with exit 4."""
+"""``antpath study`` (and the engine options ``compare``/``experiment`` share): a study run and
+resumed, and the contract -- one line on exit 2, nothing created on exit 2, a task bound
+checked before anything is built, parts kept whatever fails later, corrupt parts rerun, Dask
+addresses checked before connecting, a lost cluster one line with exit 4 (with the library
+checks these rest on).  The study library is tested in test_study.py."""
 
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from antpath.study import engine
 from antpath.study.engine import Inline, ProcessPool, check_scheduler_address, execute
 from antpath.study.run import run_study
 from antpath.study.spec import load_spec
-from helpers import run
+from helpers import refused, run
 
 SPEC = """
 [study]
@@ -40,11 +41,30 @@ def spec(tmp_path, text=None, seeds=2, name="s.toml") -> Path:
     return p
 
 
-def refused(code, out, err, *must):
-    assert code == 2, err
-    assert err.count("\n") == 1 and err.startswith("antpath: error: "), err
-    for m in must:
-        assert m in err, err
+# ------------------------------------------------------------------ the command
+
+def test_study_command(tmp_path, capsys):
+    f = spec(tmp_path)
+    code, out, err = run(capsys, "study", f, "--out", tmp_path / "o", "--workers", "1")
+    assert code == 0 and "study: 2 tasks (2 run now, 0 from earlier runs), 0 errors" in out
+    code, out, err = run(capsys, "study", f, "--out", tmp_path / "o", "--scheduler",
+                         "nowhere")
+    assert code == 2 and "--scheduler" in err and err.count("\n") == 1
+    code, out, err = run(capsys, "study", tmp_path / "none.toml", "--out", tmp_path / "o")
+    assert code == 2 and "no such file" in err
+
+
+def test_a_study_keeps_its_parts_whatever_fails_later(capsys, tmp_path, monkeypatch):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[[maps]]\npath = "lab"\nnamed = ["case1"]\n[[planners]]\nname = '
+                    '"astar"\n')
+
+    def fails(*a, **k):
+        raise OSError(28, "No space left on device", "summary.md")
+    monkeypatch.setattr("antpath.study.summary.write_summary", fails)
+    code, out, err = run(capsys, "study", spec, "--out", tmp_path / "o")
+    assert code == 2 and err.count("\n") == 1
+    assert list((tmp_path / "o" / "parts").glob("part-*.parquet"))
 
 
 # ------------------------------------------------------------------ the spec
