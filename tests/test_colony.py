@@ -13,7 +13,6 @@ from antpath import _kernels
 from antpath._kernels.colony import _make_tabu
 from antpath.colony import AntColony, eta_pow_table
 from antpath.colony.presets import preset
-from antpath.colony.rules import GlobalUpdate, MaxMinBounds, Transition
 from antpath.errors import InvalidParameterError
 from antpath.problem import MOVES
 
@@ -145,29 +144,13 @@ def test_evaporation_deposit_and_clamp_kernels():
     assert rows[0, 3] == pytest.approx(11.8) and rows[1, 5] == 12.0 and rows[1, 0] == 1.0
 
 
-def test_one_ant_cycle_update_matches_eq_7_to_9():
-    problem = open_problem()
-    tau0, rho, q = 2.0, 0.4, 50.0
-    colony = AntColony(ants=1, tau0=tau0, transition=Transition(beta=2.0),
-                       global_update=GlobalUpdate(rho=rho, q=q, depositors="all"),
-                       stop=ap.colony.StopRule(iterations=1))
-    r = colony.solve(problem, seed=1)
-    # untouched edges: rho * tau0; the ant's (simple) path: rho * tau0 + Q / W
-    assert r.history["tau_min"][0] == pytest.approx(rho * tau0)
-    assert r.history["tau_max"][0] == pytest.approx(rho * tau0 + q / r.cost)
-
-
-def test_max_min_bounds_follow_the_best_cost():
+def test_the_best_so_far_never_worsens_and_bounds_the_iteration_best():
+    # (the MAX-MIN bounds these costs set are checked against a reference and by hand in
+    # test_colony_reference.py)
     scene = ap.io.load_scene("lab")
     problem = ap.Problem(scene.grid, *scene.pairs["case1"])
     r = preset("paper").solve(problem, seed=3)
-    b = MaxMinBounds()
     h = r.history
-    np.testing.assert_allclose(h["tau_max"], 100.0 / ((1 - 0.3) * h["best_cost"]))
-    assert np.all(h["tau_min"] < h["tau_max"])
-    n_moves = len(r.path) - 1
-    assert h["tau_min"][-1] == pytest.approx(b.tau_min(h["tau_max"][-1], n_moves))
-    # best-so-far never worsens and bounds the iteration best from below
     assert np.all(np.diff(h["best_cost"]) <= 0)
     assert np.all(h["best_cost"] <= h["iteration_best_cost"] + 1e-12)
     assert np.all(h["mean_cost"] >= h["iteration_best_cost"] - 1e-12)
@@ -194,11 +177,18 @@ def test_params_round_trip_and_overrides():
     assert preset("ant_colony_system", local_update=False).get_params()["xi"] is None
 
 
-@pytest.mark.parametrize("bad", [{"rho": 1.0}, {"rho": 0.0}, {"rho": -0.1}, {"q0": 1.5},
-                                 {"alpha": float("nan")}, {"ants": 0}, {"iterations": 0},
-                                 {"q": 0}, {"xi": 1.0}, {"deposit": "everything"},
-                                 {"depositors": "queen"}, {"dead_end": "teleport"},
-                                 {"no_such": 1}, {"p_best": 1.0}])
+@pytest.mark.parametrize("bad", [
+    {"rho": 1.0}, {"rho": 0.0}, {"rho": -0.1}, {"q0": 1.5}, {"q0": -0.1}, {"alpha": float("nan")},
+    {"ants": 0}, {"iterations": 0}, {"q": 0}, {"q": math.nan}, {"xi": 1.0},
+    {"deposit": "everything"}, {"depositors": "queen"}, {"dead_end": "teleport"},
+    {"no_such": 1}, {"p_best": 1.0}, {"tau0": -1.0}, {"tau0": math.inf}, {"local_tau0": 0.0},
+    {"beta": -1.0}, {"target_cost": -1.0}, {"time_limit": 0.0}, {"patience": 0},
+    {"max_steps": 0}, {"branching": 1.0}, {"reinit_after": 0}, {"local_search_radius": -1},
+    # whole numbers are whole: not fractions, floats, infinities or bools
+    {"iterations": 2.5}, {"iterations": math.inf}, {"iterations": math.nan}, {"ants": 2.0},
+    {"ants": True},
+    # and bools are not numbers
+    {"alpha": True}, {"q": True}, {"tau0": True}])
 def test_nonsense_parameters_are_rejected(bad):
     with pytest.raises(InvalidParameterError):
         preset("paper", **bad)
@@ -236,6 +226,22 @@ def test_stop_criteria():
     assert len(r.history["best_cost"]) == 4
 
 
+@pytest.mark.parametrize("stop, reason, length", [
+    ({"patience": 1, "iterations": 40}, "patience", None),
+    ({"target_cost": 1e9, "iterations": 40}, "target_cost", 1),
+    ({"iterations": 3}, "iterations", 3),
+])
+def test_the_history_has_an_entry_per_iteration_whatever_stops_the_run(stop, reason, length):
+    scene = ap.io.load_scene("lab")
+    r = preset("paper", ants=4, **stop).solve(ap.Problem(scene.grid, *scene.pairs["case2"]),
+                                              seed=3)
+    assert r.stats["stop_reason"] == reason
+    n = r.stats["iterations"]
+    assert all(len(v) == n for v in r.history.values())
+    if length is not None:
+        assert n == length
+
+
 def trap_problem():
     """A one-cell corridor whose end nearest the goal is closed; the way out is behind."""
     occ = np.zeros((9, 4, 1), bool)
@@ -253,6 +259,15 @@ def test_dead_ends_backtrack_or_discard():
     r = preset("paper", dead_end="backtrack", **greedy).solve(problem, seed=0)
     assert r.solved and r.params["dead_end"] == "backtrack"
     ap.validate_path(problem, r.path, r.cost)
+
+
+def test_discarded_ants_are_counted_and_never_deposit():
+    problem = trap_problem()
+    r = preset("ant_system", ants=5, iterations=3, q0=1.0, dead_end="discard") \
+        .solve(problem, seed=0)
+    assert r.status == "not_found"
+    np.testing.assert_array_equal(r.history["n_reached"], [0, 0, 0])
+    assert np.all(np.isnan(r.history["mean_cost"])) and r.stats["pheromone_rows"] == 0
 
 
 def test_step_cap_ends_every_ant():

@@ -1,7 +1,8 @@
 """The ant colony against the paper's sec. 3, checked from outside: a plain-Python reference
 of the pheromone bookkeeping (eqs. 7-9), hand computations of eqs. 6-9 and the MAX-MIN
-bounds, reproducibility, edge cases and parameter validation (the colony's flags of ``plan``
-are tested in cli/test_plan_options.py).
+bounds, reproducibility, edge cases and the rules' own validation (the presets' parameter
+bounds and stop rules are tested in test_colony.py, the colony's flags of ``plan`` in
+cli/test_plan_options.py).
 """
 
 from __future__ import annotations
@@ -20,11 +21,7 @@ from antpath.colony import AntColony, eta_pow_table
 from antpath.colony.presets import preset
 from antpath.colony.rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.errors import InvalidParameterError
-
-
-def lab(case="case1", cost=None):
-    scene = ap.io.load_scene("lab")
-    return ap.Problem(scene.grid, *scene.pairs[case], cost=cost)
+from helpers import lab
 
 
 def corridor(n=5, cell_size=1.0):
@@ -324,34 +321,6 @@ def test_backtracking_reaches_every_reachable_goal_within_the_default_cap():
             assert r.status == "not_found" and np.all(r.history["n_reached"] == 0)
 
 
-def test_discarded_ants_are_counted_and_never_deposit():
-    occ = np.zeros((9, 4, 1), bool)
-    occ[:, 0, 0] = True
-    occ[1:, 2, 0] = True
-    problem = ap.Problem(ap.VoxelGrid(occ), (4, 1, 0), (8, 3, 0))
-    r = preset("ant_system", ants=5, iterations=3, q0=1.0, dead_end="discard") \
-        .solve(problem, seed=0)
-    assert r.status == "not_found"
-    np.testing.assert_array_equal(r.history["n_reached"], [0, 0, 0])
-    assert np.all(np.isnan(r.history["mean_cost"])) and r.stats["pheromone_rows"] == 0
-
-
-@pytest.mark.parametrize("stop, reason, length", [
-    ({"patience": 1, "iterations": 40}, "patience", None),
-    ({"target_cost": 1e9, "iterations": 40}, "target_cost", 1),
-    ({"iterations": 3}, "iterations", 3),
-])
-def test_stop_reason_and_history_length(stop, reason, length):
-    r = preset("paper", ants=4, **stop).solve(lab("case2"), seed=3)
-    assert r.stats["stop_reason"] == reason
-    n = r.stats["iterations"]
-    assert all(len(v) == n for v in r.history.values())
-    if length is not None:
-        assert n == length
-    if reason == "patience":
-        assert n == r.stats["best_iteration"] + 1
-
-
 def test_reinitialisation_drops_every_pheromone_row():
     # reinit after every stagnant iteration: a last iteration without improvement leaves none
     r = preset("max_min_ant_system", ants=3, iterations=30, reinit_after=1) \
@@ -360,32 +329,9 @@ def test_reinitialisation_drops_every_pheromone_row():
 
 
 # ================================================================== parameter validation
-@pytest.mark.parametrize("bad", [
-    {"tau0": -1.0}, {"tau0": math.inf}, {"local_tau0": 0.0}, {"beta": -1.0},
-    {"target_cost": -1.0}, {"time_limit": 0.0}, {"patience": 0}, {"max_steps": 0},
-    {"branching": 1.0}, {"reinit_after": 0}, {"local_search_radius": -1}, {"q0": -0.1},
-    {"iterations": 2.5}, {"ants": 2.0}, {"ants": True}, {"q": math.nan},
-])
-def test_more_nonsense_parameters_are_rejected(bad):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", **bad)
-
-
-@pytest.mark.parametrize("value", [math.inf, math.nan])
-def test_non_finite_counts_are_invalid_parameters(value):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", iterations=value)
-
-
 def test_non_numeric_tau0_is_an_invalid_parameter():
     with pytest.raises(InvalidParameterError):
         AntColony(tau0="x")
-
-
-@pytest.mark.parametrize("bad", [{"alpha": True}, {"q": True}, {"tau0": True}])
-def test_bools_are_not_numbers(bad):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", **bad)
 
 
 def test_numpy_integers_are_whole_numbers():
