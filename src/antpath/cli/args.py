@@ -27,7 +27,7 @@ from ..viz.style import FIGURE_FORMATS
 __all__ = [
     "Given", "Parser", "UsageError", "add_colony_arguments", "add_problem_arguments",
     "any_float", "check_distinct_targets", "check_folder_apart", "check_output_folder",
-    "check_output_path", "colony_given", "drop_notes", "endpoints", "figure_formats",
+    "check_output_path", "colony_given", "endpoints", "figure_formats",
     "given", "home", "join_negative_values", "nonneg_float", "nonneg_int", "note",
     "planner_list", "positive_float", "positive_int", "resolve_endpoints", "take_notes",
     "triple", "typed",
@@ -90,10 +90,6 @@ def take_notes() -> list[str]:
     out = list(_NOTES)
     _NOTES.clear()
     return out
-
-
-def drop_notes() -> None:
-    _NOTES.clear()
 
 
 # ------------------------------------------------------------------ value types

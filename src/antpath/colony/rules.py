@@ -139,10 +139,6 @@ class _Rule:
         return asdict(self)  # type: ignore[call-overload]
 
     @classmethod
-    def field_names(cls) -> list[str]:
-        return [f.name for f in fields(cls)]  # type: ignore[arg-type]
-
-    @classmethod
     def params(cls) -> dict[str, Param]:
         """Field name -> its :class:`Param` declaration, in field order."""
         return {f.name: f.metadata["param"] for f in fields(cls)}  # type: ignore[arg-type]

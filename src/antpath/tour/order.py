@@ -22,7 +22,6 @@ import time
 
 import numpy as np
 
-from .. import _kernels
 from ..errors import InvalidParameterError
 from .colony import TOUR_PRESETS, TourColony
 from .heldkarp import HELD_KARP_MAX_NODES, cost_matrix, held_karp
@@ -179,8 +178,3 @@ def solve_order(costs, *, start: int | None = None, closed: bool = True,
     return Ordering(sequence=seq, cost=sequence_cost(d, seq, closed), closed=closed,
                     method=used, elapsed_s=time.perf_counter() - t0, stats=stats,
                     history=history)
-
-
-def closed_tour_cost(costs, tour) -> float:
-    """The compiled cost of a closed tour (for tests and benchmarks)."""
-    return float(_kernels.tour_cost(cost_matrix(costs), np.asarray(tour, dtype=np.int64)))
