@@ -3,8 +3,8 @@
 Speed: best of several reads of clouds of 1e5 and 1e6 points (ascii and binary PLY, ascii,
 binary and binary_compressed PCD, LAS and LAZ), from the page cache.  Strictness: each
 reader is fed known-malformed files (the cases of tests/test_io_pointcloud.py) and seeded
-random mutations of a valid file (the kinds of tests/test_fuzz.py) and every outcome is
-counted as
+random mutations of a valid file (the kinds of tests/contract/test_fuzz_files.py) and every
+outcome is counted as
 
 - ``refused``: the reader raised its own error type (ours: MapFormatError; plyfile:
   PlyParseError / PlyHeaderParseError / PlyElementParseError; laspy: LaspyException;

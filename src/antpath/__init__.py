@@ -7,7 +7,9 @@ The library reads one way: a map (:mod:`antpath.io`) gives a :class:`VoxelGrid`;
 a :class:`Result`, which :func:`validate_path` checks independently and the smoothers,
 :mod:`antpath.export` and :mod:`antpath.viz` turn into flyable and visible output.
 :mod:`antpath.mission` runs those steps as one call (what ``antpath plan`` and ``antpath
-tour`` do), and :mod:`antpath.tour` plans flights through many waypoints.
+tour`` do), :mod:`antpath.tour` plans flights through many waypoints, :mod:`antpath.fly`
+flies into a map discovered on the way, and :mod:`antpath.study` runs studies over many
+runs.
 
 Examples
 --------

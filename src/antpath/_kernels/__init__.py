@@ -2,11 +2,13 @@
 arrays, one module per idea: :mod:`.grid` (tables, legality), :mod:`.heap`, :mod:`.search`
 (A*, Dijkstra, cost-to-go), :mod:`.rng` (splitmix64), :mod:`.colony` (pheromone store,
 tours, global update), :mod:`.rules` (the MAX-MIN bounds and the stop rule both colonies
-share), :mod:`.run` (a whole colony run), :mod:`.tour` (the tour colony's kernels) and the
-smaller ones their docstrings name.
+share), :mod:`.run` (a whole colony run), :mod:`.tour` (the tour colony's kernels), :mod:`.legs`
+(a tour's leg searches), :mod:`.dstar` (D* Lite for a flight), :mod:`.rays` (the flight's
+range sensor) and the smaller ones their docstrings name.
 
-Every function here works on the padded flat layout built by :class:`antpath.problem.Problem`
-and handed over as one :class:`Tables`: ``blocked[p]`` is 1 for occupied or outside cells,
+Every function here works on the padded flat layout built by :class:`antpath.space.Space`
+(a query's start and goal set by :class:`antpath.problem.Problem`) and handed over as one
+:class:`Tables`: ``blocked[p]`` is 1 for occupied or outside cells,
 ``move_offsets[d]`` the flat step of move ``d``, ``check_offsets[d, :check_counts[d]]`` the
 flat offsets (from the source) of the cells that move ``d`` needs free under the corner rule,
 ``move_costs[d]`` its cost W, move ``d`` being ``MOVES[d]`` (below).

@@ -11,6 +11,7 @@ voxelize       :mod:`antpath.cli.maps`          io.load_scene(resolution=, unkno
 scenes         :mod:`antpath.cli.maps`          io.scenes
 compare        :mod:`antpath.cli.compare`       mission.compare_on_map, study.compare, viz
 experiment     :mod:`antpath.cli.experiment`    study.paper, study.report
+study          :mod:`antpath.cli.study`         study.run (study.engine executors)
 fly            :mod:`antpath.cli.fly`           io.load_scene, fly.fly, viz.fly_plots
 =============  ===============================  =========================================
 

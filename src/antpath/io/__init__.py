@@ -1,5 +1,7 @@
 """Map readers and writers.  :func:`load_map` / :func:`load_scene` and :func:`save_map` pick
-a format by suffix (the table is in :mod:`.maps`); built-in scenes are in :mod:`.scenes`."""
+a format by suffix (the table is in :mod:`.maps`, a module per format beside it); built-in
+scenes are in :mod:`.scenes`, TSPLIB instances in :mod:`.tsplib`; every write is atomic
+(:mod:`.atomic`) and every other text input is read with a size limit (:mod:`.text`)."""
 
 from . import maps as _maps
 from . import scenes

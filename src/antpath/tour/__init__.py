@@ -1,4 +1,4 @@
-"""Inspection tours: one flight through many waypoints, in the best order (issue 12).
+"""Inspection tours: one flight through many waypoints, in the best order.
 
 ==============  ===================================================================
 module          owns
