@@ -142,22 +142,23 @@ def test_no_module_is_past_600_lines(name):
     assert lines <= 600, f"{name}: {lines} lines"
 
 
-def test_import_antpath_stays_light():
-    code = ("import sys, antpath; "
-            "print(sorted(m for m in ('matplotlib', 'plotly', 'pyoctomap', 'tqdm', 'scipy', "
-            "'numba', 'numpy') if m in sys.modules))")
+def _loaded_after(statement: str, modules: tuple[str, ...]) -> list[str]:
+    """Which of ``modules`` a fresh interpreter has loaded after running ``statement``."""
+    code = f"import sys; {statement}; print(sorted(m for m in {modules!r} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, timeout=120).stdout
-    assert out.strip() == "[]"
+    return ast.literal_eval(out)
+
+
+def test_import_antpath_stays_light():
+    assert _loaded_after("import antpath", ("matplotlib", "plotly", "pyoctomap", "tqdm",
+                                            "scipy", "numba", "numpy")) == []
 
 
 def test_the_command_line_loads_without_numba():
-    code = ("import sys; from antpath.cli import build_parser; build_parser(); "
-            "print(sorted(m for m in ('numba', 'scipy', 'matplotlib', 'plotly', 'pyoctomap') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, timeout=120).stdout
-    assert out.strip() == "[]"   # `antpath scenes` and `--help` need no compiled kernel
+    # `antpath scenes` and `--help` need no compiled kernel
+    assert _loaded_after("from antpath.cli import build_parser; build_parser()",
+                         ("numba", "scipy", "matplotlib", "plotly", "pyoctomap")) == []
 
 
 PUBLIC = [
