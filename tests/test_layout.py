@@ -145,9 +145,8 @@ def test_no_module_is_past_600_lines(name):
 def _loaded_after(statement: str, modules: tuple[str, ...]) -> list[str]:
     """Which of ``modules`` a fresh interpreter has loaded after running ``statement``."""
     code = f"import sys; {statement}; print(sorted(m for m in {modules!r} if m in sys.modules))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, timeout=120).stdout
-    return ast.literal_eval(out)
+    return ast.literal_eval(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                           text=True, check=True, timeout=120).stdout)
 
 
 def test_import_antpath_stays_light():
