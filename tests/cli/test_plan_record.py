@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import re
-from pathlib import Path
 
 import pytest
 
 from antpath.cli import main
+from helpers import REPO
 
-DOC = Path(__file__).resolve().parents[1] / "docs" / "record.md"
+DOC = REPO / "docs" / "record.md"
 
 RUNS = {  # condition -> the plan that must show it
     "always": ["--planner", "astar"],
