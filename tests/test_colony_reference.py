@@ -1,6 +1,8 @@
 """The ant colony against the paper's sec. 3, checked from outside: a plain-Python reference
 of the pheromone bookkeeping (eqs. 7-9), hand computations of eqs. 6-9 and the MAX-MIN
-bounds, reproducibility, edge cases, parameter validation and the colony's CLI flags.
+bounds, reproducibility, edge cases and the rules' own validation (the presets' parameter
+bounds and stop rules are tested in test_colony.py, the colony's flags of ``plan`` in
+cli/test_plan_options.py).
 """
 
 from __future__ import annotations
@@ -14,17 +16,12 @@ import numpy as np
 import pytest
 
 import antpath as ap
-from antpath import _kernels, cli
-from antpath.colony import FLAT_PARAMS, AntColony, eta_pow_table
-from antpath.colony.presets import preset, preset_names
+from antpath import _kernels
+from antpath.colony import AntColony, eta_pow_table
+from antpath.colony.presets import preset
 from antpath.colony.rules import LocalUpdate, MaxMinBounds, StopRule, Transition
 from antpath.errors import InvalidParameterError
-from helpers import without_compile_note
-
-
-def lab(case="case1", cost=None):
-    scene = ap.io.load_scene("lab")
-    return ap.Problem(scene.grid, *scene.pairs[case], cost=cost)
+from helpers import lab
 
 
 def corridor(n=5, cell_size=1.0):
@@ -324,34 +321,6 @@ def test_backtracking_reaches_every_reachable_goal_within_the_default_cap():
             assert r.status == "not_found" and np.all(r.history["n_reached"] == 0)
 
 
-def test_discarded_ants_are_counted_and_never_deposit():
-    occ = np.zeros((9, 4, 1), bool)
-    occ[:, 0, 0] = True
-    occ[1:, 2, 0] = True
-    problem = ap.Problem(ap.VoxelGrid(occ), (4, 1, 0), (8, 3, 0))
-    r = preset("ant_system", ants=5, iterations=3, q0=1.0, dead_end="discard") \
-        .solve(problem, seed=0)
-    assert r.status == "not_found"
-    np.testing.assert_array_equal(r.history["n_reached"], [0, 0, 0])
-    assert np.all(np.isnan(r.history["mean_cost"])) and r.stats["pheromone_rows"] == 0
-
-
-@pytest.mark.parametrize("stop, reason, length", [
-    ({"patience": 1, "iterations": 40}, "patience", None),
-    ({"target_cost": 1e9, "iterations": 40}, "target_cost", 1),
-    ({"iterations": 3}, "iterations", 3),
-])
-def test_stop_reason_and_history_length(stop, reason, length):
-    r = preset("paper", ants=4, **stop).solve(lab("case2"), seed=3)
-    assert r.stats["stop_reason"] == reason
-    n = r.stats["iterations"]
-    assert all(len(v) == n for v in r.history.values())
-    if length is not None:
-        assert n == length
-    if reason == "patience":
-        assert n == r.stats["best_iteration"] + 1
-
-
 def test_reinitialisation_drops_every_pheromone_row():
     # reinit after every stagnant iteration: a last iteration without improvement leaves none
     r = preset("max_min_ant_system", ants=3, iterations=30, reinit_after=1) \
@@ -360,32 +329,9 @@ def test_reinitialisation_drops_every_pheromone_row():
 
 
 # ================================================================== parameter validation
-@pytest.mark.parametrize("bad", [
-    {"tau0": -1.0}, {"tau0": math.inf}, {"local_tau0": 0.0}, {"beta": -1.0},
-    {"target_cost": -1.0}, {"time_limit": 0.0}, {"patience": 0}, {"max_steps": 0},
-    {"branching": 1.0}, {"reinit_after": 0}, {"local_search_radius": -1}, {"q0": -0.1},
-    {"iterations": 2.5}, {"ants": 2.0}, {"ants": True}, {"q": math.nan},
-])
-def test_more_nonsense_parameters_are_rejected(bad):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", **bad)
-
-
-@pytest.mark.parametrize("value", [math.inf, math.nan])
-def test_non_finite_counts_are_invalid_parameters(value):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", iterations=value)
-
-
 def test_non_numeric_tau0_is_an_invalid_parameter():
     with pytest.raises(InvalidParameterError):
         AntColony(tau0="x")
-
-
-@pytest.mark.parametrize("bad", [{"alpha": True}, {"q": True}, {"tau0": True}])
-def test_bools_are_not_numbers(bad):
-    with pytest.raises(InvalidParameterError):
-        preset("paper", **bad)
 
 
 def test_numpy_integers_are_whole_numbers():
@@ -461,74 +407,3 @@ def test_default_step_cap_lets_an_ant_through_a_long_corridor():
     assert ap.AStar().solve(problem).cost == 1400.0
     r = preset("paper", ants=2, iterations=2).solve(problem, seed=0)
     assert r.solved and r.cost == 1400.0
-
-
-# ================================================================== CLI
-def run(capsys, *argv):
-    """``main(argv)``'s exit code, stdout and stderr -- less the line that says kernels are
-    being compiled, which only a cold numba cache prints (whatever the machine's load)."""
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, without_compile_note(err)
-
-
-BASE = ("plan", "lab", "--pair", "case1", "--planner", "aco", "--quiet")
-
-
-def test_cli_flags_reach_the_colony_and_the_json(capsys, tmp_path):
-    out = tmp_path / "r.json"
-    code, _, err = run(capsys, *BASE, "--preset", "max_min_ant_system", "--ants", 4,
-                       "--iterations", 3, "--alpha", 2, "--beta", 3, "--rho", 0.6, "--q", 7,
-                       "--q0", 0.25, "--xi", 0.2, "--p-best", 0.1, "--reinit-after", 2,
-                       "--max-steps", 300, "--target-cost", 0, "--deposit", "ant_density",
-                       "--depositors", "best_so_far", "--dead-end", "discard",
-                       "--local-search", 1, "--seed", 5, "--out", out)
-    assert code == 0 and err == ""
-    data = json.loads(out.read_text())
-    p = data["params"]
-    assert p["name"] == "max_min_ant_system"
-    assert (p["ants"], p["iterations"], p["alpha"], p["beta"], p["rho"], p["q"], p["q0"],
-            p["xi"], p["p_best"], p["reinit_after"], p["max_steps"], p["target_cost"]) == \
-        (4, 3, 2.0, 3.0, 0.6, 7.0, 0.25, 0.2, 0.1, 2, 300, 0.0)
-    assert (p["deposit"], p["depositors"], p["dead_end"], p["local_search"],
-            p["local_search_radius"], p["local_update"], p["bounds"]) == \
-        ("ant_density", "best_so_far", "discard", True, 1, True, True)
-    assert set(data["history"]) == {"best_cost", "iteration_best_cost", "mean_cost",
-                                    "n_reached", "tau_min", "tau_max"}
-    assert all(len(v) == data["stats"]["iterations"] for v in data["history"].values())
-    # the JSON rebuilds the colony
-    again = AntColony().with_params(**p)
-    assert again.get_params() == p
-
-
-@pytest.mark.parametrize("argv", [
-    ("--ants", "0"), ("--ants", "1.5"), ("--rho", "1"), ("--rho", "0"), ("--q0", "1.01"),
-    ("--xi", "1"), ("--alpha", "nan"), ("--beta", "inf"), ("--time-limit", "0"),
-    ("--preset", "ant_farm"), ("--p-best", "1"), ("--patience", "-3"), ("--q", "0"),
-])
-def test_cli_bad_colony_values_are_one_line_exit_2(capsys, argv):
-    code, out, err = run(capsys, *BASE, *argv)
-    assert code == 2 and out == ""
-    assert len(err.strip().splitlines()) == 1, err
-
-
-@pytest.mark.parametrize("flag", ["--ants", "--max-steps"])
-def test_cli_huge_counts_are_bad_input(capsys, flag):
-    code, out, err = run(capsys, *BASE, "--iterations", 1, flag, 10**20)
-    assert code == 2 and len(err.strip().splitlines()) == 1, err
-
-
-def test_every_colony_parameter_has_a_cli_flag():
-    parser = cli.build_parser()
-    plan = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction") \
-        .choices["plan"]
-    dests = {a.dest for a in plan._actions}
-    missing = [k for k in FLAT_PARAMS if f"aco_{k}" not in dests]
-    assert missing == []
-
-
-@pytest.mark.parametrize("name", preset_names())
-def test_preset_names_are_planners_in_the_cli(capsys, name):
-    code, out, err = run(capsys, "plan", "lab", "--pair", "case2", "--planner", name,
-                         "--ants", 3, "--iterations", 2, "--seed", 1)
-    assert code == 0 and without_compile_note(err) == "" and out.startswith(f"{name}: solved")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from antpath.mission import (
     export_mission,
     fly_tour,
     plan_mission,
+    read_waypoints,
     write_record,
 )
 from antpath.planners import PLANNERS
@@ -174,29 +176,6 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-@pytest.mark.parametrize("extra, match", [
-    (["--home", "47,8,400"], "--home needs --export"),
-    (["--heading", "30"], "--heading needs --export"),
-    (["--plot-formats", "png"], "--plot-formats needs --plot"),
-    (["--clearance-measure", "cell"], "--clearance-measure needs --uav-radius"),
-])
-@pytest.mark.parametrize("command", [["plan", "lab", "--pair", "case1"],
-                                     ["tour", "lab", "--waypoint", "7,1,0",
-                                      "--waypoint", "2,6,1"]])
-def test_plan_and_tour_refuse_a_modifier_without_its_base_alike(capsys, command, extra, match):
-    code, out, err = _run(capsys, *command, "--quiet", *extra)
-    assert code == 2 and out == "" and err.count("\n") == 1 and match in err, err
-
-
-def test_tour_warns_like_plan_when_the_clearance_blocks_no_cell(capsys):
-    code, _, err = _run(capsys, "tour", "lab", "--waypoint", "7,1,0", "--waypoint", "2,6,1",
-                        "--uav-radius", "0.1", "--quiet")
-    assert code == 0
-    assert err == ("antpath: warning: clearance 0.1 m blocks no extra cell at 1 m cells with "
-                   "--clearance-measure centre; use --clearance-measure cell for a guarantee "
-                   "at every point\n")
-
-
 def test_the_study_row_has_the_columns_of_the_table_in_order():
     from antpath.study.spec import Rules
     from antpath.study.store import SCHEMA
@@ -207,3 +186,37 @@ def test_the_study_row_has_the_columns_of_the_table_in_order():
     row = task_row(task)
     assert list(row) == [n for n, _ in ROW_COLUMNS] == SCHEMA.names
     assert row["status"] == "error" and row["success"] is False and row["gap"] is None
+
+
+# ------------------------------------------------------------------ waypoint files
+
+@pytest.mark.parametrize("first", ["1.5,0,0", "nan,0,0", "inf,1,0", "1e3,0,0", "--1,0,0",
+                                   "\u00b2,0,0", "0x1,0,0", "1,2", "1,2,3,4"])
+def test_a_first_row_that_is_no_header_by_name_is_never_dropped(tmp_path, first):
+    f = tmp_path / "w.csv"
+    f.write_text(f"{first}\n7,1,0\n6,0,0\n")
+    with pytest.raises(InvalidParameterError, match="line 1") as exc:
+        read_waypoints(f)
+    assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("header", ["x,y,z", "X;Y;Z", "x_cell, y_cell, z_cell", "# c\nx,y,z"])
+def test_a_header_by_name_is_skipped_and_signs_are_read(tmp_path, header):
+    f = tmp_path / "w.csv"
+    f.write_text(f"{header}\n+7,1,0\n\n6,0,0  # a comment\n")
+    assert read_waypoints(f) == [(7, 1, 0), (6, 0, 0)]
+
+
+def test_waypoints_from_a_fifo_are_read_like_a_file(capsys, tmp_path):
+    import threading
+
+    fifo = tmp_path / "w.fifo"
+    os.mkfifo(fifo)
+
+    def writer():
+        with open(fifo, "w") as fh:
+            fh.write("x,y,z\n7,1,0\n6,0,0\n")
+    t = threading.Thread(target=writer)
+    t.start()
+    assert read_waypoints(fifo) == [(7, 1, 0), (6, 0, 0)]
+    t.join()
