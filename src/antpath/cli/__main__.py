@@ -2,6 +2,10 @@
 
 import sys
 
+from ..__main__ import leave_now
 from . import main
 
-sys.exit(main())
+code = main()
+if code == 130:
+    leave_now(code)
+sys.exit(code)
