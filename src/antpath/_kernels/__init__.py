@@ -47,9 +47,8 @@ _HOME = {
     "local_update": "colony", "new_pheromone": "colony", "reset_pheromone": "colony",
     "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
     "corridor_search": "corridor",
-    "DStar": "dstar", "dstar_cost": "dstar", "dstar_init": "dstar", "dstar_move_start": "dstar",
-    "dstar_path": "dstar", "dstar_replan": "dstar", "grow_heap": "dstar", "new_dstar": "dstar",
-    "EXACT_LIMIT": "dstar", "precision_bits": "dstar",
+    "DStar": "dstar", "dstar_replan": "dstar", "new_dstar": "dstar", "EXACT_LIMIT": "dstar",
+    "precision_bits": "dstar",
     "sense": "rays",
     "Tables": "grid",
     "bounded_cost_to_go": "guide", "seed_pheromone": "guide",
@@ -97,6 +96,5 @@ __all__ += [
     "tau_min_of",
 ]
 __all__ += [
-    "DStar", "dstar_cost", "dstar_init", "dstar_move_start", "dstar_path", "dstar_replan",
-    "grow_heap", "new_dstar", "sense", "EXACT_LIMIT", "precision_bits",
+    "DStar", "dstar_replan", "new_dstar", "sense", "EXACT_LIMIT", "precision_bits",
 ]

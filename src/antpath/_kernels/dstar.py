@@ -32,20 +32,28 @@ them towards the deeper cell, and underconsistent cells come before overconsiste
 and the bound ε g* with integer costs leaves only g* itself.  Its stopping rule: the start
 consistent and no queued key below the start's key.
 
+**Sparse state.**  The search keeps its values only for the cells it touches: an
+open-addressing hash table maps a flat cell to a *slot*, and the slots' arrays hold the
+cell, g, rhs and heap position.  Cells never touched have g = rhs = inf.  So a search costs
+memory in proportion to what it reaches, not to the map: the first search of a flight on a
+7.8 M-cell map touches a few kilobytes, not fresh pages of four map-sized arrays (which on
+the benchmark machine cost 10-20 µs a page fault, more than the search).
+
 Every array lives in one :data:`DStar` tuple that the caller keeps between calls:
 
-``g``, ``rhs``   float64 per flat cell, read only where ``seen``;
-``seen``         uint8 per flat cell: 0 means g = rhs = inf (so large maps touch only the
-                 memory of the cells the searches reach);
-``pos``          int64 per flat cell: 1 + the cell's index in the heap, 0 if not queued;
-``hk1``, ``hk2``, ``hk3``, ``hn``  the indexed binary min-heap (keys and cells), grown by
-                 doubling;
+``hkeys``, ``hslot``  the hash table (flat cell + 1, 0 for an empty entry; its slot),
+                 a power of two long, at most half full;
+``cell``, ``g``, ``rhs``, ``pos``  per slot: the cell, its values, 1 + its index in the
+                 heap (0 if not queued);
+``hk1``, ``hk2``, ``hk3``, ``hs``  the indexed binary min-heap (keys and slots);
 ``qcost``        the 26 moves' quantized costs;
-``ints``         [heap size, start, last start, goal, expanded, changes done];
+``ints``         [heap size, start, last start, goal, expanded, changes done, slots used];
 ``floats``       [km, q1, q2, q3, kq, climb is abs (0/1), largest finite key queued].
 
-The loops run compiled without reference counting (``_nrt=False``, see :mod:`.search`):
-they stop when the heap might overflow, and their callers grow it and call them again.
+One compiled call, :func:`dstar_replan`, makes a whole replan: it moves the start, applies
+the changed cells, runs ComputeShortestPath and traces the plan.  Its loops run compiled
+without reference counting (``_nrt=False``, see :mod:`.search`): they stop when an array
+might overflow, and the call grows the arrays (doubling, rehashing) and resumes them.
 """
 
 from __future__ import annotations
@@ -57,12 +65,14 @@ from numba import njit
 
 from .grid import _coords, _legal
 
-DStar = namedtuple("DStar", "g rhs seen pos hk1 hk2 hk3 hn qcost ints floats")
+DStar = namedtuple("DStar", "hkeys hslot cell g rhs pos hk1 hk2 hk3 hs qcost ints floats")
 
 _INF = np.inf
-_SIZE, _START, _LAST, _GOAL, _EXPANDED, _DONE = 0, 1, 2, 3, 4, 5
+_SIZE, _START, _LAST, _GOAL, _EXPANDED, _DONE, _SLOTS = 0, 1, 2, 3, 4, 5, 6
 _KM, _Q1, _Q2, _Q3, _KQ, _ABS, _MAXK = 0, 1, 2, 3, 4, 5, 6
-_ROOM = 28  # most heap entries one expansion (or one changed cell) can add
+_ROOM = 28  # most heap entries or new slots one expansion (or one changed cell) can add
+_FIB = -7046029254386353131  # 0x9E3779B97F4A7C15, Fibonacci hashing, as an int64
+_NO_LIMIT = np.iinfo(np.int64).max
 #: the largest value the search may reach and stay exact (integers in a float64)
 EXACT_LIMIT = float(2 ** 52)
 
@@ -87,53 +97,121 @@ def quantized_costs(moves: np.ndarray, climb_weight: float, climb_abs: bool, bit
     return q[axes] + kq * climb, np.array([q[1], q[2], q[3], kq])
 
 
-def new_dstar(n_cells: int, start: int, goal: int, moves: np.ndarray, climb_weight: float,
+def new_dstar(start: int, goal: int, moves: np.ndarray, climb_weight: float,
               climb_abs: bool, bits: int, capacity: int = 1024) -> DStar:
-    """A fresh state for a search towards ``goal`` from ``start`` (flat cells), ready for
-    :func:`dstar_init`; ``moves`` are the 26 unit moves in the tables' order and ``bits``
-    the precision (:func:`precision_bits`).  ``seen`` and ``pos`` are zeroed lazily by the
-    OS, ``g`` and ``rhs`` are never read before they are written: nothing here is O(cells)
-    in memory touched."""
+    """A fresh state for a search towards ``goal`` from ``start`` (flat cells); ``moves``
+    are the 26 unit moves in the tables' order and ``bits`` the precision
+    (:func:`precision_bits`).  Nothing here depends on the map's size: the first
+    :func:`dstar_replan` queues the goal (Fig. 5's Initialize()) and the arrays grow with
+    the cells the searches touch."""
     qcost, terms = quantized_costs(np.asarray(moves, np.int64), climb_weight, climb_abs, bits)
-    return DStar(np.empty(n_cells, np.float64), np.empty(n_cells, np.float64),
-                 np.zeros(n_cells, np.uint8), np.zeros(n_cells, np.int64),
+    return DStar(np.zeros(2 * capacity, np.int64), np.empty(2 * capacity, np.int64),
+                 np.empty(capacity, np.int64), np.empty(capacity, np.float64),
+                 np.empty(capacity, np.float64), np.empty(capacity, np.int64),
                  np.empty(capacity, np.float64), np.empty(capacity, np.float64),
                  np.empty(capacity, np.float64), np.empty(capacity, np.int64), qcost,
-                 np.array([0, start, start, goal, 0, 0], np.int64),
+                 np.array([0, start, start, goal, 0, 0, 0], np.int64),
                  np.array([0.0, terms[0], terms[1], terms[2], terms[3],
                            1.0 if climb_abs else 0.0, 0.0]))
 
 
-def grow_heap(st: DStar) -> DStar:
-    """The state with its heap arrays twice as long (the caller keeps the new tuple)."""
-    size = int(st.ints[_SIZE])
-    out = []
-    for a in (st.hk1, st.hk2, st.hk3, st.hn):
-        b = np.empty(2 * a.shape[0], a.dtype)
-        b[:size] = a[:size]
-        out.append(b)
-    return st._replace(hk1=out[0], hk2=out[1], hk3=out[2], hn=out[3])
+# ------------------------------------------------------------------ the sparse state
+@njit(cache=True, inline="always")
+def _bucket(s, mask):
+    h = s * _FIB
+    return (h ^ (h >> 29)) & mask
+
+
+@njit(cache=True, inline="always")
+def _find(st, s):
+    """The slot of flat cell ``s``, or -1 if the searches never touched it."""
+    mask = st.hkeys.shape[0] - 1
+    i = _bucket(s, mask)
+    while True:
+        k = st.hkeys[i]
+        if k == s + 1:
+            return st.hslot[i]
+        if k == 0:
+            return -1
+        i = (i + 1) & mask
+
+
+@njit(cache=True, inline="always")
+def _slot(st, s):
+    """The slot of ``s``, made (g = rhs = inf, not queued) if it has none; the caller has
+    checked that there is room (:func:`_has_room`)."""
+    mask = st.hkeys.shape[0] - 1
+    i = _bucket(s, mask)
+    while True:
+        k = st.hkeys[i]
+        if k == s + 1:
+            return st.hslot[i]
+        if k == 0:
+            break
+        i = (i + 1) & mask
+    j = st.ints[_SLOTS]
+    st.ints[_SLOTS] = j + 1
+    st.hkeys[i] = s + 1
+    st.hslot[i] = j
+    st.cell[j] = s
+    st.g[j] = _INF
+    st.rhs[j] = _INF
+    st.pos[j] = 0
+    return j
+
+
+@njit(cache=True, inline="always")
+def _has_room(st, slots, entries):
+    """Whether ``slots`` new slots and ``entries`` heap entries fit (the hash table kept at
+    most half full)."""
+    n = st.ints[_SLOTS] + slots
+    return (n <= st.cell.shape[0] and 2 * n <= st.hkeys.shape[0]
+            and st.ints[_SIZE] + entries <= st.hk1.shape[0])
+
+
+@njit(cache=True, inline="always")
+def _copied(a, n, length):
+    out = np.empty(length, a.dtype)
+    out[:n] = a[:n]
+    return out
+
+
+@njit(cache=True)
+def _grown(st, slots, entries):
+    """The state with room for ``slots`` more slots and ``entries`` more heap entries
+    (arrays doubled as often as needed, the hash table rebuilt at its new size)."""
+    n, size = st.ints[_SLOTS], st.ints[_SIZE]
+    scap, qcap = st.cell.shape[0], st.hk1.shape[0]
+    while n + slots > scap:
+        scap *= 2
+    while size + entries > qcap:
+        qcap *= 2
+    cell, g, rhs, pos = st.cell, st.g, st.rhs, st.pos
+    if scap != cell.shape[0]:
+        cell, g = _copied(cell, n, scap), _copied(g, n, scap)
+        rhs, pos = _copied(rhs, n, scap), _copied(pos, n, scap)
+    hk1, hk2, hk3, hs = st.hk1, st.hk2, st.hk3, st.hs
+    if qcap != hk1.shape[0]:
+        hk1, hk2 = _copied(hk1, size, qcap), _copied(hk2, size, qcap)
+        hk3, hs = _copied(hk3, size, qcap), _copied(hs, size, qcap)
+    hkeys, hslot = st.hkeys, st.hslot
+    if 2 * (n + slots) > hkeys.shape[0]:
+        hcap = hkeys.shape[0]
+        while 2 * (n + slots) > hcap:
+            hcap *= 2
+        hkeys, hslot = np.zeros(hcap, np.int64), np.empty(hcap, np.int64)
+        mask = hcap - 1
+        for j in range(n):
+            i = _bucket(cell[j], mask)
+            while hkeys[i] != 0:
+                i = (i + 1) & mask
+            hkeys[i] = cell[j] + 1
+            hslot[i] = j
+    return DStar(hkeys, hslot, cell, g, rhs, pos, hk1, hk2, hk3, hs, st.qcost, st.ints,
+                 st.floats)
 
 
 # ------------------------------------------------------------------------- values, keys
-@njit(cache=True, inline="always")
-def _g(st, s):
-    return st.g[s] if st.seen[s] else _INF
-
-
-@njit(cache=True, inline="always")
-def _rhs(st, s):
-    return st.rhs[s] if st.seen[s] else _INF
-
-
-@njit(cache=True, inline="always")
-def _touch(st, s):
-    if not st.seen[s]:
-        st.seen[s] = 1
-        st.g[s] = _INF
-        st.rhs[s] = _INF
-
-
 @njit(cache=True, inline="always")
 def _h(st, px, pxy, a, b):
     """The quantized lower bound on W from flat cell ``a`` to flat cell ``b``: the octile
@@ -154,14 +232,14 @@ def _h(st, px, pxy, a, b):
 
 
 @njit(cache=True, inline="always")
-def _key(st, px, pxy, s):
-    """The key of ``s``: Anytime D*'s (Likhachev et al. 2005) with its inflation 1 + δ for
-    an infinitesimal δ, written out lexicographically.  With m = min(g, rhs) and
+def _key(st, px, pxy, j):
+    """The key of slot ``j``: Anytime D*'s (Likhachev et al. 2005) with its inflation 1 + δ
+    for an infinitesimal δ, written out lexicographically.  With m = min(g, rhs) and
     H = h(start, s) + km: ``(m + H, H, m)`` for an overconsistent cell (g > rhs),
     ``(m + H, 0, m)`` otherwise.  See the module docstring."""
-    gs, rs = _g(st, s), _rhs(st, s)
+    gs, rs = st.g[j], st.rhs[j]
     m = min(gs, rs)
-    big_h = _h(st, px, pxy, st.ints[_START], s) + st.floats[_KM]
+    big_h = _h(st, px, pxy, st.ints[_START], st.cell[j]) + st.floats[_KM]
     return m + big_h, big_h if gs > rs else 0.0, m
 
 
@@ -186,9 +264,9 @@ def _swap(st, i, j):
     st.hk1[i], st.hk1[j] = st.hk1[j], st.hk1[i]
     st.hk2[i], st.hk2[j] = st.hk2[j], st.hk2[i]
     st.hk3[i], st.hk3[j] = st.hk3[j], st.hk3[i]
-    st.hn[i], st.hn[j] = st.hn[j], st.hn[i]
-    st.pos[st.hn[i]] = i + 1
-    st.pos[st.hn[j]] = j + 1
+    st.hs[i], st.hs[j] = st.hs[j], st.hs[i]
+    st.pos[st.hs[i]] = i + 1
+    st.pos[st.hs[j]] = j + 1
 
 
 @njit(cache=True, inline="always")
@@ -220,16 +298,16 @@ def _down(st, i):
 
 
 @njit(cache=True, inline="always")
-def _set_key(st, s, k1, k2, k3):
-    """Insert ``s`` with key (k1, k2, k3), or move it to that key if it is queued."""
+def _set_key(st, j, k1, k2, k3):
+    """Insert slot ``j`` with key (k1, k2, k3), or move it to that key if it is queued."""
     if k1 != _INF and k1 > st.floats[_MAXK]:
         st.floats[_MAXK] = k1
-    i = st.pos[s] - 1
+    i = st.pos[j] - 1
     if i < 0:
         i = st.ints[_SIZE]
         st.ints[_SIZE] = i + 1
-        st.hn[i] = s
-        st.pos[s] = i + 1
+        st.hs[i] = j
+        st.pos[j] = i + 1
         st.hk1[i], st.hk2[i], st.hk3[i] = k1, k2, k3
         _up(st, i)
         return
@@ -242,20 +320,20 @@ def _set_key(st, s, k1, k2, k3):
 
 
 @njit(cache=True, inline="always")
-def _remove(st, s):
-    i = st.pos[s] - 1
+def _remove(st, j):
+    i = st.pos[j] - 1
     if i < 0:
         return
     last = st.ints[_SIZE] - 1
     st.ints[_SIZE] = last
-    st.pos[s] = 0
+    st.pos[j] = 0
     if i == last:
         return
     st.hk1[i], st.hk2[i], st.hk3[i] = st.hk1[last], st.hk2[last], st.hk3[last]
-    st.hn[i] = st.hn[last]
-    st.pos[st.hn[i]] = i + 1
+    st.hs[i] = st.hs[last]
+    st.pos[st.hs[i]] = i + 1
     _up(st, i)
-    _down(st, st.pos[st.hn[i]] - 1)
+    _down(st, st.pos[st.hs[i]] - 1)
 
 
 # ------------------------------------------------------------------------ D* Lite steps
@@ -268,158 +346,136 @@ def _best_successor_cost(tables, st, u):
         return best
     for d in range(26):
         v = u + move_offsets[d]
-        if blocked[v] or not st.seen[v]:
+        if blocked[v]:
             continue
-        gv = st.g[v]
-        if gv == _INF or not _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
+        j = _find(st, v)
+        if j < 0:
             continue
-        c = st.qcost[d] + gv
-        if c < best:
-            best = c
+        c = st.qcost[d] + st.g[j]
+        if c >= best or not _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
+            continue
+        best = c
     return best
 
 
 @njit(cache=True, inline="always")
-def _update_vertex(tables, st, u):
-    gu, ru = _g(st, u), _rhs(st, u)
-    if gu != ru:
-        k1, k2, k3 = _key(st, tables.px, tables.pxy, u)
-        _set_key(st, u, k1, k2, k3)
-    elif st.pos[u]:
-        _remove(st, u)
+def _update_vertex(tables, st, j):
+    if st.g[j] != st.rhs[j]:
+        k1, k2, k3 = _key(st, tables.px, tables.pxy, j)
+        _set_key(st, j, k1, k2, k3)
+    elif st.pos[j]:
+        _remove(st, j)
 
 
 @njit(cache=True, inline="always")
-def _expand(tables, st, u, gu, ru):
-    """Fig. 5's expansion of the popped cell ``u``: settle it (overconsistent) or raise it
+def _expand(tables, st, i):
+    """Fig. 5's expansion of the popped slot ``i``: settle it (overconsistent) or raise it
     to inf (underconsistent), and update the cells that reach it by one move."""
     blocked, move_offsets = tables.blocked, tables.move_offsets
     goal = st.ints[_GOAL]
+    u, gu, ru = st.cell[i], st.g[i], st.rhs[i]
     if gu > ru:  # overconsistent: settle g, lower the rhs of the predecessors
-        st.g[u] = ru
-        _remove(st, u)
+        st.g[i] = ru
+        _remove(st, i)
         for d in range(26):
             s = u - move_offsets[d]  # s reaches u by move d
             if blocked[s] or s == goal:
                 continue
             if not _legal(blocked, s, d, tables.check_offsets, tables.check_counts):
                 continue
-            _touch(st, s)
+            j = _slot(st, s)
             c = st.qcost[d] + ru
-            if c < st.rhs[s]:
-                st.rhs[s] = c
-            _update_vertex(tables, st, s)
+            if c < st.rhs[j]:
+                st.rhs[j] = c
+                _update_vertex(tables, st, j)
     else:  # underconsistent: raise g to inf, recompute who relied on it
-        st.g[u] = _INF
+        st.g[i] = _INF
         for d in range(26):
             s = u - move_offsets[d]
-            if blocked[s] or not st.seen[s] or s == goal:
+            if blocked[s] or s == goal:
+                continue
+            j = _find(st, s)
+            if j < 0 or st.rhs[j] != st.qcost[d] + gu:
                 continue
             if not _legal(blocked, s, d, tables.check_offsets, tables.check_counts):
                 continue
-            if st.rhs[s] == st.qcost[d] + gu:
-                st.rhs[s] = _best_successor_cost(tables, st, s)
-            _update_vertex(tables, st, s)
-        _update_vertex(tables, st, u)  # rhs(u) does not depend on g(u): no self-moves
+            st.rhs[j] = _best_successor_cost(tables, st, s)
+            _update_vertex(tables, st, j)
+        _update_vertex(tables, st, i)  # rhs(u) does not depend on g(u): no self-moves
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _compute_steps(tables, st, limit):
+def _compute_steps(tables, st, start_slot, limit):
     """ComputeShortestPath until the start is consistent and no queued key is below its
-    key (Anytime D*'s stopping rule; the values are exact integers, so a tie is a tie), the
-    heap might overflow in the next expansion, or ``limit`` expansions were made
+    key (Anytime D*'s stopping rule; the values are exact integers, so a tie is a tie), an
+    array might overflow in the next expansion, or ``limit`` expansions were made
     (``ints[4]`` counts them).  Returns 1 when done, 0 when it stopped early."""
     px, pxy = tables.px, tables.pxy
+    js = start_slot
     while st.ints[_SIZE] > 0:
-        if st.ints[_SIZE] + _ROOM > st.hk1.shape[0] or st.ints[_EXPANDED] >= limit:
+        if not _has_room(st, _ROOM, _ROOM) or st.ints[_EXPANDED] >= limit:
             return 0
-        start = st.ints[_START]
-        u = st.hn[0]
+        i = st.hs[0]
         k1, k2, k3 = st.hk1[0], st.hk2[0], st.hk3[0]
-        gs, rs = _g(st, start), _rhs(st, start)
-        s1, s2, s3 = _key(st, px, pxy, start)
-        if gs == rs and not _key_less(k1, k2, k3, s1, s2, s3):
-            return 1
-        gu, ru = _g(st, u), _rhs(st, u)
-        n1, n2, n3 = _key(st, px, pxy, u)
+        if st.g[js] == st.rhs[js]:
+            s1, s2, s3 = _key(st, px, pxy, js)
+            if not _key_less(k1, k2, k3, s1, s2, s3):
+                return 1
+        n1, n2, n3 = _key(st, px, pxy, i)
         if _key_less(k1, k2, k3, n1, n2, n3):  # a key from before the start moved
-            _set_key(st, u, n1, n2, n3)
+            _set_key(st, i, n1, n2, n3)
             continue
         st.ints[_EXPANDED] += 1
-        _expand(tables, st, u, gu, ru)
+        _expand(tables, st, i)
     return 1
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _changed_steps(tables, st, cells):
-    """The cells whose moves may have changed cost after ``cells`` changed state: each
-    changed cell and its 26 neighbours (the box of any move that touches a cell lies within
-    one cell of the move's source).  Their rhs is recomputed from its definition.  Resumes
-    at ``ints[5]``; returns 1 when all cells are done."""
-    goal = st.ints[_GOAL]
+    """Apply the changed flat cells ``cells`` (the blocked table already updated): the rhs
+    of each changed cell and of its 26 neighbours (the box of any move that touches a cell
+    lies within one cell of the move's source) is recomputed from its definition -- except
+    where it is known to stay inf: around a cell that became blocked, a cell the searches
+    never touched (or whose rhs is inf) loses moves but had none with a finite cost.  Next
+    to a cell that became free, an untouched cell gets a slot only if it gains a finite rhs
+    (a box that opened).  Resumes at ``ints[5]``; returns 1 when all cells are done."""
+    blocked, goal = tables.blocked, st.ints[_GOAL]
     while st.ints[_DONE] < cells.shape[0]:
-        if st.ints[_SIZE] + 27 * _ROOM > st.hk1.shape[0]:
+        if not _has_room(st, 27, 27 * _ROOM):
             return 0
         c = cells[st.ints[_DONE]]
+        closed = blocked[c] != 0
         for d in range(27):
             u = c if d == 26 else c + tables.move_offsets[d]
-            # an unseen free cell may have gained a move to a cell with a finite g (a box
-            # that opened), so only an unseen *blocked* cell is known to stay at inf
-            if u == goal or (tables.blocked[u] and not st.seen[u]):
+            if u == goal:
                 continue
-            _touch(st, u)
-            st.rhs[u] = _best_successor_cost(tables, st, u)
-            _update_vertex(tables, st, u)
+            j = _find(st, u)
+            if closed:
+                if j < 0 or (st.rhs[j] == _INF and st.g[j] == _INF):
+                    continue
+                st.rhs[j] = _best_successor_cost(tables, st, u)
+            else:
+                r = _best_successor_cost(tables, st, u)
+                if j < 0:
+                    if r == _INF:
+                        continue
+                    j = _slot(st, u)
+                st.rhs[j] = r
+            _update_vertex(tables, st, j)
         st.ints[_DONE] += 1
     return 1
 
 
-@njit(cache=True)
-def dstar_init(tables, st):
-    """Queue the goal (rhs = 0): the state of Fig. 5's Initialize()."""
-    goal = st.ints[_GOAL]
-    _touch(st, goal)
-    st.rhs[goal] = 0.0
-    _update_vertex(tables, st, goal)
-
-
-@njit(cache=True)
-def dstar_move_start(tables, st, start):
-    """The UAV is now at ``start``: ``km += h(last, start)``, as Fig. 5 does before it
-    applies the changes that the move revealed (done at every move, which keeps the queued
-    keys lower bounds whether or not the map changed)."""
-    last = st.ints[_LAST]
-    st.floats[_KM] += _h(st, tables.px, tables.pxy, last, start)
-    st.ints[_LAST] = start
-    st.ints[_START] = start
-
-
-def dstar_replan(tables, st: DStar, changed: np.ndarray, limit: int = np.iinfo(np.int64).max):
-    """Apply the changed flat cells ``changed`` (``tables.blocked`` already updated), then
-    ComputeShortestPath.  Returns ``(state, done)``; ``st.ints[4]`` holds this call's
-    expansions and ``st.floats[6]`` the largest finite key ever queued (the caller checks it
-    against :data:`EXACT_LIMIT`).  Heaps grow here, in Python, between slices."""
-    st.ints[_DONE] = 0
-    st.ints[_EXPANDED] = 0
-    while not _changed_steps(tables, st, changed):
-        st = grow_heap(st)
-    while True:
-        if _compute_steps(tables, st, limit):
-            return st, True
-        if st.ints[_EXPANDED] >= limit:
-            return st, False
-        st = grow_heap(st)
-
-
-@njit(cache=True)
-def dstar_path(tables, st):
+@njit(cache=True, inline="always")
+def _trace(tables, st):
     """The plan from the start: follow the successor minimising c(s, s') + g(s') (Fig. 5,
     with the quantized costs), summing the moves' true costs from the start as A* does.
     Returns ``(flat path, cost)``; an empty path and ``inf`` when ``rhs(start)`` is
     infinite or the trace stalls."""
     blocked, move_offsets, move_costs = tables.blocked, tables.move_offsets, tables.move_costs
     start, goal = st.ints[_START], st.ints[_GOAL]
-    if _rhs(st, start) == _INF and start != goal:
+    js = _find(st, start)
+    if start != goal and (js < 0 or st.rhs[js] == _INF):
         return np.empty(0, np.int64), _INF
     out = np.empty(64, np.int64)
     out[0] = start
@@ -430,28 +486,59 @@ def dstar_path(tables, st):
         best, best_d = _INF, -1
         for d in range(26):
             v = u + move_offsets[d]
-            if blocked[v] or not st.seen[v]:
+            if blocked[v]:
                 continue
-            if not _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
+            j = _find(st, v)
+            if j < 0:
                 continue
-            c = st.qcost[d] + st.g[v]
-            if c < best:
+            c = st.qcost[d] + st.g[j]
+            if c < best and _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
                 best, best_d = c, d
-        if best_d < 0 or n > blocked.shape[0]:
+        if best_d < 0 or n > st.ints[_SLOTS]:
             return np.empty(0, np.int64), _INF
         u = u + move_offsets[best_d]
         cost += move_costs[best_d]
         if n == out.shape[0]:
-            grown = np.empty(2 * n, np.int64)
-            grown[:n] = out
-            out = grown
+            out = _copied(out, n, 2 * n)
         out[n] = u
         n += 1
     return out[:n].copy(), cost
 
 
-@njit(cache=True)
-def dstar_cost(st):
-    """rhs(start) in quanta (``2**-bits`` cells): the plan's quantized cost (inf: no path)."""
-    start = st.ints[_START]
-    return 0.0 if start == st.ints[_GOAL] else _rhs(st, start)
+@njit(cache=True, nogil=True)
+def dstar_replan(tables, st, start, changed, limit=_NO_LIMIT):
+    """One replan in one call: the UAV is at flat cell ``start`` and the flat cells
+    ``changed`` changed state (``tables.blocked`` already updated).
+
+    As Fig. 5: ``km += h(last, start)`` when the start moved (at every move, which keeps
+    the queued keys lower bounds whether or not the map changed), then the changed cells'
+    rhs, then ComputeShortestPath, then the plan.  The first call queues the goal
+    (Initialize()).  Returns ``(state, done, flat path, cost, expanded)``: the state to
+    keep (a new tuple when an array grew), whether the search finished within ``limit``
+    expansions, the plan (empty if none) and its true cost W (``inf`` if none).
+    ``st.floats[6]`` holds the largest finite key ever queued, which the caller checks
+    against :data:`EXACT_LIMIT`."""
+    px, pxy = tables.px, tables.pxy
+    ints = st.ints
+    if not _has_room(st, 2, 2):
+        st = _grown(st, 2, 2)
+    if ints[_SLOTS] == 0:
+        goal = ints[_GOAL]
+        jg = _slot(st, goal)
+        st.rhs[jg] = 0.0
+        _update_vertex(tables, st, jg)
+    if start != ints[_START]:
+        st.floats[_KM] += _h(st, px, pxy, ints[_LAST], start)
+        ints[_LAST] = start
+        ints[_START] = start
+    start_slot = _slot(st, start)
+    ints[_DONE] = 0
+    ints[_EXPANDED] = 0
+    while not _changed_steps(tables, st, changed):
+        st = _grown(st, 27, 27 * _ROOM)
+    while not _compute_steps(tables, st, start_slot, limit):
+        if ints[_EXPANDED] >= limit:
+            return st, False, np.empty(0, np.int64), _INF, ints[_EXPANDED]
+        st = _grown(st, _ROOM, _ROOM)
+    path, cost = _trace(tables, st)
+    return st, True, path, cost, ints[_EXPANDED]

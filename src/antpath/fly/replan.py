@@ -61,42 +61,37 @@ class DStarLite:
 
     def __init__(self, known: KnownMap, *, bits: int | None = None):
         self.known = known
-        self._tables = known.tables(known.start)
         #: the quantum of the search is 2**-bits cells (see antpath._kernels.dstar)
         self.bits = bits if bits is not None else _kernels.precision_bits(
             known.grid.shape, known.cost.climb_weight)
         self.rebuilds = 0
-        self._state = self._fresh(self._tables.start)
+        self._state = self._fresh(known.to_flat(known.start))
 
     def _fresh(self, start_flat: int):
         k = self.known.cost
-        state = _kernels.new_dstar(self.known.blocked.shape[0], start_flat, self._tables.goal,
-                                   MOVES, k.climb_weight, k.climb == "abs", self.bits)
-        _kernels.dstar_init(self._tables, state)
-        return state
+        return _kernels.new_dstar(start_flat, self.known.goal_flat, MOVES, k.climb_weight,
+                                  k.climb == "abs", self.bits)
 
     def plan(self, start, changed: np.ndarray) -> Plan:
         t0 = time.perf_counter()
-        flat = self.known.to_flat(start)
-        self._tables = self.known.tables(start)   # the space's blocked table as it is now
-        if flat != int(self._state.ints[1]):
-            _kernels.dstar_move_start(self._tables, self._state, flat)
-        cells = np.unique(self.known.to_flat(np.asarray(changed, np.int64).reshape(-1, 3)))
-        self._state, _ = _kernels.dstar_replan(self._tables, self._state,
-                                               cells.astype(np.int64))
-        expanded = int(self._state.ints[4])
+        known = self.known
+        flat = known.to_flat(start)
+        tables = known.tables(start)   # the space's blocked table as it is now
+        cells = known.to_flat(np.asarray(changed, np.int64).reshape(-1, 3))
+        self._state, _, path, cost, expanded = _kernels.dstar_replan(
+            tables, self._state, flat, cells)
         while self._state.floats[6] >= _kernels.EXACT_LIMIT:
             # a key left the range of exact integers: start again with coarser quanta
             over = math.ceil(math.log2(self._state.floats[6] / _kernels.EXACT_LIMIT)) + 2
             self.bits -= over
             self.rebuilds += 1
             self._state = self._fresh(flat)
-            self._state, _ = _kernels.dstar_replan(self._tables, self._state,
-                                                   np.empty(0, np.int64))
-            expanded += int(self._state.ints[4])
-        path, cost = _kernels.dstar_path(self._tables, self._state)
+            self._state, _, path, cost, more = _kernels.dstar_replan(
+                tables, self._state, flat, np.empty(0, np.int64))
+            expanded += more
         seconds = time.perf_counter() - t0
-        return Plan(self.known.from_flat(path).reshape(-1, 3), float(cost), expanded, seconds)
+        return Plan(known.from_flat(path).reshape(-1, 3), float(cost), int(expanded),
+                    seconds)
 
 
 class RepeatedAStar:
