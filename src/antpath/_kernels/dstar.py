@@ -43,8 +43,9 @@ Every array lives in one :data:`DStar` tuple that the caller keeps between calls
 
 ``hkeys``, ``hslot``  the hash table (flat cell + 1, 0 for an empty entry; its slot),
                  a power of two long, at most half full;
-``cell``, ``g``, ``rhs``, ``pos``  per slot: the cell, its values, 1 + its index in the
-                 heap (0 if not queued);
+``cell``, ``g``, ``rhs``, ``via``, ``pos``  per slot: the cell, its values, the move to
+                 a successor that gives rhs (-1 if none), 1 + its index in the heap (0 if
+                 not queued);
 ``hk1``, ``hk2``, ``hk3``, ``hs``  the indexed binary min-heap (keys and slots);
 ``qcost``        the 26 moves' quantized costs;
 ``ints``         [heap size, start, last start, goal, expanded, changes done, slots used];
@@ -65,7 +66,7 @@ from numba import njit
 
 from .grid import _coords, _legal
 
-DStar = namedtuple("DStar", "hkeys hslot cell g rhs pos hk1 hk2 hk3 hs qcost ints floats")
+DStar = namedtuple("DStar", "hkeys hslot cell g rhs via pos hk1 hk2 hk3 hs qcost ints floats")
 
 _INF = np.inf
 _SIZE, _START, _LAST, _GOAL, _EXPANDED, _DONE, _SLOTS = 0, 1, 2, 3, 4, 5, 6
@@ -108,6 +109,7 @@ def new_dstar(start: int, goal: int, moves: np.ndarray, climb_weight: float,
     return DStar(np.zeros(2 * capacity, np.int64), np.empty(2 * capacity, np.int64),
                  np.empty(capacity, np.int64), np.empty(capacity, np.float64),
                  np.empty(capacity, np.float64), np.empty(capacity, np.int64),
+                 np.empty(capacity, np.int64),
                  np.empty(capacity, np.float64), np.empty(capacity, np.float64),
                  np.empty(capacity, np.float64), np.empty(capacity, np.int64), qcost,
                  np.array([0, start, start, goal, 0, 0, 0], np.int64),
@@ -156,6 +158,7 @@ def _slot(st, s):
     st.cell[j] = s
     st.g[j] = _INF
     st.rhs[j] = _INF
+    st.via[j] = -1
     st.pos[j] = 0
     return j
 
@@ -186,10 +189,11 @@ def _grown(st, slots, entries):
         scap *= 2
     while size + entries > qcap:
         qcap *= 2
-    cell, g, rhs, pos = st.cell, st.g, st.rhs, st.pos
+    cell, g, rhs, via, pos = st.cell, st.g, st.rhs, st.via, st.pos
     if scap != cell.shape[0]:
         cell, g = _copied(cell, n, scap), _copied(g, n, scap)
         rhs, pos = _copied(rhs, n, scap), _copied(pos, n, scap)
+        via = _copied(via, n, scap)
     hk1, hk2, hk3, hs = st.hk1, st.hk2, st.hk3, st.hs
     if qcap != hk1.shape[0]:
         hk1, hk2 = _copied(hk1, size, qcap), _copied(hk2, size, qcap)
@@ -207,7 +211,7 @@ def _grown(st, slots, entries):
                 i = (i + 1) & mask
             hkeys[i] = cell[j] + 1
             hslot[i] = j
-    return DStar(hkeys, hslot, cell, g, rhs, pos, hk1, hk2, hk3, hs, st.qcost, st.ints,
+    return DStar(hkeys, hslot, cell, g, rhs, via, pos, hk1, hk2, hk3, hs, st.qcost, st.ints,
                  st.floats)
 
 
@@ -339,11 +343,12 @@ def _remove(st, j):
 # ------------------------------------------------------------------------ D* Lite steps
 @njit(cache=True, inline="always")
 def _best_successor_cost(tables, st, u):
-    """rhs(u) from its definition: min over legal moves u -> v of c(u, v) + g(v)."""
+    """rhs(u) from its definition, min over legal moves u -> v of c(u, v) + g(v), and the
+    first move that gives it (-1 if rhs is inf)."""
     blocked, move_offsets = tables.blocked, tables.move_offsets
-    best = _INF
+    best, best_d = _INF, -1
     if blocked[u]:
-        return best
+        return best, best_d
     for d in range(26):
         v = u + move_offsets[d]
         if blocked[v]:
@@ -354,8 +359,8 @@ def _best_successor_cost(tables, st, u):
         c = st.qcost[d] + st.g[j]
         if c >= best or not _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
             continue
-        best = c
-    return best
+        best, best_d = c, d
+    return best, best_d
 
 
 @njit(cache=True, inline="always")
@@ -387,6 +392,7 @@ def _expand(tables, st, i):
             c = st.qcost[d] + ru
             if c < st.rhs[j]:
                 st.rhs[j] = c
+                st.via[j] = d
                 _update_vertex(tables, st, j)
     else:  # underconsistent: raise g to inf, recompute who relied on it
         st.g[i] = _INF
@@ -395,11 +401,9 @@ def _expand(tables, st, i):
             if blocked[s] or s == goal:
                 continue
             j = _find(st, s)
-            if j < 0 or st.rhs[j] != st.qcost[d] + gu:
+            if j < 0 or st.via[j] != d:   # rhs(s) does not come from u
                 continue
-            if not _legal(blocked, s, d, tables.check_offsets, tables.check_counts):
-                continue
-            st.rhs[j] = _best_successor_cost(tables, st, s)
+            st.rhs[j], st.via[j] = _best_successor_cost(tables, st, s)
             _update_vertex(tables, st, j)
         _update_vertex(tables, st, i)  # rhs(u) does not depend on g(u): no self-moves
 
@@ -453,14 +457,14 @@ def _changed_steps(tables, st, cells):
             if closed:
                 if j < 0 or (st.rhs[j] == _INF and st.g[j] == _INF):
                     continue
-                st.rhs[j] = _best_successor_cost(tables, st, u)
+                st.rhs[j], st.via[j] = _best_successor_cost(tables, st, u)
             else:
-                r = _best_successor_cost(tables, st, u)
+                r, via = _best_successor_cost(tables, st, u)
                 if j < 0:
                     if r == _INF:
                         continue
                     j = _slot(st, u)
-                st.rhs[j] = r
+                st.rhs[j], st.via[j] = r, via
             _update_vertex(tables, st, j)
         st.ints[_DONE] += 1
     return 1
@@ -468,40 +472,42 @@ def _changed_steps(tables, st, cells):
 
 @njit(cache=True, inline="always")
 def _trace(tables, st):
-    """The plan from the start: follow the successor minimising c(s, s') + g(s') (Fig. 5,
-    with the quantized costs), summing the moves' true costs from the start as A* does.
-    Returns ``(flat path, cost)``; an empty path and ``inf`` when ``rhs(start)`` is
-    infinite or the trace stalls."""
+    """The plan from the start, as 0-based cells ``(n, 3)``: follow each cell's ``via`` move
+    (a successor minimising c(s, s') + g(s'), Fig. 5's choice, since rhs = min over them
+    and every cell on the way is consistent when ComputeShortestPath is done), summing the
+    moves' true costs from the start as A* does.  Returns ``(cells, cost)``; no cells and
+    ``inf`` when ``rhs(start)`` is infinite.  One hash probe a step, where a scan of the 26
+    successors would cost 26."""
     blocked, move_offsets, move_costs = tables.blocked, tables.move_offsets, tables.move_costs
+    px, pxy = tables.px, tables.pxy
     start, goal = st.ints[_START], st.ints[_GOAL]
-    js = _find(st, start)
-    if start != goal and (js < 0 or st.rhs[js] == _INF):
-        return np.empty(0, np.int64), _INF
-    out = np.empty(64, np.int64)
-    out[0] = start
-    n = 1
+    j = _find(st, start)
+    if start != goal and (j < 0 or st.rhs[j] == _INF):
+        return np.empty((0, 3), np.int64), _INF
+    out = np.empty((64, 3), np.int64)
+    n = 0
     cost = 0.0
     u = start
-    while u != goal:
-        best, best_d = _INF, -1
-        for d in range(26):
-            v = u + move_offsets[d]
-            if blocked[v]:
-                continue
-            j = _find(st, v)
-            if j < 0:
-                continue
-            c = st.qcost[d] + st.g[j]
-            if c < best and _legal(blocked, u, d, tables.check_offsets, tables.check_counts):
-                best, best_d = c, d
-        if best_d < 0 or n > st.ints[_SLOTS]:
-            return np.empty(0, np.int64), _INF
-        u = u + move_offsets[best_d]
-        cost += move_costs[best_d]
+    while True:
         if n == out.shape[0]:
-            out = _copied(out, n, 2 * n)
-        out[n] = u
+            grown = np.empty((2 * n, 3), np.int64)
+            grown[:n] = out
+            out = grown
+        x, y, z = _coords(u, px, pxy)
+        out[n, 0], out[n, 1], out[n, 2] = x - 1, y - 1, z - 1
         n += 1
+        if u == goal:
+            break
+        d = st.via[j]
+        v = u + move_offsets[d]
+        k = _find(st, v)
+        # the invariant rhs(u) = c(u, via) + g(via) holds by construction; checked anyway
+        if (d < 0 or k < 0 or n > st.ints[_SLOTS] or st.qcost[d] + st.g[k] != st.rhs[j]
+                or blocked[v]
+                or not _legal(blocked, u, d, tables.check_offsets, tables.check_counts)):
+            return np.empty((0, 3), np.int64), _INF
+        cost += move_costs[d]
+        u, j = v, k
     return out[:n].copy(), cost
 
 
@@ -515,7 +521,8 @@ def dstar_replan(tables, st, start, changed, limit=_NO_LIMIT):
     rhs, then ComputeShortestPath, then the plan.  The first call queues the goal
     (Initialize()).  Returns ``(state, done, flat path, cost, expanded)``: the state to
     keep (a new tuple when an array grew), whether the search finished within ``limit``
-    expansions, the plan (empty if none) and its true cost W (``inf`` if none).
+    expansions, the plan as 0-based cells ``(n, 3)`` (none if there is no path) and its
+    true cost W (``inf`` if none).
     ``st.floats[6]`` holds the largest finite key ever queued, which the caller checks
     against :data:`EXACT_LIMIT`."""
     px, pxy = tables.px, tables.pxy
@@ -525,7 +532,7 @@ def dstar_replan(tables, st, start, changed, limit=_NO_LIMIT):
     if ints[_SLOTS] == 0:
         goal = ints[_GOAL]
         jg = _slot(st, goal)
-        st.rhs[jg] = 0.0
+        st.rhs[jg] = 0.0   # via stays -1: the goal has no successor to follow
         _update_vertex(tables, st, jg)
     if start != ints[_START]:
         st.floats[_KM] += _h(st, px, pxy, ints[_LAST], start)
@@ -538,7 +545,7 @@ def dstar_replan(tables, st, start, changed, limit=_NO_LIMIT):
         st = _grown(st, 27, 27 * _ROOM)
     while not _compute_steps(tables, st, start_slot, limit):
         if ints[_EXPANDED] >= limit:
-            return st, False, np.empty(0, np.int64), _INF, ints[_EXPANDED]
+            return st, False, np.empty((0, 3), np.int64), _INF, ints[_EXPANDED]
         st = _grown(st, _ROOM, _ROOM)
     path, cost = _trace(tables, st)
     return st, True, path, cost, ints[_EXPANDED]

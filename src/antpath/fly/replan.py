@@ -22,6 +22,7 @@ from .known import KnownMap
 __all__ = ["Plan", "DStarLite", "RepeatedAStar", "warm_up"]
 
 _WARM = []
+_NONE = np.empty(0, np.int64)
 
 
 @dataclass(frozen=True)
@@ -75,9 +76,10 @@ class DStarLite:
     def plan(self, start, changed: np.ndarray) -> Plan:
         t0 = time.perf_counter()
         known = self.known
-        flat = known.to_flat(start)
         tables = known.tables(start)   # the space's blocked table as it is now
-        cells = known.to_flat(np.asarray(changed, np.int64).reshape(-1, 3))
+        flat = tables.start
+        changed = np.asarray(changed, np.int64).reshape(-1, 3)
+        cells = known.to_flat(changed) if len(changed) else _NONE
         self._state, _, path, cost, expanded = _kernels.dstar_replan(
             tables, self._state, flat, cells)
         while self._state.floats[6] >= _kernels.EXACT_LIMIT:
@@ -87,11 +89,10 @@ class DStarLite:
             self.rebuilds += 1
             self._state = self._fresh(flat)
             self._state, _, path, cost, more = _kernels.dstar_replan(
-                tables, self._state, flat, np.empty(0, np.int64))
+                tables, self._state, flat, _NONE)
             expanded += more
         seconds = time.perf_counter() - t0
-        return Plan(known.from_flat(path).reshape(-1, 3), float(cost), int(expanded),
-                    seconds)
+        return Plan(path, float(cost), int(expanded), seconds)
 
 
 class RepeatedAStar:
