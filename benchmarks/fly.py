@@ -22,7 +22,8 @@ first replan.  Every flight's path is checked on the true map by ``fly`` itself.
 
 ``--section peers``.  A horizontal slice of a Moving AI map (one cell tall, so the 26
 moves are the 8 of the plane; strict corners, equal costs 1 and √2), a start and a goal,
-then ``--peer-replans`` replans each after blocking a cell of the current optimal path.
+then ``--peer-replans`` replans each after blocking a 5 x 5 square on the current optimal
+path.
 python-motion-planning's ``DStarLite`` runs them in a child process in the peers' venv
 (``--peer-python``, ``benchmarks/_pmp_dstar.py``), ours in this one, the same sequence;
 the table gives each plan's cost for both and for A* from scratch, and the times.
@@ -146,8 +147,8 @@ def section_flights(args, mai: Path) -> None:
 # ------------------------------------------------------------------------ the peer
 def slice_job(grid: VoxelGrid, z: int, replans: int, seed: int):
     """The slice ``z`` of ``grid`` as a one-cell-tall map, a start and a goal far apart in
-    its largest free region, and ``replans`` blocks: each the cell a third of the way along
-    the current optimal path (found by A*), so every replan changes the plan."""
+    its largest free region, and ``replans`` blocks: each the free cells of the 5 x 5 square
+    around the cell a third of the way along the current optimal path (found by A*)."""
     occ = grid.occupancy[:, :, z:z + 1].copy()
     flat = VoxelGrid(occ, cell_size=grid.cell_size)
     rng = np.random.default_rng(seed)
@@ -167,9 +168,13 @@ def slice_job(grid: VoxelGrid, z: int, replans: int, seed: int):
         res = AStar().solve(_problem(VoxelGrid(now, cell_size=grid.cell_size), start, goal))
         if not res.solved or len(res.path) < 4:
             break
-        c = tuple(int(v) for v in res.path[len(res.path) // 3])
-        now[c] = True
-        blocks.append([[c[0], c[1]]])
+        cx, cy, _ = (int(v) for v in res.path[len(res.path) // 3])
+        square = [(x, y) for x in range(cx - 2, cx + 3) for y in range(cy - 2, cy + 3)
+                  if 0 <= x < occ.shape[0] and 0 <= y < occ.shape[1] and not now[x, y, 0]
+                  and (x, y) not in (start[:2], goal[:2])]
+        for x, y in square:
+            now[x, y, 0] = True
+        blocks.append([[x, y] for x, y in square])
     return flat, start, goal, blocks
 
 
@@ -201,7 +206,7 @@ def section_peers(args, mai: Path) -> None:
     occ = flat.occupancy[:, :, 0]
     print(f"slice: {args.peer_map} z = {args.peer_z}, {occ.shape[0]} x {occ.shape[1]} cells, "
           f"{int(occ.sum()):,} blocked; start {start[:2]}, goal {goal[:2]}; "
-          f"{len(blocks)} replans, each blocking one cell of the current optimal path")
+          f"{len(blocks)} replans, each blocking a 5 x 5 square on the current optimal path")
     job = json.dumps({"occupied": occ.astype(int).tolist(), "start": list(start[:2]),
                       "goal": list(goal[:2]), "blocks": blocks})
     peer_python = Path(args.peer_python)
@@ -253,7 +258,7 @@ def main() -> None:
     ap.add_argument("--peer-map", default="Complex")
     ap.add_argument("--peer-z", type=int, default=100)
     ap.add_argument("--peer-replans", type=int, default=8)
-    ap.add_argument("--peer-rounds", type=int, default=3)
+    ap.add_argument("--peer-rounds", type=int, default=2)
     args = ap.parse_args()
     mai = args.shared / "benchmarks" / "movingai3d"
     info = machine(["numpy", "numba"])

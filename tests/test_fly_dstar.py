@@ -21,7 +21,41 @@ def _free_cell(rng, occ, avoid=()):
     return free[rng.integers(len(free))] if free else None
 
 
-def _sequence(seed: int, *, oracle: bool = False, steps: int = 8):
+def _check_state(dstar) -> int:
+    """The invariants the plan's trace relies on, over every slot of the D* state: the
+    hash table finds each slot's cell; rhs is inf exactly when no move is recorded; else
+    rhs = c(s, via) + g(via) with the move legal on the known map now and rhs no more than
+    any other successor's c + g (rhs is the minimum of its definition)."""
+    st, known = dstar._state, dstar.known
+    tables = known.tables(known.start)
+    n = int(st.ints[6])
+    slot = dict(zip(st.cell[:n].tolist(), range(n)))
+    keys = st.hkeys[st.hkeys != 0] - 1
+    assert sorted(keys.tolist()) == sorted(slot)
+    blocked = tables.blocked
+    goal = int(st.ints[3])
+    for j in range(n):
+        s, rhs, via = int(st.cell[j]), st.rhs[j], int(st.via[j])
+        if s == goal:
+            assert rhs == 0.0
+            continue
+        best = math.inf
+        for d in range(26):
+            v = s + int(tables.move_offsets[d])
+            legal = not blocked[s] and not any(
+                blocked[s + int(o)] for o in tables.check_offsets[d, :tables.check_counts[d]])
+            if legal and v in slot:
+                best = min(best, st.qcost[d] + st.g[slot[v]])
+        assert rhs == best, (s, rhs, best)
+        if rhs == math.inf:
+            assert via == -1
+        else:
+            v = s + int(tables.move_offsets[via])
+            assert st.qcost[via] + st.g[slot[v]] == rhs
+    return n
+
+
+def _sequence(seed: int, *, oracle: bool = False, steps: int = 8, state: bool = False):
     """One random change sequence: a map, a query, then ``steps`` rounds of (move the start
     along the plan or jump it, flip some cells), D* Lite checked after each round."""
     rng = np.random.default_rng(seed)
@@ -36,7 +70,8 @@ def _sequence(seed: int, *, oracle: bool = False, steps: int = 8):
         return 0
     cost = CostModel(climb_weight=k, climb=climb)
     known = KnownMap(VoxelGrid(occ), start, goal, prior=occ, cost=cost, corner=corner)
-    dstar = DStarLite(known)
+    # every third sequence starts with room for 2 cells, so the arrays grow and rehash
+    dstar = DStarLite(known, capacity=2 if seed % 3 == 0 else 1024)
     changed = np.empty((0, 3), np.int64)
     checks = 0
     for step in range(steps + 1):
@@ -54,6 +89,8 @@ def _sequence(seed: int, *, oracle: bool = False, steps: int = 8):
                              climb=climb)
             assert math.isclose(d[start], plan.cost, abs_tol=1e-9) or \
                 (d[start] == math.inf and plan.cost == math.inf), (seed, step)
+        if state:
+            _check_state(dstar)
         checks += 1
         # the UAV moves: one or two cells along the plan, or (sometimes) anywhere free
         occ_now = known.occupancy()
@@ -80,6 +117,30 @@ def test_dstar_matches_astar_on_random_change_sequences():
 
 def test_dstar_matches_the_scipy_free_oracle():
     assert sum(_sequence(10_000 + seed, oracle=True, steps=5) for seed in range(24)) > 120
+
+
+def test_the_state_keeps_its_invariants():
+    """After every replan of 60 sequences (all rule combinations), every slot's rhs is the
+    minimum of its definition and the recorded move gives it (what the trace follows)."""
+    assert sum(_sequence(20_000 + seed, steps=6, state=True) for seed in range(60)) > 300
+
+
+def test_a_search_touches_only_the_cells_it_reaches():
+    """The state grows with the cells the searches touch, not with the map: an open
+    2 M-cell map, a 60-move query and a replan after a wall appears next to the UAV."""
+    occ = np.zeros((200, 200, 50), bool)
+    known = KnownMap(VoxelGrid(occ), (10, 10, 10), (70, 40, 30),
+                     cost=CostModel(climb_weight=0.0))
+    dstar = DStarLite(known, capacity=16)
+    first = dstar.plan((10, 10, 10), np.empty((0, 3), int))
+    assert first.cost == pytest.approx(AStar().solve(known.problem((10, 10, 10))).cost,
+                                       abs=1e-9)
+    assert dstar._state.ints[6] < 5_000 and dstar._state.cell.shape[0] < 8_192
+    wall = known.set_cells([(12, y, z) for y in range(6, 15) for z in range(6, 15)], True)
+    again = dstar.plan((11, 10, 10), wall)
+    assert again.cost == pytest.approx(AStar().solve(known.problem((11, 10, 10))).cost,
+                                       abs=1e-9)
+    assert dstar._state.ints[6] < 200_000 < occ.size
 
 
 @pytest.mark.slow

@@ -43,6 +43,10 @@ class Plan:
 class DStarLite:
     """D* Lite on the known map, searching from the goal (see :mod:`antpath._kernels.dstar`).
 
+    Its state holds values only for the cells the searches touched (a hash map to slots),
+    so a flight on a large map pays memory for what it reaches; ``capacity`` is the room
+    it starts with.
+
     Examples
     --------
     >>> import numpy as np
@@ -60,8 +64,10 @@ class DStarLite:
 
     name = "dstar"
 
-    def __init__(self, known: KnownMap, *, bits: int | None = None):
+    def __init__(self, known: KnownMap, *, bits: int | None = None, capacity: int = 1024):
         self.known = known
+        #: the cells the state has room for before its arrays first grow (they double)
+        self.capacity = int(capacity)
         #: the quantum of the search is 2**-bits cells (see antpath._kernels.dstar)
         self.bits = bits if bits is not None else _kernels.precision_bits(
             known.grid.shape, known.cost.climb_weight)
@@ -71,7 +77,7 @@ class DStarLite:
     def _fresh(self, start_flat: int):
         k = self.known.cost
         return _kernels.new_dstar(start_flat, self.known.goal_flat, MOVES, k.climb_weight,
-                                  k.climb == "abs", self.bits)
+                                  k.climb == "abs", self.bits, self.capacity)
 
     def plan(self, start, changed: np.ndarray) -> Plan:
         t0 = time.perf_counter()
