@@ -9,7 +9,8 @@ start after ``computeShortestPath`` and the nodes it expanded.
 
 The peer's grid is the slice shifted by one cell (its ``Grid`` makes the border cells
 obstacles).  A replan does what the peer's own ``OnPress`` does for a new obstacle (add it
-to the obstacle set, ``updateVertex`` of its neighbours, ``computeShortestPath``) with the
+to the obstacle set, ``updateVertex`` of its neighbours -- for all of a replan's cells, added to the set first --,
+``computeShortestPath``) with the
 start kept, then ``extractPath``; ``env.update`` (which only rebuilds a KD-tree for
 plotting and local planners) is left out, so the peer is not charged for it.
 """
@@ -44,9 +45,11 @@ def main() -> None:
     for cells in job["blocks"]:
         t0 = time.perf_counter()
         planner.EXPAND = []
-        for x, y in cells:
-            c = (x + 1, y + 1)
-            planner.obstacles.add(c)
+        # all of a replan's cells become obstacles before any neighbour is updated (updated
+        # one by one, a cell of the block still free could be queued, then blocked)
+        block = [(x + 1, y + 1) for x, y in cells]
+        planner.obstacles.update(block)
+        for c in block:
             for n in planner.getNeighbor(planner.map[c]):
                 planner.updateVertex(n)
         planner.computeShortestPath()

@@ -164,7 +164,9 @@ def slice_job(grid: VoxelGrid, z: int, replans: int, seed: int):
             best = (s, g, res.cost)
     start, goal, _ = best
     blocks, now = [], occ.copy()
-    for _ in range(replans):
+    for _ in range(3 * replans):
+        if len(blocks) == replans:
+            break
         res = AStar().solve(_problem(VoxelGrid(now, cell_size=grid.cell_size), start, goal))
         if not res.solved or len(res.path) < 4:
             break
@@ -174,8 +176,24 @@ def slice_job(grid: VoxelGrid, z: int, replans: int, seed: int):
                   and (x, y) not in (start[:2], goal[:2])]
         for x, y in square:
             now[x, y, 0] = True
+        if _isolates(now[:, :, 0], cx, cy):
+            # python-motion-planning's updateVertex takes min() over the free neighbours and
+            # raises on a free cell that has none: such squares are left out
+            for x, y in square:
+                now[x, y, 0] = False
+            continue
         blocks.append([[x, y] for x, y in square])
     return flat, start, goal, blocks
+
+
+def _isolates(occ2d, cx, cy) -> bool:
+    """Whether a free cell near (cx, cy) has no free one among its 8 neighbours."""
+    pad = np.pad(occ2d, 1, constant_values=True)
+    for x in range(max(cx - 4, 0), min(cx + 5, occ2d.shape[0])):
+        for y in range(max(cy - 4, 0), min(cy + 5, occ2d.shape[1])):
+            if not occ2d[x, y] and pad[x:x + 3, y:y + 3].sum() == 8:
+                return True
+    return False
 
 
 def _problem(grid, s, g):
@@ -220,7 +238,10 @@ def section_peers(args, mai: Path) -> None:
         ours = ours_on_slice(flat, start, goal, blocks)
         t0 = time.perf_counter()
         res = subprocess.run([str(peer_python), str(REPO / "benchmarks" / "_pmp_dstar.py")],
-                             input=job, capture_output=True, text=True, check=True)
+                             input=job, capture_output=True, text=True)
+        if res.returncode != 0:
+            print("(the peer failed: " + " / ".join(res.stderr.strip().splitlines()[-6:]) + ")")
+            return
         wall = time.perf_counter() - t0
         peer = json.loads(res.stdout)
         rounds.append((ours, peer, wall))
