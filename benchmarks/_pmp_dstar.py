@@ -9,10 +9,10 @@ start after ``computeShortestPath`` and the nodes it expanded.
 
 The peer's grid is the slice shifted by one cell (its ``Grid`` makes the border cells
 obstacles).  A replan does what the peer's own ``OnPress`` does for a new obstacle (add it
-to the obstacle set, ``updateVertex`` of its neighbours -- for all of a replan's cells, added to the set first --,
-``computeShortestPath``) with the
-start kept, then ``extractPath``; ``env.update`` (which only rebuilds a KD-tree for
-plotting and local planners) is left out, so the peer is not charged for it.
+to the obstacle set, ``updateVertex`` of its neighbours -- for all of a replan's cells,
+added to the set first --, ``computeShortestPath``) with the start kept, then
+``extractPath``; ``env.update`` (which only rebuilds a KD-tree for plotting and local
+planners) is left out, so the peer is not charged for it.
 """
 
 import json

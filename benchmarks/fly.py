@@ -38,7 +38,6 @@ import argparse
 import json
 import math
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -240,7 +239,8 @@ def section_peers(args, mai: Path) -> None:
         res = subprocess.run([str(peer_python), str(REPO / "benchmarks" / "_pmp_dstar.py")],
                              input=job, capture_output=True, text=True)
         if res.returncode != 0:
-            print("(the peer failed: " + " / ".join(res.stderr.strip().splitlines()[-6:]) + ")")
+            tail = " / ".join(res.stderr.strip().splitlines()[-6:])
+            print(f"(the peer failed: {tail})")
             return
         wall = time.perf_counter() - t0
         peer = json.loads(res.stdout)
@@ -251,7 +251,7 @@ def section_peers(args, mai: Path) -> None:
     print("| plan | A* cost | our D* Lite cost | peer D* Lite: extracted path's cost / g(start) "
           "| our time (ms), cells expanded | peer time (ms), nodes expanded | peer / ours |")
     print("|---|---|---|---|---|---|---|")
-    for i, (o, p) in enumerate(zip(ours, peer["plans"])):
+    for i, (o, p) in enumerate(zip(ours, peer["plans"], strict=True)):
         o_ms = np.median([r[0][i]["seconds"] for r in rounds]) * 1e3
         p_ms = np.median([r[1]["plans"][i]["seconds"] for r in rounds]) * 1e3
         pc = "none" if p["cost"] is None else f"{p['cost']:.6f}"
@@ -260,7 +260,7 @@ def section_peers(args, mai: Path) -> None:
               f"{p_ms:.1f}, {p['expanded']:,} | {p_ms / max(o_ms, 1e-9):,.0f}x |")
     same = all(o["cost"] is not None and abs(o["cost"] - o["astar"]) < 1e-9 for o in ours)
     peer_same = all(p["cost"] is not None and abs(p["cost"] - o["astar"]) < 1e-9
-                    for o, p in zip(ours, peer["plans"]))
+                    for o, p in zip(ours, peer["plans"], strict=True))
     print(f"\nours = A* on every plan: {same}; the peer's extracted path = A*: {peer_same}; "
           f"medians of {len(rounds)} rounds; the peer's set-up (its node table for every "
           f"cell) {peer['built_s'] * 1e3:.0f} ms, not counted")

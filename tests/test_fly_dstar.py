@@ -29,7 +29,7 @@ def _check_state(dstar) -> int:
     st, known = dstar._state, dstar.known
     tables = known.tables(known.start)
     n = int(st.ints[6])
-    slot = dict(zip(st.cell[:n].tolist(), range(n)))
+    slot = dict(zip(st.cell[:n].tolist(), range(n), strict=True))
     keys = st.hkeys[st.hkeys != 0] - 1
     assert sorted(keys.tolist()) == sorted(slot)
     blocked = tables.blocked
