@@ -82,7 +82,7 @@ class Reset:
         axis = np.arange(-r, r + 1)
         cube = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
         near = (changed[:, None, :] + cube[None, :, :]).reshape(-1, 3)
-        inside = ((near >= 0) & (near < np.asarray(known.grid.shape))).all(axis=1)
+        inside = ((near >= 0) & (near < np.asarray(known.space.shape))).all(axis=1)
         flat = np.unique(known.to_flat(near[inside])).astype(np.int64)
         return _kernels.reset_rows(pheromone, flat, float(value))
 

@@ -323,7 +323,7 @@ class _Run:
             self.segment = len(self.path) - 1
             self.ignored += world.apply(step, where)
         flat, occ = self.sensor.sense(world.blocked, world.px, world.pxy, world.flat(where),
-                                      heading, known.grid.cell_size)
+                                      heading, known.space.cell_size)
         changed = known.observe(known.from_flat(flat).reshape(-1, 3), occ)
         self.pending.append(changed)
         if self.keep_frames:

@@ -70,7 +70,7 @@ class DStarLite:
         self.capacity = int(capacity)
         #: the quantum of the search is 2**-bits cells (see antpath._kernels.dstar)
         self.bits = bits if bits is not None else _kernels.precision_bits(
-            known.grid.shape, known.cost.climb_weight)
+            known.space.shape, known.cost.climb_weight)
         self.rebuilds = 0
         self._state = self._fresh(known.to_flat(known.start))
 
@@ -116,7 +116,7 @@ class RepeatedAStar:
         t0 = time.perf_counter()
         k = self.known.cost
         flat, cost, expanded = _kernels.best_first_search(
-            self.known.tables(start), self.known.grid.cell_size, k.climb_weight,
+            self.known.tables(start), self.known.space.cell_size, k.climb_weight,
             k.climb == "abs", True, *self._work)
         seconds = time.perf_counter() - t0
         cost = float(cost) if len(flat) else math.inf
