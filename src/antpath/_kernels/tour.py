@@ -30,8 +30,10 @@ Trails = namedtuple("Trails", "tau eta_pow choice")
 
 #: How an ant builds and improves its tour: the greedy share ``q0`` (eq. 5), ``alpha``
 #: (eq. 4), the ACS local update ``xi`` and ``tau0`` (eq. 6; ``xi`` 0 turns it off), whether
-#: it runs the ``local_search`` and the longest segment Or-opt moves (``max_segment``).
-AntRule = namedtuple("AntRule", "q0 alpha xi tau0 local_search max_segment")
+#: it runs the ``local_search``, the longest segment Or-opt moves (``max_segment``) and
+#: whether the local search makes segment exchanges too (``exchange``, the
+#: direction-keeping 3-opt move).
+AntRule = namedtuple("AntRule", "q0 alpha xi tau0 local_search max_segment exchange")
 
 
 @njit(cache=True, nogil=True)
@@ -378,25 +380,134 @@ def _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, allow_reverse):
 
 
 @njit(cache=True, nogil=True)
-def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment):
-    """Improve ``tour`` in place to a local optimum: 2-opt and Or-opt (both orientations)
-    on a symmetric instance, direction-keeping Or-opt with reversed insertions counted
-    exactly on an asymmetric one.  Returns the tour's cost."""
+def _exchange(tour, pos, tmp, p, l1, l2, n):
+    """Exchange the adjacent segments of ``l1`` cities at position ``p`` and the ``l2``
+    after them, each kept in its direction; O(l1 + l2)."""
+    for s in range(l2):
+        tmp[s] = tour[(p + l1 + s) % n]
+    for s in range(l1):
+        tmp[l2 + s] = tour[(p + s) % n]
+    for s in range(l1 + l2):
+        q = (p + s) % n
+        tour[q] = tmp[s]
+        pos[tmp[s]] = q
+
+
+@njit(cache=True, nogil=True)
+def _segment_exchange(dist, nn, tour, pos, dlb, tmp):
+    """The pure 3-opt move that reverses nothing (Lin & Kernighan's "a'"), with candidate
+    lists and don't-look bits; exact on asymmetric instances.
+
+    Three legs ``x1 -> y1``, ``x2 -> y2``, ``x3 -> y3`` (in tour order) cut the tour into
+    ``A = y1..x2``, ``B = y2..x3``, ``C = y3..x1``; the move joins ``x1 -> y2``,
+    ``x3 -> y1`` and ``x2 -> y3``, so the tour reads ``A C B``: the two segments change
+    places.  From each city ``x1``, ``y2`` is one of its candidates and ``y3`` one of
+    ``x2``'s, both partial gains positive (Lin & Kernighan's gain criterion: every
+    improving move has a rotation of its three legs that passes it, so with full candidate
+    lists none is missed).  The best move found from ``x1`` is made; the two shorter
+    segments are the ones rewritten.
+    """
     n = tour.shape[0]
-    if n >= 5:
-        for i in range(n):
-            pos[tour[i]] = i
+    k = nn.shape[1]
+    changed = False
+    improved = True
+    while improved:
+        improved = False
+        for x1 in range(n):
+            if dlb[x1]:
+                continue
+            p1 = pos[x1]
+            y1 = tour[(p1 + 1) % n]
+            d1 = dist[x1, y1]
+            best_gain = _EPS * (d1 + 1.0)
+            best2 = -1
+            best3 = -1
+            for i in range(k):
+                y2 = nn[x1, i]
+                g1 = d1 - dist[x1, y2]
+                if g1 <= 0.0 or y2 == y1:
+                    continue
+                o2 = (pos[y2] - p1 - 1 + n) % n  # offsets from y1: A is [0, o2)
+                x2 = tour[(pos[y2] - 1 + n) % n]
+                g1 += dist[x2, y2]
+                for j in range(k):
+                    y3 = nn[x2, j]
+                    o3 = (pos[y3] - p1 - 1 + n) % n  # B is [o2, o3), C is [o3, n)
+                    if o3 <= o2:
+                        continue
+                    g2 = g1 - dist[x2, y3]
+                    if g2 <= 0.0:
+                        continue
+                    x3 = tour[(pos[y3] - 1 + n) % n]
+                    gain = g2 + dist[x3, y3] - dist[x3, y1]
+                    if gain > best_gain:
+                        best_gain, best2, best3 = gain, y2, y3
+            if best2 < 0:
+                dlb[x1] = 1
+                continue
+            p_a = (p1 + 1) % n
+            p_b, p_c = pos[best2], pos[best3]
+            x2 = tour[(p_b - 1 + n) % n]
+            x3 = tour[(p_c - 1 + n) % n]
+            la = (p_b - p_a + n) % n
+            lb = (p_c - p_b + n) % n
+            lc = n - la - lb
+            if lc >= la and lc >= lb:    # A B -> B A
+                _exchange(tour, pos, tmp, p_a, la, lb, n)
+            elif la >= lb:               # B C -> C B
+                _exchange(tour, pos, tmp, p_b, lb, lc, n)
+            else:                        # C A -> A C
+                _exchange(tour, pos, tmp, p_c, lc, la, n)
+            for c in (x1, y1, x2, best2, x3, best3):
+                dlb[c] = 0
+            improved = True
+            changed = True
+    return changed
+
+
+#: the neighbourhoods :func:`local_search` runs, in turn
+_TWO_OPT, _OR_OPT, _EXCHANGE = 0, 1, 2
+
+
+@njit(cache=True, nogil=True)
+def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment, exchange):
+    """Improve ``tour`` in place to a local optimum of every neighbourhood it runs; returns
+    the tour's cost.
+
+    The neighbourhoods: 2-opt (symmetric instances only: it reverses a segment), Or-opt
+    (segments of 1..``max_segment`` cities moved, as they are or reversed, reversed inner
+    legs counted exactly) and, with ``exchange``, the segment exchange (the
+    direction-keeping 3-opt move, :func:`_segment_exchange`).  They run in turn, each from
+    fresh don't-look bits, until every one in a row has found nothing.
+    """
+    n = tour.shape[0]
+    if n < 5:
+        return tour_cost(dist, tour)
+    for i in range(n):
+        pos[tour[i]] = i
+    kinds = np.empty(3, np.int64)
+    m = 0
+    if symmetric:
+        kinds[m] = _TWO_OPT
+        m += 1
+    kinds[m] = _OR_OPT
+    m += 1
+    if exchange:
+        kinds[m] = _EXCHANGE
+        m += 1
+    quiet = 0  # neighbourhoods in a row that found nothing (one that moved counts itself)
+    i = 0
+    while quiet < m:
         dlb[:] = 0
-        improved = True
-        while improved:
-            improved = False
-            if symmetric:
-                if _two_opt(dist, nn, tour, pos, dlb):
-                    improved = True
-                    dlb[:] = 0
-            if _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, True):
-                improved = True
-                dlb[:] = 0
+        kind = kinds[i]
+        if kind == _TWO_OPT:
+            moved = _two_opt(dist, nn, tour, pos, dlb)
+        elif kind == _OR_OPT:
+            moved = _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, True)
+        else:
+            moved = _segment_exchange(dist, nn, tour, pos, dlb, tmp)
+        quiet = 1 if moved else quiet + 1
+        i = (i + 1) % m
     return tour_cost(dist, tour)
 
 
@@ -417,7 +528,7 @@ def run_ants(graph, trails, rule, seeds, tours, costs):
         construct_tour(graph, trails, rule, seeds[a], tours[a], visited)
         if rule.local_search:
             costs[a] = local_search(dist, nn, tours[a], pos, dlb, tmp, symmetric,
-                                    rule.max_segment)
+                                    rule.max_segment, rule.exchange)
         else:
             costs[a] = tour_cost(dist, tours[a])
 

@@ -8,7 +8,7 @@ module          owns
 ``leg_search``  the leg searches on threads, a slice at a time (time limit, stop)
 ``heldkarp``    the exact order for small tours (and brute force, its yardstick)
 ``colony``      the ordering ant colony (ACS / MAX-MIN from the path colony's rules)
-                with 2-opt / Or-opt on every ant's tour
+                with 2-opt / Or-opt / segment exchange on every ant's tour
 ``order``       open / closed / fixed-start tours reduced to one closed tour, the
                 choice between Held-Karp and the colony
 ``ordering``    :class:`Ordering`, the record of a visiting order (every method's)

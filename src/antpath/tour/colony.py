@@ -8,8 +8,8 @@ step                                      where
 choice ``tau**α eta**β``, eta = 1/cost     :meth:`TourColony.solve` (:class:`Transition`)
 each ant builds a tour (eqs. 4-5), ACS     :func:`antpath._kernels.construct_tour`
 local update on crossed legs (eq. 6)       (:class:`LocalUpdate`)
-local search on every ant's tour           :func:`antpath._kernels.local_search` (2-opt +
-                                           Or-opt; direction-keeping Or-opt when asymmetric)
+local search on every ant's tour (or the  :func:`antpath._kernels.local_search` (2-opt when
+iteration-best's, ``improve``)             symmetric, Or-opt, the segment exchange)
 evaporation and deposit (eqs. 7-9)         :meth:`TourColony._update` (:class:`GlobalUpdate`)
 MAX-MIN bounds and restart                 :meth:`TourColony._keep_best` and ``_update``
                                            (:class:`MaxMinBounds`, the path colony's
@@ -39,7 +39,30 @@ from ..errors import InvalidParameterError
 from .heldkarp import cost_matrix, held_karp
 from .ordering import Ordering
 
-__all__ = ["MAX_WORKERS", "TourColony", "TOUR_PRESETS", "candidate_lists", "default_workers"]
+__all__ = ["MAX_WORKERS", "TourColony", "TOUR_PRESETS", "candidate_lists", "default_workers",
+           "symmetric_equivalent"]
+
+
+def symmetric_equivalent(dist: np.ndarray, *, rel_tol: float = 1e-9) -> np.ndarray | None:
+    """The symmetric matrix every closed tour of ``dist`` costs the same on, when there is
+    one; else ``None``.
+
+    When ``dist[a, b] - dist[b, a] = p[b] - p[a]`` for some potential ``p`` -- as the climb
+    weight makes a leg matrix, W(a->b) - W(b->a) = k (z_b - z_a) (paper eq. 10: the ascent
+    is charged, the descent not) -- a closed tour's potential terms cancel, so it costs
+    the same on ``(dist + dist.T) / 2``: the asymmetric TSP is a symmetric one (the
+    potential transformation of the TSP literature), solved with 2-opt and tours read
+    both ways.  Checked to ``rel_tol`` of the largest entry.
+    """
+    n = dist.shape[0]
+    if n < 3 or not np.all(np.isfinite(dist)):
+        return None
+    half = (dist - dist.T) / 2.0
+    p = half[0]
+    scale = max(1.0, float(np.abs(dist).max()))
+    if np.abs(half - (p[None, :] - p[:, None])).max() > rel_tol * scale:
+        return None
+    return (dist + dist.T) / 2.0
 
 
 def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
@@ -58,6 +81,9 @@ def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
 #: higher than the path colony's (a setting, not measured)
 PARALLEL_MIN_S = 1e-3
 
+
+#: whose tours the local search improves (:attr:`TourColony.improve`)
+IMPROVE = ("every_ant", "iteration_best")
 
 #: the most threads a tour's parallel work uses (its ants, its legs)
 MAX_WORKERS = 8
@@ -94,9 +120,21 @@ class TourColony:
     candidates : int
         Length of each node's candidate list (construction and local search).
     local_search : bool
-        2-opt + Or-opt on every ant's tour (direction-keeping Or-opt when asymmetric).
+        Improve tours by local search: 2-opt (symmetric instances), Or-opt and the segment
+        exchange.
     max_segment : int
         Longest segment Or-opt moves.
+    exchange : bool
+        The local search makes segment exchanges too (the pure 3-opt move that reverses
+        nothing, so exact on asymmetric instances: :func:`antpath._kernels.local_search`).
+    improve : {"every_ant", "iteration_best"}
+        Whose tour the local search improves: every ant's (Stützle & Hoos' MMAS + local
+        search, Dorigo & Gambardella's ACS-3-opt) or only the iteration's best
+        constructed tour.
+    symmetrise : bool
+        Order a matrix whose asymmetry is a potential difference (a leg matrix under the
+        climb weight) as its symmetric equivalent (:func:`symmetric_equivalent`), on which
+        every closed tour costs the same; the tour's cost is summed on ``dist``.
     best_every : int or None
         With ``depositors="iteration_best"``, the best-so-far tour deposits instead every
         this many iterations (Stützle & Hoos' schedule, simplified).
@@ -114,6 +152,9 @@ class TourColony:
     candidates: int = 20
     local_search: bool = True
     max_segment: int = 3
+    exchange: bool = True
+    improve: str = "every_ant"
+    symmetrise: bool = True
     best_every: int | None = 5
     workers: int | None = None
 
@@ -134,6 +175,9 @@ class TourColony:
                                             or self.best_every < 1):
             raise InvalidParameterError(f"tour colony: best_every must be >= 1 or None, got "
                                         f"{self.best_every!r}")
+        if self.improve not in IMPROVE:
+            raise InvalidParameterError(f"tour colony: improve must be one of "
+                                        f"{', '.join(IMPROVE)}, got {self.improve!r}")
         if self.global_update.model == "ant_quantity":
             raise InvalidParameterError("tour colony: deposit model ant_quantity is not "
                                         "supported (use ant_cycle or ant_density)")
@@ -151,7 +195,9 @@ class TourColony:
             tour, _ = held_karp(d)
             return Ordering(sequence=tour, cost=float(_kernels.tour_cost(d, tour)),
                             closed=True, method="trivial", elapsed_s=time.perf_counter() - t0)
-        run = self._start(d, seed)
+        symmetric = bool(np.array_equal(d, d.T))
+        same = symmetric_equivalent(d) if self.symmetrise and not symmetric else None
+        run = self._start(d if same is None else same, seed)
         stop_reason, it = "iterations", 0
         try:
             for it in range(1, self.stop.iterations + 1):
@@ -176,7 +222,8 @@ class TourColony:
                         cost=float(_kernels.tour_cost(d, run.best_tour)), closed=True,
                         method="colony", elapsed_s=time.perf_counter() - t0,
                         stats={"iterations": it, "stop_reason": stop_reason,
-                               "symmetric": run.graph.symmetric, "workers": run.workers,
+                               "symmetric": symmetric, "workers": run.workers,
+                               "symmetrised": same is not None,
                                "nearest_neighbour_cost": run.nn_cost,
                                "best_iteration": run.last_improved},
                         history={key: np.array(v) for key, v in run.history.items()})
@@ -205,7 +252,9 @@ class TourColony:
         local_tau0 = (lu.tau0 if lu is not None and lu.tau0 is not None
                       else gu.q / (n * nn_cost))
         rule = _kernels.AntRule(q0=tr.q0, alpha=tr.alpha, xi=xi, tau0=local_tau0,
-                                local_search=self.local_search, max_segment=self.max_segment)
+                                local_search=self.local_search and self.improve == "every_ant",
+                                max_segment=self.max_segment,
+                                exchange=self.exchange)
         # the ants of an iteration on the threads that pay (one with a local update, which
         # makes later ants see earlier ones); ``workers`` fixes the count
         limit = min(MAX_WORKERS if self.workers is None else self.workers, usable_cores(),
@@ -215,7 +264,9 @@ class TourColony:
         return _OrderRun(graph=graph, rule=rule, eta_pow=eta_pow, tau=tau, tau_min=tau_min,
                          tau_max=tau_max, nn_cost=nn_cost, rng=np.random.default_rng(seed),
                          pace=pace, limit=limit, tours=np.zeros((self.ants, n), np.int64),
-                         costs=np.zeros(self.ants))
+                         costs=np.zeros(self.ants),
+                         workspace=(np.empty(n, np.int64), np.zeros(n, np.uint8),
+                                    np.empty(n, np.int64)))
 
     def _walk(self, run: _OrderRun) -> int:
         """One iteration's ants, on the threads that pay now; returns the iteration-best
@@ -236,8 +287,14 @@ class TourColony:
                        for c in np.array_split(np.arange(self.ants), threads) if len(c)]
             for f in futures:
                 f.result()
+        ib = int(np.argmin(run.costs))
+        if self.local_search and self.improve == "iteration_best":
+            g = run.graph
+            run.costs[ib] = _kernels.local_search(g.dist, g.nn, run.tours[ib], *run.workspace,
+                                                  g.symmetric, self.max_segment,
+                                                  self.exchange)
         run.pace.measured(time.perf_counter() - t_it, 1, threads)
-        return int(np.argmin(run.costs))
+        return ib
 
     def _keep_best(self, run: _OrderRun, it: int, ib: int) -> None:
         """The best tour so far after iteration ``it``, and the MAX-MIN bounds that follow
@@ -293,6 +350,7 @@ class _OrderRun:
     limit: int              #: the most threads the ants run on
     tours: np.ndarray
     costs: np.ndarray
+    workspace: tuple        #: the iteration-best's local search: positions, bits, buffer
     pool: ThreadPoolExecutor | None = None
     workers: int = 1
     best_tour: np.ndarray | None = None
