@@ -10,11 +10,19 @@ routing (guided local search) and LKH-3 (elkai) on the same exact legs.
    searched and the peer run again -- the lazy evaluation our ordering gets.
 2. Candidate legs against the full matrix on ``--quality`` instances of 30 waypoints per
    map: how often the tour costs the same.
-3. With ``--tsplib``: every TSPLIB instance in ../shared/benchmarks/tsplib/, gap to the
-   proven optimum of antpath's ordering colony, OR-Tools and LKH-3 (issue 12's table).
+3. With ``--tsplib``: every TSPLIB instance in ../shared/benchmarks/tsplib/ (``.tsp`` and
+   ``.atsp``; ``--atsp-dir`` adds a folder of ``.atsp`` files), gap to the proven optimum of
+   antpath's ordering colony, OR-Tools and LKH-3 (issue 12's table), and with ``--tmat``
+   random asymmetric instances (arc weights closed under shortest paths, Cirasella et al.
+   2001's ``tmat`` class) against LKH-3.
+
+``--before SRC`` runs every antpath tour and ordering twice, in turns: first with the
+antpath package in ``SRC`` (another checkout's ``src``, e.g. main's), then with this one, each
+in its own process, on the same waypoints and matrices.
 
 Peers: ``pip install -r benchmarks/requirements-tour-peers.txt`` (into the main venv: they
-are only imported here).  Run: ``python benchmarks/tour.py [--quick]``.
+are only imported here; or ``pip install --target DIR`` and DIR on ``PYTHONPATH``).
+Run: ``python benchmarks/tour.py [--quick]``.
 """
 
 from __future__ import annotations
@@ -36,7 +44,7 @@ from _machine import load, machine
 from antpath.cost import CostModel
 from antpath.errors import InvalidProblemError
 from antpath.io.maps import load_scene
-from antpath.io.tsplib import read_tsplib, tour_length
+from antpath.io.tsplib import read_tsplib
 from antpath.space import Space
 from antpath.tour import TOUR_PRESETS, plan_tour
 from antpath.tour.legs import LegMatrix
@@ -45,10 +53,18 @@ from antpath.tour.order import sequence_cost
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks"
 TSPLIB = SHARED / "tsplib"
 MOVINGAI = SHARED / "movingai3d"
+#: TSPLIB's proven optima of its asymmetric instances (Reinelt's list), for ``.atsp`` files
+ATSP_OPTIMA = {"br17": 39, "ftv33": 1286, "ftv35": 1473, "ftv38": 1530, "p43": 5620,
+               "ftv44": 1613, "ftv47": 1776, "ry48p": 14422, "ft53": 6905, "ftv55": 1608,
+               "ftv64": 1839, "ft70": 38673, "ftv70": 1950, "kro124p": 36230,
+               "ftv170": 2755, "rbg323": 1326, "rbg358": 1163, "rbg403": 2465,
+               "rbg443": 2720}
+#: the antpath checkout each tour runs with: ``None`` this one, else a ``src`` folder
+SOURCES: list = [None]
 
 
 def optima() -> dict[str, int]:
-    out = {}
+    out = dict(ATSP_OPTIMA)
     for line in (TSPLIB / "optima.txt").read_text().splitlines():
         if ":" in line:
             k, v = line.split(":")
@@ -102,48 +118,113 @@ def lkh_tour(matrix: np.ndarray, scale: float = 1.0):
 
 
 # ------------------------------------------------------------------ the runs
-def tsplib_table(seeds, ortools_limit, cap):
+def source_name(src) -> str:
+    return Path(__file__).resolve().parents[1].name if src is None else \
+        Path(src).resolve().parent.name
+
+
+def child_env(src) -> dict:
+    """The environment of a child that imports antpath from ``src`` (``None``: as this
+    process does), the rest of ``PYTHONPATH`` (the peers) kept."""
+    env = dict(os.environ)
+    if src is None:
+        return env
+    import antpath
+    ours = Path(antpath.__file__).resolve().parents[1]
+    rest = [q for q in env.get("PYTHONPATH", "").split(os.pathsep)
+            if q and Path(q).resolve() != ours]
+    env["PYTHONPATH"] = os.pathsep.join([str(Path(src).resolve()), *rest])
+    return env
+
+
+def read_instance(path: str):
+    """A TSPLIB file or a saved ``matrix`` (.npz): (name, matrix, integer lengths?)."""
+    if path.endswith(".npz"):
+        return Path(path).stem, np.load(path)["matrix"]
+    inst = read_tsplib(path)
+    return inst.name, inst.matrix
+
+
+def order_child(path: str, seeds: str, cap: float) -> None:
+    """The ordering colony on one instance in this process (``--order-child``): prints a
+    JSON list, one entry per seed."""
+    _, matrix = read_instance(path)
+    colony = TOUR_PRESETS["mmas"].with_stop(time_limit=cap)
+    out = []
+    for s in (int(v) for v in seeds.split(",")):
+        r = colony.solve(matrix, seed=s)
+        out.append({"length": sequence_cost(matrix, r.sequence, True), "s": r.elapsed_s,
+                    "t": [float(v) for v in r.history["time_s"]],
+                    "c": [float(v) for v in r.history["best_cost"]]})
+    print(json.dumps(out))
+
+
+def run_order_child(path, seeds, cap, src) -> list[dict]:
+    p = subprocess.run([sys.executable, __file__, "--order-child", str(path),
+                        ",".join(str(v) for v in seeds), str(cap)],
+                       capture_output=True, text=True, env=child_env(src))
+    if p.returncode != 0:
+        raise RuntimeError(f"order child {path} ({source_name(src)}): {p.stderr.strip()}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def tmat_instances(tmp, sizes, seed=2001) -> list[Path]:
+    """Random asymmetric instances: integer arc weights 1..1000 closed under shortest
+    paths (the ``tmat`` class of Cirasella, Johnson, McGeoch and Zhang 2001), saved."""
+    out = []
+    for n in sizes:
+        d = np.random.default_rng(seed + n).integers(1, 1001, (n, n)).astype(np.int64)
+        np.fill_diagonal(d, 0)
+        for k in range(n):
+            d = np.minimum(d, d[:, k:k + 1] + d[k:k + 1, :])
+        path = Path(tmp) / f"tmat{n}.npz"
+        np.savez(path, matrix=d)
+        out.append(path)
+    return out
+
+
+def tsplib_table(paths, seeds, ortools_limit, cap):
+    """Per instance and antpath checkout (in turns): the colony's gap to the proven
+    optimum (or, without one, to LKH-3's tour), OR-Tools' and LKH-3's."""
     opt = optima()
     rows = []
-    colony = TOUR_PRESETS["mmas"].with_stop(time_limit=cap)
-    for f in sorted(TSPLIB.glob("*.tsp"), key=lambda p: read_tsplib(p).dimension):
-        inst = read_tsplib(f)
-        o = opt[inst.name]
-        ours = []
-        for s in seeds:
-            r = colony.solve(inst.matrix, seed=s)
-            length = tour_length(inst.matrix, r.tour)
-            ours.append((100 * (length - o) / o, r.elapsed_s,
-                         time_to(r.history["time_s"], r.history["best_cost"], 1.01 * o)))
-        ot, ot_wall, trace = ortools_tour(inst.matrix, ortools_limit)
-        ot_gap = 100 * (tour_length(inst.matrix, ot) - o) / o
-        ot_t1 = next((t for t, c in trace if c <= 1.01 * o), math.nan)
-        lk, lk_wall = lkh_tour(inst.matrix)
-        lk_gap = 100 * (tour_length(inst.matrix, lk) - o) / o
-        g = np.array(ours)
-        rows.append((inst.name, inst.dimension, o, g[:, 0].mean(), g[:, 0].max(),
-                     g[:, 1].mean(), np.nanmax(g[:, 2]), ot_gap, ot_wall, ot_t1, lk_gap,
-                     lk_wall))
-        print(f"  {inst.name}: ours {g[:, 0].mean():.2f} % ({g[:, 1].mean():.1f} s), "
-              f"OR-Tools {ot_gap:.2f} %, LKH {lk_gap:.2f} %", file=sys.stderr, flush=True)
+    for f in sorted(paths, key=lambda p: len(read_instance(str(p))[1])):
+        name, matrix = read_instance(str(f))
+        lk, lk_wall = lkh_tour(matrix)
+        lk_len = sequence_cost(matrix, lk, True)
+        ref, kind = (opt[name], "optimum") if name in opt else (lk_len, "LKH-3")
+        ot_gap = ot_wall = ot_t1 = math.nan
+        if ortools_limit > 0:
+            ot, ot_wall, trace = ortools_tour(matrix, ortools_limit)
+            ot_gap = 100 * (sequence_cost(matrix, ot, True) - ref) / ref
+            ot_t1 = next((t for t, c in trace if c <= 1.01 * ref), math.nan)
+        for src in SOURCES:
+            ours = [(100 * (r["length"] - ref) / ref, r["s"], time_to(r["t"], r["c"], 1.01 * ref))
+                    for r in run_order_child(f, seeds, cap, src)]
+            g = np.array(ours)
+            rows.append((name, len(matrix), ref, kind, source_name(src), g[:, 0].mean(),
+                         g[:, 0].max(), g[:, 1].mean(), np.nanmax(g[:, 2]), ot_gap, ot_wall,
+                         ot_t1, 100 * (lk_len - ref) / ref, lk_wall))
+            print(f"  {name} ({source_name(src)}): ours {g[:, 0].mean():.2f} % "
+                  f"({g[:, 1].mean():.1f} s), OR-Tools {ot_gap:.2f} %, LKH "
+                  f"{rows[-1][12]:.2f} %; load {load()}", file=sys.stderr, flush=True)
     return rows
 
 
-def tsplib_report(seeds, ortools_limit, cap) -> None:
-    rows = tsplib_table(range(seeds), ortools_limit, cap)
-    print(f"\nTSPLIB ({seeds} seeds for antpath; OR-Tools GLS {ortools_limit:g} s; LKH-3 "
-          f"runs=1)\n")
-    print("| instance | n | optimum | antpath gap mean | max | time | time-to-1 % (worst) "
-          "| OR-Tools gap | time | time-to-1 % | LKH-3 gap | time |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+def tsplib_report(paths, seeds, ortools_limit, cap) -> None:
+    rows = tsplib_table(paths, range(seeds), ortools_limit, cap)
+    print(f"\nTSPLIB and tmat ({seeds} seeds for antpath, each checkout in its own process, "
+          f"in turns; OR-Tools GLS {ortools_limit:g} s; LKH-3 runs=1)\n")
+    print("| instance | n | reference | antpath | gap mean | max | time | time-to-1 % "
+          "(worst) | OR-Tools gap | time | time-to-1 % | LKH-3 gap | time |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    def secs(v):
+        return f"{v:.2f} s" if math.isfinite(v) else "not reached"
+
     for r in rows:
-        print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]:.2f} % | {r[4]:.2f} % | {r[5]:.1f} s | "
-              f"{r[6]:.2f} s | {r[7]:.2f} % | {r[8]:.1f} s | {r[9]:.2f} s | {r[10]:.2f} % | "
-              f"{r[11]:.2f} s |")
-    small = [r for r in rows if r[1] <= 200]
-    print(f"\nup to 200 cities: antpath worst gap {max(r[4] for r in small):.2f} %, mean "
-          f"{np.mean([r[3] for r in small]):.3f} %, slowest run "
-          f"{max(r[5] for r in small):.1f} s (mean)")
+        print(f"| {r[0]} | {r[1]} | {r[2]:g} ({r[3]}) | {r[4]} | {r[5]:.2f} % | {r[6]:.2f} % "
+              f"| {r[7]:.1f} s | {secs(r[8])} | {r[9]:.2f} % | {r[10]:.1f} s | {secs(r[11])} "
+              f"| {r[12]:.2f} % | {r[13]:.2f} s |")
 
 
 # ------------------------------------------------------------------ tours on maps
@@ -178,13 +259,15 @@ def child(map_path, n, strategy, draw, out) -> None:
                       "workers": legs["workers"]}))
 
 
-def run_child(map_path, n, strategy, draw, tmp, redraw=False) -> dict:
-    """One tour in a fresh process (so its peak memory is its own); with ``redraw``, the
-    waypoints are drawn again until none is walled in."""
-    out = Path(tmp) / f"{map_path.stem}-{n}-{strategy}.npz"
+def run_child(map_path, n, strategy, draw, tmp, redraw=False, src=None) -> dict:
+    """One tour in a fresh process (so its peak memory is its own) with the antpath of
+    ``src`` (:func:`child_env`); with ``redraw``, the waypoints are drawn again until none
+    is walled in."""
+    out = Path(tmp) / f"{map_path.stem}-{n}-{strategy}-{source_name(src)}.npz"
     for d in range(draw, draw + (20 if redraw else 1)):
         p = subprocess.run([sys.executable, __file__, "--child", str(map_path), str(n),
-                            strategy, str(d), str(out)], capture_output=True, text=True)
+                            strategy, str(d), str(out)], capture_output=True, text=True,
+                           env=child_env(src))
         if p.returncode == 3 and redraw:
             print(f"  redraw ({p.stderr.strip()})", file=sys.stderr)
             continue
@@ -211,21 +294,30 @@ def lazy_peer(solve, legs: LegMatrix):
             return tour, sequence_cost(legs.costs, tour, True), wall, rounds
 
 
+def auto_label(src) -> str:
+    return "auto" if len(SOURCES) == 1 else f"auto ({source_name(src)})"
+
+
 def maps_table(maps, counts, seed, ortools_limit, tmp, dijkstra_max, astar_max):
     rows = []
     for map_path, ns, others in maps:
         grid = load_scene(str(map_path)).grid
         for n in ns:
-            runs = {"auto": run_child(map_path, n, "auto", seed + n, tmp, redraw=True)}
-            draw = runs["auto"]["draw"]
+            runs, draw = {}, None
+            for src in SOURCES:  # every checkout in turn, on the first one's draw
+                runs[auto_label(src)] = r = run_child(
+                    map_path, n, "auto", seed + n if draw is None else draw, tmp,
+                    redraw=draw is None, src=src)
+                draw = r["draw"]
+            auto = runs[auto_label(None)]
             cells = random_cells(grid, n, draw)
             if others and n <= dijkstra_max:
                 runs["dijkstra"] = run_child(map_path, n, "dijkstra", draw, tmp)
-            if others and n <= astar_max and runs["auto"]["strategy"] != "astar":
+            if others and n <= astar_max and auto["strategy"] != "astar":
                 runs["astar"] = run_child(map_path, n, "astar", draw, tmp)
             full = next((np.load(r["npz"]) for r in runs.values() if r["bound_legs"] == 0),
                         None)
-            start = full if full is not None else np.load(runs["auto"]["npz"])
+            start = full if full is not None else np.load(auto["npz"])
             legs = LegMatrix(Space(grid, cost=CostModel(climb_weight=1.0)), cells,
                              [f"waypoint {i}" for i in range(n)], workers=2,
                              strategy="candidates", requested="candidates")
@@ -276,6 +368,13 @@ def quality_table(maps, n, instances, seed):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--child", nargs=5, help=argparse.SUPPRESS)
+    ap.add_argument("--order-child", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--before", help="also run every tour and ordering with the antpath "
+                    "package in this src folder, in turns with this one")
+    ap.add_argument("--atsp-dir", type=Path, help="a folder of TSPLIB .atsp files to add")
+    ap.add_argument("--tmat", default="", help="sizes of random tmat instances, e.g. 100,300")
+    ap.add_argument("--auto-only", action="store_true",
+                    help="on maps, only --legs auto (no Dijkstra or A* rows)")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--ortools-limit", type=float, default=10.0)
     ap.add_argument("--cap", type=float, default=30.0, help="our time cap per run (s)")
@@ -292,17 +391,31 @@ def main() -> None:
         m, n, strategy, draw, out = a.child
         child(Path(m), int(n), strategy, int(draw), out)
         return
+    if a.order_child:
+        order_child(a.order_child[0], a.order_child[1], float(a.order_child[2]))
+        return
+    if a.before:
+        SOURCES.insert(0, a.before)
     if a.quick:
         a.seeds, a.ortools_limit, a.counts, a.quality = 1, 2.0, "10,30", 4
     info = machine(["numpy", "numba", "ortools", "elkai"])
     print(f"machine: {info['cpu']}, {info['cores']} cores, {info['memory']}, Python "
           f"{info['python']}; {', '.join(f'{k} {v}' for k, v in info['versions'].items())}; "
           f"antpath {info['antpath_commit']}; threads {os.cpu_count()}")
-    print(f"load before: {load()}")
-    if a.tsplib:
-        tsplib_report(a.seeds, a.ortools_limit, a.cap)
-    counts = [int(c) for c in a.counts.split(",")]
-    maps = [(MOVINGAI / f"{m}.3dmap", counts, True) for m in a.maps.split(",")]
+    print(f"load before: {load()}; antpath checkouts, in turns: "
+          f"{', '.join(source_name(s) for s in SOURCES)}")
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        if a.tsplib:
+            paths = sorted(TSPLIB.glob("*.tsp")) + sorted(TSPLIB.glob("*.atsp"))
+        if a.atsp_dir:
+            paths += sorted(a.atsp_dir.glob("*.atsp"))
+        paths += tmat_instances(tmp, [int(v) for v in a.tmat.split(",") if v])
+        if paths:
+            tsplib_report(paths, a.seeds, a.ortools_limit, a.cap)
+    counts = [int(c) for c in a.counts.split(",") if c]
+    maps = [(MOVINGAI / f"{m}.3dmap", counts, not a.auto_only)
+            for m in a.maps.split(",") if m]
     if (MOVINGAI / "DA1.3dmap").is_file() and not a.no_da1:
         # 62 M cells: a Dijkstra row takes tens of seconds, so only the auto choice
         maps.append((MOVINGAI / "DA1.3dmap", [30], False))
@@ -326,7 +439,7 @@ def main() -> None:
     by = {(m, n, name): r for m, n, name, r, *_ in rows}
     for m in {r[0] for r in rows}:
         if (m, 10, "dijkstra") in by:
-            old, new = by[(m, 10, "dijkstra")], by[(m, 10, "auto")]
+            old, new = by[(m, 10, "dijkstra")], by[(m, 10, auto_label(None))]
             print(f"\n{m}, 10 waypoints: legs by the multi-target Dijkstra rows "
                   f"{old['legs_s']:.2f} s, by auto ({new['strategy']}) {new['legs_s']:.2f} s: "
                   f"{old['legs_s'] / new['legs_s']:.1f}x")
