@@ -229,8 +229,21 @@ def tsplib_report(paths, seeds, ortools_limit, cap) -> None:
 
 # ------------------------------------------------------------------ tours on maps
 def random_cells(grid, n, draw):
-    free = np.argwhere(~grid.occupancy)
-    return free[np.random.default_rng(draw).choice(len(free), n, replace=False)]
+    """``n`` distinct free cells drawn with seed ``draw``: the cells
+    ``np.argwhere(~occupancy)[rng.choice(free, n, replace=False)]`` picks, found plane by
+    plane -- the list of every free cell is 1.5 GB on DA1 (62 M cells), which was that
+    row's peak memory, not the tour's."""
+    occ = grid.occupancy
+    per_plane = occ.shape[1] * occ.shape[2] - occ.reshape(occ.shape[0], -1).sum(axis=1)
+    ends = np.cumsum(per_plane)
+    picks = np.random.default_rng(draw).choice(int(ends[-1]), n, replace=False)
+    out = np.empty((n, 3), np.int64)
+    for i, k in enumerate(picks):
+        x = int(np.searchsorted(ends, k, side="right"))
+        before = int(ends[x - 1]) if x else 0
+        y, z = np.argwhere(~occ[x])[k - before]
+        out[i] = x, y, z
+    return out
 
 
 def child(map_path, n, strategy, draw, out) -> None:
