@@ -20,9 +20,11 @@ _INF = np.inf
 #: an improvement smaller than this (relative to the edges involved) is rounding, not a move
 _EPS = 1e-9
 
-#: A waypoint graph: the cost matrix ``dist``, each city's candidate list ``nn`` and whether
-#: ``dist`` is ``symmetric`` (then a leg's pheromone is its reverse's too).
-Graph = namedtuple("Graph", "dist nn symmetric")
+#: A waypoint graph: the cost matrix ``dist``, each city's candidate lists -- ``nn`` the
+#: cities nearest from it (``dist[a, c]``), ``nn_in`` those nearest to it (``dist[c, a]``; the
+#: same array on a symmetric instance) -- and whether ``dist`` is ``symmetric`` (then a leg's
+#: pheromone is its reverse's too).
+Graph = namedtuple("Graph", "dist nn nn_in symmetric")
 
 #: The ordering colony's pheromone ``tau``, the visibility ``eta_pow`` (eta**beta) and the
 #: weights an ant chooses by, ``choice = tau**alpha * eta_pow`` (paper eq. 4).
@@ -299,12 +301,14 @@ def _move_segment(tour, pos, tmp, p, length, x, reverse, n):
 
 
 @njit(cache=True, nogil=True)
-def _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, allow_reverse):
+def _or_opt(dist, nn, nn_in, tour, pos, dlb, tmp, max_segment, allow_reverse, lists):
     """Or-opt: move a segment of 1..``max_segment`` cities elsewhere, as it is or reversed.
 
     The move keeps the direction of every other leg, so on an asymmetric instance it is the
     direction-keeping 3-opt move (segment insertion); the reversed insertion counts the
-    segment's reversed inner legs, so it is exact there too.
+    segment's reversed inner legs, so it is exact there too.  The places tried are next to
+    the segment ends' candidates: ``nn`` and, with ``lists`` 2, ``nn_in`` too (the cities
+    nearest *to* an end, for the new legs into it).
     """
     n = tour.shape[0]
     k = nn.shape[1]
@@ -338,8 +342,8 @@ def _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, allow_reverse):
                 best_rev = False
                 for end in range(2):
                     e = s1 if end == 0 else sl
-                    for j in range(k):
-                        c = nn[e, j]
+                    for j in range(lists * k):
+                        c = nn[e, j] if j < k else nn_in[e, j - k]
                         if _in_segment(pos, c, p, length, n):
                             continue
                         sc = tour[(pos[c] + 1) % n]
@@ -470,7 +474,7 @@ _TWO_OPT, _OR_OPT, _EXCHANGE = 0, 1, 2
 
 
 @njit(cache=True, nogil=True)
-def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment, exchange):
+def local_search(dist, nn, nn_in, tour, pos, dlb, tmp, symmetric, max_segment, exchange):
     """Improve ``tour`` in place to a local optimum of every neighbourhood it runs; returns
     the tour's cost.
 
@@ -478,7 +482,9 @@ def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment, exchange
     (segments of 1..``max_segment`` cities moved, as they are or reversed, reversed inner
     legs counted exactly) and, with ``exchange``, the segment exchange (the
     direction-keeping 3-opt move, :func:`_segment_exchange`).  They run in turn, each from
-    fresh don't-look bits, until every one in a row has found nothing.
+    fresh don't-look bits, until every one in a row has found nothing.  ``nn`` and
+    ``nn_in`` are the candidate lists of :class:`Graph` (the new legs 2-opt and the
+    exchange try leave a city, so they take ``nn``; Or-opt takes both).
     """
     n = tour.shape[0]
     if n < 5:
@@ -503,7 +509,8 @@ def local_search(dist, nn, tour, pos, dlb, tmp, symmetric, max_segment, exchange
         if kind == _TWO_OPT:
             moved = _two_opt(dist, nn, tour, pos, dlb)
         elif kind == _OR_OPT:
-            moved = _or_opt(dist, nn, tour, pos, dlb, tmp, max_segment, True)
+            moved = _or_opt(dist, nn, nn_in, tour, pos, dlb, tmp, max_segment, True,
+                            1 if symmetric else 2)
         else:
             moved = _segment_exchange(dist, nn, tour, pos, dlb, tmp)
         quiet = 1 if moved else quiet + 1
@@ -518,7 +525,7 @@ def run_ants(graph, trails, rule, seeds, tours, costs):
 
     A thread runs this over its share of the ants; each ant's tour depends on its seed alone.
     """
-    dist, nn, symmetric = graph
+    dist, nn, nn_in, symmetric = graph
     n = dist.shape[0]
     visited = np.zeros(n, np.uint8)
     pos = np.empty(n, np.int64)
@@ -527,7 +534,7 @@ def run_ants(graph, trails, rule, seeds, tours, costs):
     for a in range(tours.shape[0]):
         construct_tour(graph, trails, rule, seeds[a], tours[a], visited)
         if rule.local_search:
-            costs[a] = local_search(dist, nn, tours[a], pos, dlb, tmp, symmetric,
+            costs[a] = local_search(dist, nn, nn_in, tours[a], pos, dlb, tmp, symmetric,
                                     rule.max_segment, rule.exchange)
         else:
             costs[a] = tour_cost(dist, tours[a])

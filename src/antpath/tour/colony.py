@@ -65,12 +65,13 @@ def symmetric_equivalent(dist: np.ndarray, *, rel_tol: float = 1e-9) -> np.ndarr
     return (dist + dist.T) / 2.0
 
 
-def candidate_lists(dist: np.ndarray, size: int) -> np.ndarray:
-    """Each node's ``size`` nearest others (by ``dist[a, c] + dist[c, a]``), nearest first."""
+def candidate_lists(dist: np.ndarray, size: int, *, by: str = "both") -> np.ndarray:
+    """Each node's ``size`` nearest others, nearest first: by ``dist[a, c] + dist[c, a]``
+    (``by="both"``), by the leg from it ``dist[a, c]`` (``"from"``) or by the leg to it
+    ``dist[c, a]`` (``"to"``)."""
     n = dist.shape[0]
     size = max(1, min(size, n - 1))
-    sym = dist + dist.T
-    key = sym.copy()
+    key = {"both": dist + dist.T, "from": dist, "to": dist.T}[by].astype(float)
     np.fill_diagonal(key, np.inf)
     nn = np.argsort(key, axis=1, kind="stable")[:, :size]
     return np.ascontiguousarray(nn, dtype=np.int64)
@@ -233,8 +234,13 @@ class TourColony:
         visibility, the pheromone at its start (tau_max of the nearest-neighbour tour with
         bounds), the ants' rule, their arrays and their thread pace."""
         n = d.shape[0]
-        graph = _kernels.Graph(d, candidate_lists(d, self.candidates),
-                               bool(np.array_equal(d, d.T)))
+        symmetric = bool(np.array_equal(d, d.T))
+        if symmetric:
+            nn = nn_in = candidate_lists(d, self.candidates)
+        else:  # an ant and the moves add legs from a city, Or-opt legs into it too
+            nn = candidate_lists(d, self.candidates, by="from")
+            nn_in = candidate_lists(d, self.candidates, by="to")
+        graph = _kernels.Graph(d, nn, nn_in, symmetric)
         tr, gu, bounds, lu = self.transition, self.global_update, self.bounds, self.local_update
         scale = float(np.mean(d[d > 0])) if np.any(d > 0) else 1.0
         eta_pow = (1.0 / np.maximum(d, 1e-9 * scale)) ** tr.beta
@@ -290,7 +296,8 @@ class TourColony:
         ib = int(np.argmin(run.costs))
         if self.local_search and self.improve == "iteration_best":
             g = run.graph
-            run.costs[ib] = _kernels.local_search(g.dist, g.nn, run.tours[ib], *run.workspace,
+            run.costs[ib] = _kernels.local_search(g.dist, g.nn, g.nn_in, run.tours[ib],
+                                                  *run.workspace,
                                                   g.symmetric, self.max_segment,
                                                   self.exchange)
         run.pace.measured(time.perf_counter() - t_it, 1, threads)
