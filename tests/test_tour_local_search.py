@@ -17,7 +17,7 @@ import pytest
 from antpath import CostModel, Space, VoxelGrid, _kernels
 from antpath.errors import InvalidParameterError
 from antpath.tour import TOUR_PRESETS, TourColony, leg_matrix
-from antpath.tour.colony import candidate_lists, symmetric_equivalent
+from antpath.tour.colony import candidate_lists, symmetric_equivalent, without_potential
 from antpath.tour.heldkarp import held_karp
 
 #: a move of the brute force must gain more than this to count (the kernel's own tolerance
@@ -177,6 +177,19 @@ def test_candidate_lists_from_and_to_a_city():
     assert candidate_lists(d, 2, by="from").tolist() == [[1, 3], [2, 3], [0, 3], [2, 0]]
     assert candidate_lists(d, 2, by="to").tolist() == [[3, 2], [0, 2], [3, 1], [2, 0]]
     assert candidate_lists(d, 2).tolist() == [[3, 1], [2, 0], [3, 1], [2, 0]]
+
+
+def test_taking_out_the_potential_keeps_every_closed_tour_s_cost():
+    rng = np.random.default_rng(11)
+    d = random_matrix(rng, 9, False)
+    z = rng.uniform(0, 50, 9)
+    tilted = d + d.T + (z[None, :] - z[:, None])  # symmetric plus a potential difference
+    r = without_potential(tilted)
+    assert np.allclose(r, r.T, atol=1e-9) and np.allclose(r, d + d.T, atol=1e-9)
+    r = without_potential(d)
+    for _ in range(10):
+        t = rng.permutation(9).tolist()
+        assert cost(r, t) == pytest.approx(cost(d, t), rel=1e-12)
 
 
 def test_a_climb_leg_matrix_is_a_symmetric_tsp_in_disguise():

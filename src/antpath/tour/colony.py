@@ -65,6 +65,17 @@ def symmetric_equivalent(dist: np.ndarray, *, rel_tol: float = 1e-9) -> np.ndarr
     return (dist + dist.T) / 2.0
 
 
+def without_potential(dist: np.ndarray) -> np.ndarray:
+    """``dist[a, b] - (p[b] - p[a])`` for the potential ``p[b]`` = the median over ``a`` of
+    ``(dist[a, b] - dist[b, a]) / 2``: every closed tour costs the same on it, and it is as
+    near to symmetric as that potential makes it (exactly, when the asymmetry is a
+    potential difference; the median keeps a dummy node's row from tilting the rest).
+    What the candidate lists of an asymmetric matrix are sorted by: under the climb
+    weight the legs *from* a city are cheapest downhill, whatever is near."""
+    p = np.median((dist - dist.T) / 2.0, axis=0)
+    return dist - (p[None, :] - p[:, None])
+
+
 def candidate_lists(dist: np.ndarray, size: int, *, by: str = "both") -> np.ndarray:
     """Each node's ``size`` nearest others, nearest first: by ``dist[a, c] + dist[c, a]``
     (``by="both"``), by the leg from it ``dist[a, c]`` (``"from"``) or by the leg to it
@@ -238,8 +249,9 @@ class TourColony:
         if symmetric:
             nn = nn_in = candidate_lists(d, self.candidates)
         else:  # an ant and the moves add legs from a city, Or-opt legs into it too
-            nn = candidate_lists(d, self.candidates, by="from")
-            nn_in = candidate_lists(d, self.candidates, by="to")
+            reduced = without_potential(d)
+            nn = candidate_lists(reduced, self.candidates, by="from")
+            nn_in = candidate_lists(reduced, self.candidates, by="to")
         graph = _kernels.Graph(d, nn, nn_in, symmetric)
         tr, gu, bounds, lu = self.transition, self.global_update, self.bounds, self.local_update
         scale = float(np.mean(d[d > 0])) if np.any(d > 0) else 1.0
