@@ -40,7 +40,7 @@ from .heldkarp import cost_matrix, held_karp
 from .ordering import Ordering
 
 __all__ = ["MAX_WORKERS", "TourColony", "TOUR_PRESETS", "candidate_lists", "default_workers",
-           "symmetric_equivalent"]
+           "symmetric_equivalent", "without_potential"]
 
 
 def symmetric_equivalent(dist: np.ndarray, *, rel_tol: float = 1e-9) -> np.ndarray | None:
