@@ -378,7 +378,20 @@ def quality_table(maps, n, instances, seed):
     return rows
 
 
-def main() -> None:
+def order_tables(a) -> None:
+    """The ordering on its own: TSPLIB (``--tsplib``), ``--atsp-dir`` and ``--tmat``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        if a.tsplib:
+            paths = sorted(TSPLIB.glob("*.tsp")) + sorted(TSPLIB.glob("*.atsp"))
+        if a.atsp_dir:
+            paths += sorted(a.atsp_dir.glob("*.atsp"))
+        paths += tmat_instances(tmp, [int(v) for v in a.tmat.split(",") if v])
+        if paths:
+            tsplib_report(paths, a.seeds, a.ortools_limit, a.cap)
+
+
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--child", nargs=5, help=argparse.SUPPRESS)
     ap.add_argument("--order-child", nargs=3, help=argparse.SUPPRESS)
@@ -399,7 +412,11 @@ def main() -> None:
                     help="instances per map for candidates vs the full matrix (0: none)")
     ap.add_argument("--quick", action="store_true",
                     help="2 s peers, 10 and 30 waypoints, 4 quality instances")
-    a = ap.parse_args()
+    return ap.parse_args()
+
+
+def main() -> None:
+    a = parse_args()
     if a.child:
         m, n, strategy, draw, out = a.child
         child(Path(m), int(n), strategy, int(draw), out)
@@ -417,15 +434,7 @@ def main() -> None:
           f"antpath {info['antpath_commit']}; threads {os.cpu_count()}")
     print(f"load before: {load()}; antpath checkouts, in turns: "
           f"{', '.join(source_name(s) for s in SOURCES)}")
-    with tempfile.TemporaryDirectory() as tmp:
-        paths = []
-        if a.tsplib:
-            paths = sorted(TSPLIB.glob("*.tsp")) + sorted(TSPLIB.glob("*.atsp"))
-        if a.atsp_dir:
-            paths += sorted(a.atsp_dir.glob("*.atsp"))
-        paths += tmat_instances(tmp, [int(v) for v in a.tmat.split(",") if v])
-        if paths:
-            tsplib_report(paths, a.seeds, a.ortools_limit, a.cap)
+    order_tables(a)
     counts = [int(c) for c in a.counts.split(",") if c]
     maps = [(MOVINGAI / f"{m}.3dmap", counts, not a.auto_only)
             for m in a.maps.split(",") if m]
