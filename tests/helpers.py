@@ -174,3 +174,28 @@ def assert_refused(path, content: bytes, match: str, read=load_map) -> None:
     with pytest.raises(MapFormatError, match=match) as exc:
         read(path)
     assert str(path) in err_line(exc)
+
+
+def interrupt_after(argv, out, *, wait_s: float = 8.0, within_s: float = 3.0) -> None:
+    """Start ``python -m antpath ARGV``, send it Ctrl-C (SIGINT) after ``wait_s`` seconds of
+    work, and check the contract: exit 130 within ``within_s`` seconds (a second in the
+    contract, with slack for a shared machine), one line on stderr, ``out`` not written."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    p = subprocess.Popen([sys.executable, "-m", "antpath", *map(str, argv)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    try:
+        time.sleep(wait_s)   # the map is loaded and the work is running
+        assert p.poll() is None, p.stderr.read()
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+    assert time.monotonic() - sent < within_s
+    assert p.returncode == 130 and err == "antpath: interrupted\n"
+    assert not out.exists()

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from antpath.cli import main
+from helpers import interrupt_after
 
 
 def _map(tmp_path, occ, name="true.npy"):
@@ -105,11 +106,6 @@ def test_ctrl_c_is_exit_130_and_writes_nothing(tmp_path, wall, monkeypatch, caps
 def test_sigint_during_a_long_flight_exits_130_within_a_second(tmp_path):
     """Ctrl-C for real: ``python -m antpath fly`` on a serpentine of 150 corridors (some
     45,000 steps, replanning at each) is interrupted while it flies."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
 
     occ = np.zeros((301, 301, 1), bool)
     for i, y in enumerate(range(1, 300, 2)):     # walls with their gap at alternate ends
@@ -117,16 +113,5 @@ def test_sigint_during_a_long_flight_exits_130_within_a_second(tmp_path):
         occ[300 if i % 2 == 0 else 0, y, 0] = False
     path = _map(tmp_path, occ, "serpentine.npy")
     out = tmp_path / "f.json"
-    p = subprocess.Popen([sys.executable, "-m", "antpath", "fly", path, "--start", "0,0,0",
-                          "--goal", "0,300,0", "--replan", "every-step", "--out", str(out)],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(8.0)   # the map is loaded and the UAV is flying
-    assert p.poll() is None, p.stderr.read()
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
-    # a second in the contract, with slack for a shared machine (as the tour's test)
-    assert time.monotonic() - sent < 3.0
-    assert p.returncode == 130 and err == "antpath: interrupted\n"
-    assert not out.exists()
+    interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,300,0", "--replan",
+                     "every-step", "--out", out], out)

@@ -5,10 +5,6 @@ matrix; the sliced searches are the same searches; a time limit and a stop end t
 from __future__ import annotations
 
 import json
-import os
-import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -35,7 +31,7 @@ from antpath.tour.leg_search import (
 )
 from antpath.tour.legs import STRATEGIES, LegMatrix
 from antpath.tour.order import sequence_cost
-from helpers import run
+from helpers import interrupt_after, run
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "movingai3d"
 needs_complex = pytest.mark.skipif(not (SHARED / "Complex.3dmap").is_file(),
@@ -331,22 +327,11 @@ def test_sigint_during_the_leg_searches_exits_130_within_a_second(tmp_path):
     csv.write_text("\n".join(",".join(map(str, c))
                              for c in free[rng.choice(len(free), 30, replace=False)]) + "\n")
     out = tmp_path / "t.json"
-    p = subprocess.Popen([sys.executable, "-m", "antpath.cli", "tour",
-                          str(SHARED / "Complex.3dmap"), "--waypoints", str(csv), "--legs",
-                          "dijkstra", "--out", str(out), "--quiet"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(8.0)   # the map is loaded and the rows are running
-    assert p.poll() is None, p.stderr.read()
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=30)
     # the contract's second, with slack for a shared machine (at load 7 on 2 cores the
     # exit once took 1.55 s, the searches' own threads competing for the cores); the
-    # the all-pairs legs of old held the exit for 27 s and more, so this still tells them apart
-    assert time.monotonic() - sent < 3.0
-    assert p.returncode == 130 and err == "antpath: interrupted\n"
-    assert not out.exists()
+    # all-pairs legs of old held the exit for 27 s and more, so this still tells them apart
+    interrupt_after(["tour", SHARED / "Complex.3dmap", "--waypoints", csv, "--legs",
+                     "dijkstra", "--out", out, "--quiet"], out)
 
 
 def test_a_tour_figure_on_a_big_grid_with_few_obstacles_draws_their_faces():
