@@ -74,6 +74,14 @@ def _check_positive(name: str, value: float) -> float:
     return v
 
 
+def cell_number(cell, shape) -> int:
+    """Paper cell number g of a cell inside a grid of ``shape`` (1-based, x fastest, then y,
+    then z; paper eq. 2)."""
+    x, y, z = cell
+    nx, ny, _ = shape
+    return int(x) + nx * (int(y) + ny * int(z)) + 1
+
+
 def as_index(cell) -> tuple[int, ...] | None:
     """``cell`` as a tuple of ints, or None if it is not a sequence of whole numbers."""
     if isinstance(cell, str | bytes):
@@ -192,8 +200,7 @@ class VoxelGrid:
         x, y, z = (int(v) for v in cell)
         if not self.contains((x, y, z)):
             raise InvalidProblemError(f"cell {x},{y},{z} is outside the {self._dims()} grid")
-        nx, ny, _ = self.shape
-        return x + nx * (y + ny * z) + 1
+        return cell_number((x, y, z), self.shape)
 
     def number_to_cell(self, number: int) -> tuple[int, int, int]:
         """0-based index of paper cell number g (inverse of :meth:`cell_to_number`)."""

@@ -28,7 +28,7 @@ from . import _kernels
 from ._kernels import MOVES  # the 26 unit moves (dx, dy, dz), one order for every planner
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
-from .grid import VoxelGrid, as_index
+from .grid import VoxelGrid, as_index, cell_number
 
 __all__ = ["Space", "CORNER_RULES", "MOVES", "SearchArrays"]
 
@@ -211,9 +211,9 @@ class Space:
                 f"grid (valid x 0..{shape[0] - 1}, y 0..{shape[1] - 1}, "
                 f"z 0..{shape[2] - 1})")
         if self.blocked[self.to_flat(c)]:
-            number = 1 + c[0] + c[1] * shape[0] + c[2] * shape[0] * shape[1]  # formulas 1-2
             raise InvalidProblemError(
-                f"{what} {c[0]},{c[1]},{c[2]} (cell number {number}) is inside an obstacle")
+                f"{what} {c[0]},{c[1]},{c[2]} (cell number {cell_number(c, shape)}) is "
+                f"inside an obstacle")
         return c  # type: ignore[return-value]
 
     def is_legal_move(self, a, b) -> bool:

@@ -12,15 +12,12 @@ import sys
 from ..errors import InvalidParameterError
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
+from ..mission.targets import check_outputs
 from ..viz.fly_plots import FLY_FIGURES
-from ..viz.style import DEFAULT_FIGURE_FORMATS, figure_files
+from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     Given,
     add_problem_arguments,
-    check_distinct_targets,
-    check_folder_apart,
-    check_output_folder,
-    check_output_path,
     figure_formats,
     nonneg_int,
     positive_float,
@@ -66,19 +63,6 @@ def add_parser(sub) -> None:
     add_map_options(p)
 
 
-def _check_targets(args) -> None:
-    outputs = {"--out": args.out, "--html": args.html, "--plot": args.plot}
-    check_distinct_targets(outputs, {"MAP": args.map, "--known": args.known,
-                                     "--events": args.events})
-    if args.plot:
-        check_folder_apart("--plot", args.plot, figure_files(FLY_FIGURES, args.plot_formats),
-                           {"--out": args.out, "--html": args.html})
-        check_output_folder(args.plot)
-    for path in (args.out, args.html):
-        if path and path != "-":
-            check_output_path(path)
-
-
 def flight_inputs(args) -> dict:
     """The keyword arguments of :func:`antpath.fly.fly` from the command line: the true
     map, the query, the prior, the events, the sensor and the rules."""
@@ -108,7 +92,9 @@ def run(args) -> bool:
     """Run ``antpath fly``; returns whether the UAV reached the goal."""
     from ..fly import fly
     from ..result import to_json
-    _check_targets(args)
+    check_outputs({"MAP": args.map, "--known": args.known, "--events": args.events},
+                  FLY_FIGURES, out=args.out, html=args.html, plot=args.plot,
+                  figure_formats=args.plot_formats)
     human = sys.stderr if args.out == "-" else sys.stdout
     inputs = flight_inputs(args)
     flight = fly(**inputs)

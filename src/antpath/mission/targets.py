@@ -18,7 +18,7 @@ from ..io.atomic import check_writable_folder, is_stream
 from ..viz.style import figure_files
 
 __all__ = ["check_distinct_targets", "check_folder_apart", "check_output_folder",
-           "check_output_path", "check_targets"]
+           "check_output_path", "check_outputs", "check_targets"]
 
 
 def _check_creatable(p: Path) -> None:
@@ -52,24 +52,31 @@ def check_output_path(path) -> None:
 
 def check_targets(options, inputs: dict, figures: Sequence[str] = ()) -> None:
     """The record, export, figure folder and view of a mission (``options``: a
-    :class:`~antpath.mission.MissionOptions`): each can be written, no two name one file,
-    none is one of ``inputs`` (option -> path), none is a file the figure folder receives
-    (``figures``: their names without the format)."""
+    :class:`~antpath.mission.MissionOptions`): see :func:`check_outputs`."""
     o = options
-    check_distinct_targets({"--out": o.out, "--export": o.export, "--plot": o.plot,
-                            "--html": o.html}, inputs)
-    if o.plot:
-        check_folder_apart("--plot", o.plot, figure_files(figures, o.figure_formats),
-                           {"--out": o.out, "--export": o.export, "--html": o.html})
-    if o.out and o.out != "-":
-        check_output_path(o.out)
-    if o.export:
-        check_export_target(o.export, o.home)
-        check_output_path(o.export)
-    if o.plot:
-        check_output_folder(o.plot)
-    if o.html:
-        check_output_path(o.html)
+    check_outputs(inputs, figures, out=o.out, export=o.export, home=o.home, plot=o.plot,
+                  figure_formats=o.figure_formats, html=o.html)
+
+
+def check_outputs(inputs: dict, figures: Sequence[str] = (), *, out=None, export=None,
+                  home=None, plot=None, figure_formats=(), html=None) -> None:
+    """A command's outputs, before any work: each can be written, no two name one file,
+    none is one of ``inputs`` (option -> path), none is a file the figure folder ``plot``
+    receives (``figures``: their names without the format)."""
+    check_distinct_targets({"--out": out, "--export": export, "--plot": plot,
+                            "--html": html}, inputs)
+    if plot:
+        check_folder_apart("--plot", plot, figure_files(figures, figure_formats),
+                           {"--out": out, "--export": export, "--html": html})
+    if out and out != "-":
+        check_output_path(out)
+    if export:
+        check_export_target(export, home)
+        check_output_path(export)
+    if plot:
+        check_output_folder(plot)
+    if html:
+        check_output_path(html)
 
 
 def check_output_folder(path) -> None:
