@@ -51,7 +51,8 @@ class SearchArrays(threading.local):
 
     The kernel leaves ``state`` all zero again, so the next query can start at once; reusing
     the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
-    the search itself (Complex, 4 queries: 16 ms kept against 36-70 ms fresh).  Maps under
+    the search itself (Complex, 4 queries: 22-29 ms kept against 37-51 ms fresh,
+    ``benchmarks/space.py``).  Maps under
     ``MIN_CELLS`` get fresh arrays (cheap there); the kept set follows the last big map.
     """
 
@@ -159,9 +160,9 @@ class Space:
     @property
     def grid(self) -> VoxelGrid:
         """The map as it is now: the grid the space was built on until an :meth:`update`
-        changes a cell, then a new grid of the changed map, made when first asked for (16 ms
-        on Moving AI Complex's 7.8 M cells: hot paths read :attr:`shape`, :attr:`cell_size`
-        and ``blocked`` instead)."""
+        changes a cell, then a new grid of the changed map, made when first asked for (3.2-3.6
+        ms on Moving AI Complex's 7.8 M cells, ``benchmarks/space.py``: hot paths read
+        :attr:`shape`, :attr:`cell_size` and ``blocked`` instead)."""
         if self._grid is None:
             interior = self.blocked.reshape(self.padded_shape, order="F")[1:-1, 1:-1, 1:-1]
             cell_size, origin, name = self._placement

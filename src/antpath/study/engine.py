@@ -327,11 +327,12 @@ class DaskExecutor:
 
     def abort(self) -> None:
         """Stop at once.  A LocalCluster's worker processes are killed first: their tasks
-        are lost anyway, and a graceful close waits for busy workers (Ctrl-C took 3.8-4.9 s
-        to exit, 0.4-0.7 s with the kill; each nanny is told first, so it starts no new
-        worker).  Then closing the client releases every future it holds.  Dask says
-        nothing more: the in-process scheduler logged a "Couldn't gather keys" error for the
-        batch it was collecting in about 1 of 7 interrupts, a second line after ours."""
+        are lost anyway, and a graceful close waits for busy workers (Ctrl-C mid-task took
+        4.16-4.25 s to exit, 0.15-0.21 s with the kill: ``benchmarks/interrupt.py``); each
+        nanny is told first, so it starts no new worker.  Then closing the client releases
+        every future it holds.  Dask says nothing more: its in-process scheduler could log a
+        "Couldn't gather keys" error for the batch it was collecting, a second line after
+        ours."""
         import logging
 
         for name in [n for n in logging.Logger.manager.loggerDict if n.startswith("distributed")]:
