@@ -26,12 +26,16 @@ import os
 import numpy as np
 
 # How numba's threads wait, chosen on measurement (docs/architecture.md, "Threads"): with
-# OpenMP's default active wait a thread that finished its ants spins on a core, which on a
-# busy machine is the core the thread it waits for needs (issue 16 measured lab runs 150x
-# slower with one other program running).  A passive wait sleeps instead.  Both settings
-# must be in place before numba starts its thread pool, so they are made here, on the way
-# to any kernel; a value the user set wins.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+# OpenMP's default wait a thread that finished its ants spins on a core for up to 300,000
+# turns, which on a busy machine is the core the thread it waits for needs (lab runs 150x
+# slower with one other program running).  A thread that sleeps at once (a passive wait)
+# must be woken at every iteration, which on an idle machine cost Complex a fifth of its
+# two-thread gain.  So a thread spins 3,000 turns (about 0.1 ms, a colony iteration's
+# serial step) and then sleeps.  These settings must be in place before numba starts its
+# thread pool, so they are made here, on the way to any kernel; a value the user set wins
+# (an OMP_WAIT_POLICY of the user's keeps libgomp's own spin for that policy).
+if "OMP_WAIT_POLICY" not in os.environ:
+    os.environ.setdefault("GOMP_SPINCOUNT", "3000")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 
 #: The 26 unit moves (dx, dy, dz), in the one order every planner and kernel shares (move
