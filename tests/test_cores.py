@@ -24,9 +24,28 @@ def test_usable_cores_follow_the_affinity_and_the_quota(monkeypatch):
     (0.0, 2, 2), (3.0, 2, 1),
 ])
 def test_free_cores_leave_what_others_use(monkeypatch, others, limit, free):
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
     monkeypatch.setattr(cores, "usable_cores", lambda: 4)
     monkeypatch.setattr(cores, "others_running", lambda: others)
     assert cores.free_cores(limit) == free
+
+
+@pytest.mark.parametrize("value, cap, free", [
+    ("1", 1, 1), ("3", 3, 3), ("16", 16, 4), ("0", None, 4), ("two", None, 4),
+])
+def test_numba_num_threads_caps_every_threaded_part(monkeypatch, value, cap, free):
+    monkeypatch.setenv("NUMBA_NUM_THREADS", value)
+    monkeypatch.setattr(cores, "usable_cores", lambda: 4)
+    monkeypatch.setattr(cores, "others_running", lambda: 0.0)
+    assert cores.thread_cap() == cap
+    assert cores.free_cores() == free
+
+
+def test_one_numba_thread_means_one_leg_thread(monkeypatch):
+    from antpath.tour.colony import default_workers
+    monkeypatch.setattr(cores, "others_running", lambda: 0.0)
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
+    assert default_workers() == 1
 
 
 def test_the_runnable_count_is_read_from_proc_loadavg_less_the_caller(monkeypatch, tmp_path):

@@ -27,7 +27,8 @@ import os
 import time
 from pathlib import Path
 
-__all__ = ["SAMPLE_EVERY_S", "Pace", "free_cores", "others_running", "usable_cores"]
+__all__ = ["SAMPLE_EVERY_S", "Pace", "free_cores", "others_running", "thread_cap",
+           "usable_cores"]
 
 #: how often a :class:`Pace` looks at the machine's load: reading it costs tens of
 #: ``/proc`` files' worth of system calls, and a colony with a callback makes a compiled call
@@ -64,6 +65,18 @@ def usable_cores() -> int:
     if quota < n:
         n = max(1, math.ceil(quota))
     return max(1, n)
+
+
+def thread_cap() -> int | None:
+    """The threads a process of antpath may run its work on, as the user capped them with
+    ``NUMBA_NUM_THREADS`` (numba's own knob, which caps the colony's compiled threads), or
+    ``None``.  antpath's Python threads (a tour's legs and its ants) keep to the same cap,
+    so that ``NUMBA_NUM_THREADS=1`` means one thread for every part of a run."""
+    try:
+        n = int(os.environ["NUMBA_NUM_THREADS"])
+    except (KeyError, ValueError):
+        return None
+    return n if n >= 1 else None
 
 
 def _running_here() -> int:
@@ -107,8 +120,9 @@ def others_running() -> float:
 def free_cores(limit: int | None = None, *, others: float | None = None,
                usable: int | None = None) -> int:
     """The usable cores not taken by other programs now, counting the caller's own; at least
-    1 and at most ``limit`` (when given).  ``others`` and ``usable``: the other programs'
-    running tasks and :func:`usable_cores`, when the caller has them already.
+    1, at most ``limit`` (when given) and at most :func:`thread_cap`.  ``others`` and
+    ``usable``: the other programs' running tasks and :func:`usable_cores`, when the caller
+    has them already.
 
     With 2 usable cores: 2 on an idle machine, 1 with one other busy program, 1 with two.
     """
@@ -119,6 +133,9 @@ def free_cores(limit: int | None = None, *, others: float | None = None,
     n = usable - math.floor(others)
     if limit is not None:
         n = min(n, int(limit))
+    cap = thread_cap()
+    if cap is not None:
+        n = min(n, cap)
     return max(1, n)
 
 

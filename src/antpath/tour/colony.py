@@ -34,7 +34,7 @@ import numpy as np
 
 from .. import _kernels
 from ..colony.rules import GlobalUpdate, LocalUpdate, MaxMinBounds, StopRule, Transition
-from ..cores import Pace, free_cores, usable_cores
+from ..cores import Pace, free_cores, thread_cap, usable_cores
 from ..errors import InvalidParameterError
 from .heldkarp import cost_matrix, held_karp
 from .ordering import Ordering
@@ -276,7 +276,7 @@ class TourColony:
         # the ants of an iteration on the threads that pay (one with a local update, which
         # makes later ants see earlier ones); ``workers`` fixes the count
         limit = min(MAX_WORKERS if self.workers is None else self.workers, usable_cores(),
-                    self.ants)
+                    thread_cap() or MAX_WORKERS, self.ants)
         pace = Pace(PARALLEL_MIN_S, lambda: limit,
                     fixed=1 if xi > 0 else None if self.workers is None else self.workers)
         return _OrderRun(graph=graph, rule=rule, eta_pow=eta_pow, tau=tau, tau_min=tau_min,
