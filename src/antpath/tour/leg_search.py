@@ -59,6 +59,22 @@ class _Workspace:
         self.g = np.empty(n, np.float64)
 
 
+def _borrow(space: Space) -> _Workspace:
+    """A workspace from the space's pool, or a new one.  The pool keeps them between calls
+    (every search leaves ``state`` all zero): fresh arrays of a big map cost a page fault
+    per page a search touches, which on Complex was a third of a leg matrix's time."""
+    pool = space.derived("leg-workspaces", list)
+    try:
+        return pool.pop()  # list.pop is atomic: threads may borrow at once
+    except IndexError:
+        return _Workspace(space.blocked.shape[0])
+
+
+def _give_back(space: Space, ws: _Workspace) -> None:
+    if ws.state.shape[0] == space.blocked.shape[0]:
+        space.derived("leg-workspaces", list).append(ws)
+
+
 def octile_bounds(space: Space, flat_a, flat_b) -> np.ndarray:
     """The consistent lower bound on W from flat cells ``flat_a`` to ``flat_b``
     (broadcast): the octile distance in 26 moves plus the climb it must make -- the bound
@@ -158,6 +174,17 @@ def run_jobs(space: Space, jobs: Sequence[Job], *, workers: int,
     return queue.results, int(queue.expanded)
 
 
+def longest_first(space: Space, jobs: Sequence[Job]) -> list[int]:
+    """The order in which threads claim ``jobs``: the farthest first (by the lower bound
+    from the source to its first target, ties in job order), so that no thread is left
+    with a long search when the others have nothing more to take."""
+    if len(jobs) < 2:
+        return list(range(len(jobs)))
+    sources = np.fromiter((j.source for j in jobs), np.int64, len(jobs))
+    firsts = np.fromiter((j.targets[0] for j in jobs), np.int64, len(jobs))
+    return np.argsort(-octile_bounds(space, sources, firsts), kind="stable").tolist()
+
+
 class _Queue:
     """The jobs of one :func:`run_jobs` call, claimed one at a time by its threads
     (:meth:`work`), with what they share: the results, the count of expansions, the stop
@@ -171,6 +198,7 @@ class _Queue:
         self.stop = threading.Event()
         self.next, self.expanded, self.late = 0, 0, False
         self.errors: list[BaseException] = []
+        self.order = longest_first(space, jobs)
 
     def should_stop(self) -> bool:
         """Whether the searches stop now: a stop was asked, or the deadline passed."""
@@ -184,28 +212,36 @@ class _Queue:
 
     def work(self) -> None:
         """One thread's share: the next unclaimed job until none is left or a stop is
-        asked (a failed job asks for one, after keeping its error)."""
-        ws = None
-        while True:
-            with self.lock:
-                i = self.next
-                self.next += 1
-            if i >= len(self.jobs) or self.should_stop():
-                return
-            if ws is None:
-                ws = _Workspace(self.space.blocked.shape[0])
-            try:
-                out, expanded = _search(self.space, self.jobs[i], ws, self.should_stop)
-            except _Stopped:
-                return
-            except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
-                self.errors.append(exc)
-                self.stop.set()
-                return
-            self.results[i] = out
-            with self.lock:
-                self.expanded += expanded
-            if self.stop_when is not None and self.stop_when(i, out):
-                self.stop.set()
-            if self.progress is not None:
-                self.progress(1)
+        asked (a failed job asks for one, after keeping its error).  The thread's arrays
+        are borrowed from the space's pool and given back when it is done."""
+        ws = _borrow(self.space)
+        try:
+            while self._one(ws):
+                pass
+        finally:
+            _give_back(self.space, ws)
+
+    def _one(self, ws: _Workspace) -> bool:
+        """Claim and run the next job on ``ws``; False when there is nothing left to do."""
+        with self.lock:
+            k = self.next
+            self.next += 1
+        if k >= len(self.jobs) or self.should_stop():
+            return False
+        i = self.order[k]
+        try:
+            out, expanded = _search(self.space, self.jobs[i], ws, self.should_stop)
+        except _Stopped:
+            return False
+        except BaseException as exc:  # noqa: BLE001 - re-raised by the caller
+            self.errors.append(exc)
+            self.stop.set()
+            return False
+        self.results[i] = out
+        with self.lock:
+            self.expanded += expanded
+        if self.stop_when is not None and self.stop_when(i, out):
+            self.stop.set()
+        if self.progress is not None:
+            self.progress(1)
+        return True
