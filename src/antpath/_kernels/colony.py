@@ -558,6 +558,57 @@ def clamp(rows, nrows, tau_min, tau_max):
                 rows[r, d] = tau_max
 
 
+@njit(cache=True, inline="always")
+def _clamped(t, tau_min, tau_max):
+    if t < tau_min:
+        return tau_min
+    if t > tau_max:
+        return tau_max
+    return t
+
+
+@njit(cache=True)
+def _one_tour_update(pheromone, depositors, move_costs, persistence, model, q, tau_min,
+                     tau_max):
+    """:func:`global_update` of a bounded run whose one depositor is a simple path (the
+    iteration-best or best-so-far tour), in one pass over the store instead of two: every
+    stored edge evaporated and clamped at once (a flat loop the compiler vectorises), then
+    the tour's edges set to the clamp of their evaporated value plus the deposit.  The same
+    operations on the same numbers as evaporate, deposit, clamp.  Returns the store, or
+    ``None`` when the tour crosses an edge twice (the caller then takes the general way)."""
+    cells, dirs, offsets, _, costs = depositors
+    a, b = offsets[0], offsets[1]
+    n = max(b - a - 1, 0)
+    for i in range(a, b - 1):  # rows first: a new row holds the background, evaporated below
+        pheromone, _ = ensure_row(pheromone, cells[i])
+    index, row_cells, rows, nrows, background = pheromone
+    at = np.empty(n, np.int64)
+    before = np.empty(n, np.float64)
+    for i in range(n):
+        r = row_of(pheromone, cells[a + i])
+        d = dirs[a + i]
+        if rows[r, d] < 0.0:  # crossed before: undo the marks
+            for j in range(i):
+                rows[at[j] // 26, at[j] % 26] = before[j]
+            return False, pheromone
+        at[i], before[i] = 26 * r + d, rows[r, d]
+        rows[r, d] = -1.0  # pheromone is never negative: marks an edge of this tour
+    flat = rows.reshape(-1)
+    for i in range(26 * nrows):
+        flat[i] = _clamped(flat[i] * persistence, tau_min, tau_max)
+    cost = costs[0]
+    for i in range(n):
+        if model == 0:
+            share = q / cost
+        elif model == 1:
+            share = q / move_costs[at[i] % 26]
+        else:
+            share = q
+        flat[at[i]] = _clamped(before[i] * persistence + share, tau_min, tau_max)
+    return True, Pheromone(index, row_cells, rows, nrows,
+                           _clamped(background * persistence, tau_min, tau_max))
+
+
 @njit(cache=True)
 def global_update(pheromone, depositors, move_costs, persistence, model, q, bounded, tau_min,
                   tau_max):
@@ -567,8 +618,14 @@ def global_update(pheromone, depositors, move_costs, persistence, model, q, boun
     ``persistence``), then adds the share of each tour of ``depositors`` (a :class:`Tours`;
     an empty range deposits nothing) by ``model`` as in :func:`deposit`.  With ``bounded``
     every value, the background included, is then clamped to ``[tau_min, tau_max]``.
-    Returns the pheromone store.
+    Returns the pheromone store.  A bounded run with one depositing tour takes
+    :func:`_one_tour_update`, the same numbers in one pass over the store.
     """
+    if bounded and depositors.offsets.shape[0] == 2 and tau_min <= tau_max:
+        done, pheromone = _one_tour_update(pheromone, depositors, move_costs, persistence,
+                                           model, q, tau_min, tau_max)
+        if done:
+            return pheromone
     index, row_cells, rows, nrows, background = pheromone
     evaporate(rows, nrows, persistence)
     pheromone = Pheromone(index, row_cells, rows, nrows, background * persistence)
