@@ -14,14 +14,15 @@ Cases (each warmed up first, untimed):
   ``guided``, ``paper_ls``, ``--seeds`` seeds each;
 - Moving AI ``Complex``: ``--scenarios`` scenarios spread over its ``.3dscen`` (k = 1,
   strict), presets ``paper``, ``guided``, ``paper_ls``, 2 seeds each;
-- the large work, where threads must pay on an idle machine: ``DA1`` ``paper`` queries
-  (when the map is present) and a tour's leg matrix on Complex (``--waypoints`` random free
-  waypoints, every run the same ones; the legs' ``auto`` strategy).
+- the large work, where threads must pay on an idle machine: Complex ``paper``, ``DA1``
+  ``paper`` queries (when the map is present) and a tour's leg matrix on Complex
+  (``--waypoints`` random free waypoints, every run the same ones; the legs' ``auto``
+  strategy).  ``NUMBA_NUM_THREADS=1`` caps the legs' threads too (:mod:`antpath.cores`).
 
-``--variants omp-active,workqueue`` adds the other ways of running the threads that were
-measured when choosing (OpenMP's own active wait, numba's workqueue layer), each in a pass
-of its own against a one-thread process (an active wait keeps spinning between runs, so
-it loads the one-thread process beside it too).
+``--variants omp-passive,omp-active,omp-spin,workqueue`` adds the other ways of running the
+threads that were measured when choosing (OpenMP's passive and active waits, a longer spin,
+numba's workqueue layer), each in a pass of its own against a one-thread process (an
+active wait keeps spinning between runs, so it loads the one-thread process beside it too).
 
 Targets (issue 16), default against one thread under every load: median <= 1.1x and
 p90 <= 1.25x on lab and Complex; on an idle machine the large work >= 1.6x faster than
@@ -52,7 +53,9 @@ HERE = Path(__file__).resolve().parent
 SHARED = HERE.parent.parent / "shared" / "benchmarks" / "movingai3d"
 PRESETS = ("paper", "guided", "paper_ls")
 SMALL = ("lab", "complex")   # the cases held to "never a loss"
-LARGE = ("da1", "legs")      # the cases where threads must pay when the machine is idle
+#: the cases where threads must pay when the machine is idle (issue 16: Complex ``paper``,
+#: DA1 queries, a tour's leg matrix)
+LARGE = ("complex:paper", "da1", "legs")
 
 
 # ------------------------------------------------------------------ the child: one process
@@ -141,7 +144,8 @@ class Child:
         cmd = [sys.executable, str(Path(__file__).resolve()), "--child", "serve",
                "--seeds", str(args.seeds), "--scenarios", str(args.scenarios),
                "--waypoints", str(args.waypoints)]
-        self.proc = subprocess.Popen(cmd, env=dict(os.environ, **env_extra), cwd=HERE,
+        env = {k: v for k, v in dict(os.environ, **env_extra).items() if v is not None}
+        self.proc = subprocess.Popen(cmd, env=env, cwd=HERE,
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
 
     def time(self, case: str) -> list[float]:
@@ -166,9 +170,12 @@ def fmt_ms(s: float) -> str:
 
 
 #: other ways to run the threads, for ``--variants`` (each against one thread, like the
-#: default): OpenMP's own active wait, a short spin before sleeping, numba's workqueue layer
-VARIANTS = {"omp-active": {"OMP_WAIT_POLICY": "ACTIVE"},
-            "omp-spin": {"OMP_WAIT_POLICY": "", "GOMP_SPINCOUNT": "20000"},
+#: default, which spins 3,000 turns and then sleeps): OpenMP's passive wait (sleep at once),
+#: its active wait, a longer spin before sleeping, numba's workqueue layer.  ``None``: the
+#: variable is removed from the child's environment.
+VARIANTS = {"omp-passive": {"OMP_WAIT_POLICY": "PASSIVE"},
+            "omp-active": {"OMP_WAIT_POLICY": "ACTIVE"},
+            "omp-spin": {"OMP_WAIT_POLICY": None, "GOMP_SPINCOUNT": "20000"},
             "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"}}
 
 
@@ -227,7 +234,8 @@ def verdict(row, cores: int) -> str:
             misses.append("median > 1.1x")
         if p90 > 1.25:
             misses.append("p90 > 1.25x")
-    if where in LARGE and row["spinners"] == 0 and cores >= 2 and 1 / med < 1.6:
+    large = where in LARGE or row["case"] in LARGE
+    if large and row["spinners"] == 0 and cores >= 2 and 1 / med < 1.6:
         misses.append("speed-up < 1.6x")
     return "; ".join(misses) or "met"
 
