@@ -109,15 +109,14 @@ class RepeatedAStar:
 
     def __init__(self, known: KnownMap):
         self.known = known
-        n = known.blocked.shape[0]
-        self._work = (np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64))
 
     def plan(self, start, changed: np.ndarray) -> Plan:
         t0 = time.perf_counter()
-        k = self.known.cost
+        space = self.known.space
+        # the space's search arrays, as every A* query of the library: on a big map they
+        # are kept for the process, so a flight does not page in fresh map-sized arrays
         flat, cost, expanded = _kernels.best_first_search(
-            self.known.tables(start), self.known.space.cell_size, k.climb_weight,
-            k.climb == "abs", True, *self._work)
+            self.known.tables(start), *space.bound_terms, True, *space.search_arrays())
         seconds = time.perf_counter() - t0
         cost = float(cost) if len(flat) else math.inf
         return Plan(self.known.from_flat(flat).reshape(-1, 3), cost, int(expanded), seconds)
