@@ -10,7 +10,12 @@ corners and climb weight 0 (the benchmark's rules).  The settings:
                newly known obstacle -- the issue's setting;
 ``every-step`` the same, replanning at every step;
 ``outdated``   a prior that is the true map less 10 % of its obstacle voxels (seeded): the
-               UAV knows the map but finds the missing obstacles on the way.
+               UAV knows the map but finds the missing obstacles on the way;
+``doors``      the whole map known (prior = true map) and three doors closing on the way
+               (scripted events): at steps L/4, L/2 and 3L/4 of the take-off optimum (L
+               cells) the free cells within 2 cells (Chebyshev) of the middle of the rest of
+               that optimum become occupied -- a known, cluttered map that changes, where
+               an A* from scratch searches the whole detour at every replan.
 
 Each flight is flown by ``dstar`` and by ``astar`` in turns (the first planner alternates
 from one scenario to the next, and one flight per map is flown first and not counted).
@@ -53,7 +58,7 @@ DEFAULT_SHARED = Path(__file__).resolve().parents[2] / "shared"
 REPO = Path(__file__).resolve().parents[1]
 COST = CostModel(climb_weight=0.0)
 PLANNERS = ("dstar", "astar")
-SETTINGS = ("empty", "every-step", "outdated")
+SETTINGS = ("empty", "every-step", "outdated", "doors")
 BIG = 1000   # a replan expanding more cells than this is a "band" repair
 
 
@@ -67,10 +72,32 @@ def outdated_prior(grid: VoxelGrid, fraction: float = 0.10, seed: int = 0) -> Vo
     return grid.with_occupancy(occ)
 
 
+def door_events(grid: VoxelGrid, start, goal, doors: int = 3, radius: int = 2) -> list:
+    """The ``doors`` setting's events (module text): door ``i`` at step ``i L / (doors +
+    1)`` of the take-off optimum of ``L`` cells, on the free cells within ``radius`` of the
+    middle of the rest of it (never the start or the goal)."""
+    from antpath import Problem
+    from antpath.fly import Event
+    path = AStar().solve(Problem(grid, start, goal, cost=COST, corner="strict")).path
+    n, out = len(path), []
+    axis = np.arange(-radius, radius + 1)
+    cube = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+    for i in range(1, doors + 1):
+        step = i * n // (doors + 1)
+        mid = path[step + (n - step) // 2]
+        cells = mid + cube
+        cells = cells[((cells >= 0) & (cells < grid.shape)).all(axis=1)]
+        for c in cells[~grid.occupancy[tuple(cells.T)]]:
+            if tuple(c) not in (tuple(start), tuple(goal)):
+                out.append(Event(step, tuple(int(v) for v in c), True))
+    return out
+
+
 def flight(grid, scenario, sensor_range: float, planner: str, setting: str, prior):
+    known = {"outdated": prior, "doors": grid}.get(setting)
+    events = door_events(grid, scenario.start, scenario.goal) if setting == "doors" else ()
     return fly(grid, scenario.start, scenario.goal, sensor=Sensor(sensor_range),
-               planner=planner, cost=COST, corner="strict",
-               prior=prior if setting == "outdated" else None,
+               planner=planner, cost=COST, corner="strict", prior=known, events=events,
                replan="every-step" if setting == "every-step" else "on-block")
 
 
