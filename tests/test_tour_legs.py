@@ -19,7 +19,7 @@ from antpath import (
     _kernels,
     validate_path,
 )
-from antpath.tour import leg_matrix, plan_tour
+from antpath.tour import leg_matrix, leg_search, plan_tour
 from antpath.tour.leg_search import (
     Job,
     LegTimeLimit,
@@ -260,6 +260,35 @@ def test_a_deadline_stops_the_searches_between_slices():
     done = []
     results, expanded = run_jobs(base, jobs, workers=2, progress=done.append)
     assert all(r is not None for r in results) and len(done) == 4 and expanded > 0
+
+
+def test_the_threads_arrays_are_kept_clean_between_calls(monkeypatch):
+    """The space keeps each leg thread's arrays for the next call: all zero again after a
+    finished call and after one stopped by its deadline, and they give the same costs as
+    the arrays of a fresh space; a failed search's arrays are not kept."""
+    g = big_open((30, 30, 20))
+    cells = [(0, 0, 0), (29, 29, 19), (0, 29, 0), (29, 0, 19), (15, 15, 10)]
+    kept = Space(g)
+    flat = kept.to_flat(np.array(cells)).reshape(-1)
+    jobs = [Job(int(flat[i]), np.unique(flat[i + 1:]), False) for i in range(4)]
+    with pytest.raises(LegTimeLimit):
+        run_jobs(kept, jobs, workers=2, deadline=time.perf_counter())
+    first, _ = run_jobs(kept, jobs, workers=2)
+    pool = kept.derived("leg-workspaces", list)
+    assert 1 <= len(pool) <= 2 and all(not ws.state.any() for ws in pool)
+    again, _ = run_jobs(kept, jobs, workers=1)
+    fresh, _ = run_jobs(Space(g), jobs, workers=1)
+    for a, b, c in zip(first, again, fresh, strict=True):
+        assert np.array_equal(a, c) and np.array_equal(b, c)
+    before = len(pool)
+
+    def fails(space, job, ws, should_stop):
+        ws.state[job.source] = 1   # a search that stops half done, its arrays dirty
+        raise RuntimeError("boom")
+    monkeypatch.setattr(leg_search, "_search", fails)
+    with pytest.raises(RuntimeError, match="boom"):
+        run_jobs(kept, jobs[:1], workers=1)
+    assert len(pool) == before - 1
 
 
 def test_plan_tour_time_limit_bounds_the_legs_and_progress_counts_them():

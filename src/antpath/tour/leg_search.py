@@ -213,12 +213,12 @@ class _Queue:
     def work(self) -> None:
         """One thread's share: the next unclaimed job until none is left or a stop is
         asked (a failed job asks for one, after keeping its error).  The thread's arrays
-        are borrowed from the space's pool and given back when it is done."""
+        are borrowed from the space's pool and given back when it is done -- unless a
+        search failed, which may have left them dirty."""
         ws = _borrow(self.space)
-        try:
-            while self._one(ws):
-                pass
-        finally:
+        while self._one(ws):
+            pass
+        if not self.errors:
             _give_back(self.space, ws)
 
     def _one(self, ws: _Workspace) -> bool:
