@@ -62,7 +62,34 @@ def test_unreachable_is_exit_1_with_the_path_so_far(tmp_path, capsys):
     assert rec["path"][0] == [0, 1, 0] and len(rec["path"]) > 1
 
 
+@pytest.mark.parametrize("rule, radius", [(None, 2), ("keep", None), ("restart", None)])
+def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monkeypatch,
+                                                            rule, radius):
+    import antpath.fly
+    from antpath.fly import DEFAULT_REPAIR
+    calls = []
+
+    def spy(**kw):
+        calls.append(kw["repair"])
+        return flown(**kw)
+    flown = antpath.fly.fly
+    monkeypatch.setattr("antpath.fly.fly", spy)
+    out = tmp_path / "f.json"
+    given = ["--repair", rule] if rule else []
+    code = main(["fly", wall, "--start", "0,1,0", "--goal", "8,1,0", "--planner", "paper",
+                 "--sensor-range", "2", *given, "--out", str(out), "-q"])
+    colony = json.loads(out.read_text())["params"]["colony"]
+    assert code == 0 and colony["preset"] == "paper"
+    assert colony["repair"] == (rule or DEFAULT_REPAIR.name)
+    assert colony.get("repair_radius") == radius
+    assert calls == [None if rule is None else antpath.fly.repair_rule(rule)]
+
+
 @pytest.mark.parametrize("extra, needle", [
+    (["--repair", "forget"], "argument --repair: invalid choice: 'forget'"),
+    (["--repair", "keep"], "--repair keep: the dstar planner has no pheromone"),
+    (["--planner", "astar", "--repair", "reset"],
+     "--repair reset: the astar planner has no pheromone"),
     (["--sensor-range", "0"], "--sensor-range"),
     (["--sensor-range", "nan"], "--sensor-range"),
     (["--sensor-range", "-2"], "--sensor-range"),

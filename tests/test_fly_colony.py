@@ -156,6 +156,15 @@ def test_colony_flights_remember_and_stay_valid(planner, repair):
     validate_path(Problem(truth.space, tuple(a.path[0]), tuple(a.path[-1])), a.path)
 
 
+@pytest.mark.parametrize("planner", ["dstar", "astar"])
+@pytest.mark.parametrize("kw, given", [({"repair": Keep()}, "--repair keep"),
+                                       ({"colony": {"ants": 5}}, "colony parameters")])
+def test_an_exact_flight_refuses_a_repair_rule_and_colony_parameters(planner, kw, given):
+    with pytest.raises(InvalidParameterError, match=f"{given}: the {planner} planner has "
+                                                    f"no pheromone"):
+        fly(_corridor(), (0, 1, 0), (8, 1, 0), planner=planner, **kw)
+
+
 def test_every_replan_of_a_remembering_colony_is_valid_on_the_known_map():
     """Replayed by hand: after each change the warm plan is checked on the known map as it
     is then, and never enters a cell known occupied."""

@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 
 from ..errors import InvalidParameterError
+from ..fly import DEFAULT_REPAIR, REPAIRS, Reset
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
 from ..mission.targets import check_outputs
@@ -43,7 +44,14 @@ def add_parser(sub) -> None:
                    help="horizontal field of view around the heading, degrees (default 360)")
     p.add_argument("--planner", choices=PLANNERS, default="dstar",
                    help="dstar (D* Lite, default), astar (repeated from scratch), or the "
-                        "colony presets paper / guided (restarted at each replan)")
+                        "colony presets paper / guided (solved again at each replan; see "
+                        "--repair)")
+    p.add_argument("--repair", choices=tuple(REPAIRS),
+                   help=f"what the colony planners keep of their pheromone after a map "
+                        f"change: restart (nothing), reset (all but the cells within "
+                        f"{Reset().radius} cells of a change) or keep (all); default "
+                        f"{DEFAULT_REPAIR.name}; refused for dstar and astar, which have no "
+                        f"pheromone")
     p.add_argument("--replan", choices=("on-block", "every-step"), default="on-block",
                    help="replan when the plan crosses a newly known obstacle (default) or "
                         "at every step")
@@ -67,7 +75,7 @@ def flight_inputs(args) -> dict:
     """The keyword arguments of :func:`antpath.fly.fly` from the command line: the true
     map, the query, the prior, the events, the sensor and the rules."""
     from ..cost import CostModel
-    from ..fly import Sensor, read_events
+    from ..fly import Sensor, read_events, repair_rule
     scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
     start, goal = resolve_endpoints(args, scene)
     prior = None
@@ -85,6 +93,7 @@ def flight_inputs(args) -> dict:
             "planner": args.planner, "replan": args.replan, "events": events,
             "cost": CostModel(climb_weight=args.climb_weight, climb=args.climb),
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
+            "repair": repair_rule(args.repair) if args.repair else None,
             "keep_frames": bool(args.html)}
 
 

@@ -95,12 +95,18 @@ def _percentiles(times) -> dict:
             "max": float(a.max())}
 
 
-def _check(grid, start, goal, prior, planner, replan) -> Problem:
+def _check(grid, start, goal, prior, planner, replan, repair, colony) -> Problem:
     if not isinstance(grid, VoxelGrid):
         raise InvalidParameterError("the true map must be a VoxelGrid")
     if planner not in FLY_PLANNERS:
         raise InvalidParameterError(f"--planner must be one of {', '.join(FLY_PLANNERS)}, "
                                     f"got {planner!r}")
+    if planner not in COLONY_PLANNERS and (repair is not None or colony):
+        given = f"--repair {getattr(repair, 'name', repair)}" if repair is not None \
+            else "colony parameters"
+        raise InvalidParameterError(f"{given}: the {planner} planner has no pheromone; "
+                                    f"repair rules and colony parameters belong to the "
+                                    f"colony planners ({', '.join(COLONY_PLANNERS)})")
     if replan not in REPLAN_RULES:
         raise InvalidParameterError(f"--replan must be one of {', '.join(REPLAN_RULES)}, "
                                     f"got {replan!r}")
@@ -235,7 +241,8 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
         How the planners count cells not known yet.
     planner : {"dstar", "astar", "paper", "guided"}
         D* Lite, A* repeated from scratch, or a colony preset (``colony`` overrides its
-        parameters, ``repair`` says what it keeps between replans).
+        parameters, ``repair`` says what it keeps between replans, default
+        :data:`~antpath.fly.DEFAULT_REPAIR`; both are refused for ``dstar`` and ``astar``).
     replan : {"on-block", "every-step"}
         Replan when the plan crosses a cell now known blocked, or at every step.
     events : list of Event
@@ -254,7 +261,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
     """
     sensor = sensor if sensor is not None else Sensor(8.0)
     cost = cost if cost is not None else CostModel()
-    truth = _check(grid, start, goal, prior, planner, replan)
+    truth = _check(grid, start, goal, prior, planner, replan, repair, colony)
     start, goal = truth.start, truth.goal
     known = KnownMap(grid, start, goal, unknown=unknown, cost=cost, corner=corner,
                      prior=None if prior is None else prior.occupancy)
