@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import sys
 
-from ..errors import InvalidParameterError
 from ..fly import DEFAULT_REPAIR, REPAIRS, Reset
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
@@ -75,18 +74,14 @@ def flight_inputs(args) -> dict:
     """The keyword arguments of :func:`antpath.fly.fly` from the command line: the true
     map, the query, the prior, the events, the sensor and the rules."""
     from ..cost import CostModel
-    from ..fly import Sensor, read_events, repair_rule
+    from ..fly import Sensor, load_prior, read_events, repair_rule
     scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
     start, goal = resolve_endpoints(args, scene)
     prior = None
     if args.known:
-        prior = load_scene(args.known, resolution=args.resolution, unknown=args.unknown).grid
-        g = scene.grid
-        if prior.shape != g.shape or prior.cell_size != g.cell_size:
-            raise InvalidParameterError(
-                f"--known {args.known}: {'x'.join(map(str, prior.shape))} cells of "
-                f"{prior.cell_size:g} m, but MAP {args.map} is "
-                f"{'x'.join(map(str, g.shape))} cells of {g.cell_size:g} m")
+        prior = load_prior(args.known, scene.grid, label=f"--known {args.known}",
+                           what=f"MAP {args.map}", resolution=args.resolution,
+                           unknown=args.unknown)
     events = read_events(args.events, scene.grid.shape, goal=goal) if args.events else []
     return {"grid": scene.grid, "start": start, "goal": goal, "prior": prior,
             "sensor": Sensor(args.sensor_range, args.fov), "unknown": args.unknown,

@@ -20,12 +20,12 @@ from .colony import (
 )
 from .events import Event, read_events
 from .flight import FLY_PLANNERS, REPLAN_RULES, STATUSES, Flight, fly
-from .known import UNKNOWN_RULES, KnownMap
+from .known import UNKNOWN_RULES, KnownMap, check_prior, load_prior
 from .replan import DStarLite, Plan, RepeatedAStar
 from .sensor import Sensor
 
 __all__ = ["DEFAULT_REPAIR", "FLY_PLANNERS", "REPAIRS", "REPLAN_RULES", "STATUSES",
            "UNKNOWN_RULES", "ColonyReplanner", "DStarLite", "Event", "Flight", "Keep",
            "KnownMap", "Plan",
-           "Repair", "RepeatedAStar", "Reset", "Restart", "Sensor", "fly", "read_events",
-           "repair_rule"]
+           "Repair", "RepeatedAStar", "Reset", "Restart", "Sensor", "check_prior", "fly",
+           "load_prior", "read_events", "repair_rule"]

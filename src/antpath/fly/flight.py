@@ -26,7 +26,7 @@ from ..problem import MOVES, Problem
 from ..validate import PathInvalid, validate_path
 from .colony import COLONY_PLANNERS, ColonyReplanner, Repair
 from .events import Event
-from .known import KnownMap
+from .known import KnownMap, check_prior
 from .replan import DStarLite, RepeatedAStar, warm_up
 from .sensor import Sensor
 
@@ -112,11 +112,7 @@ def _check(grid, start, goal, prior, planner, replan, repair, colony) -> Problem
                                     f"got {replan!r}")
     truth = Problem(grid, start, goal)   # start and goal inside the grid, free in the truth
     if prior is not None:
-        if prior.shape != grid.shape or prior.cell_size != grid.cell_size:
-            raise InvalidParameterError(
-                f"--known: the prior map is {'x'.join(map(str, prior.shape))} cells of "
-                f"{prior.cell_size:g} m, the true map {'x'.join(map(str, grid.shape))} of "
-                f"{grid.cell_size:g} m")
+        check_prior(prior, grid, label="--known: the prior map")
         if prior.occupancy[truth.goal]:
             raise InvalidProblemError(f"--known: the goal {','.join(map(str, truth.goal))} "
                                       f"is inside an obstacle of the prior map")

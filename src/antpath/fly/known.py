@@ -6,7 +6,8 @@ unknown ones when ``unknown="occupied"``; it is built once and changed in place 
 :meth:`~antpath.space.Space.update`, so every query (``Problem(known.space, start, goal)``)
 and every kernel table of the flight follows the map as it is learnt.
 :meth:`KnownMap.observe` returns the cells whose state in that space changed, which is what
-an incremental planner needs to hear about.
+an incremental planner needs to hear about.  :func:`load_prior` reads a prior map from a
+file and checks that it is a map of the same cells as the true one.
 """
 
 from __future__ import annotations
@@ -19,10 +20,45 @@ from ..grid import VoxelGrid
 from ..problem import Problem
 from ..space import Space
 
-__all__ = ["KnownMap", "UNKNOWN_RULES", "UNKNOWN", "FREE", "OCCUPIED"]
+__all__ = ["KnownMap", "UNKNOWN_RULES", "UNKNOWN", "FREE", "OCCUPIED", "check_prior",
+           "load_prior"]
 
 UNKNOWN, FREE, OCCUPIED = 0, 1, 2
 UNKNOWN_RULES = ("free", "occupied")
+
+
+def check_prior(prior: VoxelGrid, like: VoxelGrid, *, label: str = "the prior map",
+                what: str = "the true map") -> None:
+    """Refuse a prior map ``prior`` whose shape or cell size differs from the true map
+    ``like``'s; the one-line error says ``label`` is ..., but ``what`` is ...."""
+    if prior.shape != like.shape or prior.cell_size != like.cell_size:
+        raise InvalidParameterError(
+            f"{label} is {'x'.join(map(str, prior.shape))} cells of {prior.cell_size:g} m, "
+            f"but {what} is {'x'.join(map(str, like.shape))} cells of {like.cell_size:g} m")
+
+
+def load_prior(source, like: VoxelGrid, *, label: str | None = None,
+               what: str = "the true map", resolution: float | None = None,
+               unknown: str = "free") -> VoxelGrid:
+    """The prior map in the file ``source`` (any map format, or a built-in scene name, read
+    as :func:`antpath.io.load_scene` reads it with ``resolution`` and ``unknown``), checked
+    by :func:`check_prior` against the true map ``like`` (``label`` defaults to
+    ``source``).  ``antpath fly --known`` and a study's ``prior`` both read it here.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath import VoxelGrid
+    >>> load_prior("lab", VoxelGrid(np.zeros((3, 3, 1), bool)))
+    Traceback (most recent call last):
+    ...
+    antpath.errors.InvalidParameterError: lab is 10x10x5 cells of 1 m, but the true map is ...
+    """
+    from ..io.maps import load_scene
+
+    prior = load_scene(source, resolution=resolution, unknown=unknown).grid
+    check_prior(prior, like, label=str(source) if label is None else label, what=what)
+    return prior
 
 
 class KnownMap:
