@@ -14,7 +14,7 @@ import pytest
 from antpath import CostModel, Problem
 from antpath.cli import main
 from antpath.exact import AStar
-from antpath.fly import Sensor, fly
+from antpath.fly import Sensor, fly, load_prior
 from antpath.io.maps import load_scene
 from antpath.study.run import run_study
 from antpath.study.store import SCHEMA
@@ -111,7 +111,11 @@ def _same(rows):
 def test_flights_reproduce_bit_for_bit_in_this_process_the_pool_and_dask(tmp_path):
     from antpath.study.engine import Inline, ProcessPool, make_executor
 
-    spec = _spec(tmp_path, SPEC.replace('named = ["case1", "case2"]', 'named = ["case1"]'))
+    occ = load_scene("lab").grid.occupancy.copy()
+    occ[tuple(np.argwhere(occ)[::2].T)] = False
+    np.save(tmp_path / "old.npy", occ)      # a prior map file travels to the workers too
+    spec = _spec(tmp_path, SPEC.replace('named = ["case1", "case2"]', 'named = ["case1"]')
+                 + '\n[[flights]]\nplanner = "astar"\nsensor_range = 3\nprior = "old.npy"\n')
     runs = {}
     executors = [("inline", Inline()), ("pool", ProcessPool(2))]
     try:
@@ -134,13 +138,24 @@ def test_flights_reproduce_bit_for_bit_in_this_process_the_pool_and_dask(tmp_pat
     ('planner = "dstar"\nrepair = "keep"', "flights[0]", "is exact"),
     ('planner = "dijkstra"', "flights[0]", "planner must be one of"),
     ("sensor_range = 0", "flights[0]", "sensor range"),
-    ('prior = "maybe"', "flights[0]", "prior must be one of none, true"),
+    ('prior = "maybe"', "flights[0]", "prior must be one of none, true or a map file, "
+                                      "got 'maybe': no file"),
+    ('prior = "flat.npy"', "flights[0]", "flat.npy is 10x10x4 cells of 1 m, but map 'lab' "
+                                         "is 10x10x5 cells of 1 m"),
+    ('prior = "walled.npy"', "flights[0]", "the goal 2,6,1 of scenario 'case1' of map 'lab' "
+                                           "is inside an obstacle of the prior"),
+    ("prior = 3", "flights[0]", "prior must be one of none, true or a map file, got 3"),
     ("altitude = 3", "flights[0]", "unknown key 'altitude'"),
     ("sensor_range = []", "flights[0].sensor_range", "an axis needs at least one value"),
     ('events = "doors.csv"', "flights[0]", "outside the 10x10x5 grid"),
 ])
 def test_flight_spec_errors_name_the_file_and_key(tmp_path, capsys, table, key, message):
     (tmp_path / "doors.csv").write_text("step,x,y,z,state\n2,40,1,0,occupied\n")
+    lab = load_scene("lab").grid
+    np.save(tmp_path / "flat.npy", np.zeros((10, 10, 4), bool))
+    walled = lab.occupancy.copy()
+    walled[load_scene("lab").pairs["case1"][1]] = True
+    np.save(tmp_path / "walled.npy", walled)
     text = SPEC.split("[[flights]]")[0].replace('[[planners]]\nname = "astar"\n', "")
     spec = _spec(tmp_path, text + "[[flights]]\n" + table + "\n")
     code, _, err = _study(capsys, spec, "--out", tmp_path / "o")
@@ -188,3 +203,40 @@ def test_a_part_file_from_before_flights_is_read_with_the_flight_columns_null(tm
     assert table.schema == SCHEMA and table.column("kind").to_pylist() == ["plan", "plan"]
     assert pa.compute.all(pa.compute.is_null(table.column("ratio"))).as_py()
     assert np.all(np.isfinite(table.column("cost").to_numpy()))
+
+
+def test_a_prior_map_file_is_flown_as_fly_known_flies_it_and_names_its_tasks(tmp_path,
+                                                                            capsys):
+    """``prior = "FILE"``: the map known at take-off read as ``antpath fly --known`` reads
+    it (relative to the spec); the rows are the flights flown by hand with that prior; the
+    file's content is in the task ids, so a changed file is flown again."""
+    scene = load_scene("lab")
+    occ = scene.grid.occupancy.copy()
+    occ[tuple(np.argwhere(occ)[::2].T)] = False     # an outdated map: half the obstacles
+    (tmp_path / "maps").mkdir()
+    np.save(tmp_path / "maps" / "old.npy", occ)
+    text = SPEC.split("[[planners]]")[0] + \
+        '[[flights]]\nplanner = "dstar"\nsensor_range = 3\nprior = ["maps/old.npy", "lab"]\n'
+    out = tmp_path / "o"
+    code, _, err = _study(capsys, _spec(tmp_path, text), "--out", out, "--workers", "1")
+    assert code == 0, err
+    rows = _rows(out)
+    assert len(rows) == 4 and all(r["status"] == "solved" for r in rows)
+    for r in rows:
+        given = json.loads(r["setting"])["prior"]
+        prior = load_prior(tmp_path / "maps" / "old.npy" if given != "lab" else "lab",
+                           scene.grid)
+        start, goal = scene.pairs[r["scenario"]]
+        by_hand = fly(scene.grid, start, goal, prior=prior, sensor=Sensor(3.0),
+                      cost=CostModel(climb_weight=1.0))
+        assert r["cost"] == by_hand.cost and r["replans"] == len(by_hand.replans)
+        assert json.loads(r["params"])["prior"] == given
+    truth = [r for r in rows if json.loads(r["setting"])["prior"] == "lab"]
+    assert all(r["ratio"] == 1.0 and r["replans"] == 1 for r in truth)
+    # the same file: nothing to run; its content changed: its two tasks run again
+    code, text_out, _ = _study(capsys, _spec(tmp_path, text), "--out", out, "--workers", "1")
+    assert code == 0 and "(0 run now, 4 from earlier runs)" in text_out
+    occ[:] = False
+    np.save(tmp_path / "maps" / "old.npy", occ)
+    code, text_out, _ = _study(capsys, _spec(tmp_path, text), "--out", out, "--workers", "1")
+    assert code == 0 and "(2 run now, 2 from earlier runs)" in text_out

@@ -291,8 +291,10 @@ class DaskExecutor:
                       for m in maps}
 
     def submit(self, map_key: str, batch: list[Task], keep: bool):
-        return self._client.submit(worker.run_batch, [self._maps[map_key]], batch, keep,
-                                   self._threads, pure=False)
+        # the batch's map and its flights' prior map files, by their futures
+        keys = [map_key, *sorted({t.prior_key for t in batch if t.prior_key} - {map_key})]
+        return self._client.submit(worker.run_batch, [self._maps[k] for k in keys], batch,
+                                   keep, self._threads, pure=False)
 
     def wait(self, futures, timeout: float):
         import distributed

@@ -3,10 +3,14 @@
 A ``[[flights]]`` table is one flight setting, or a grid of them (a list value is an axis,
 as in ``[[planners]]``): ``planner`` (``dstar``, ``astar``, ``paper``, ``guided``),
 ``sensor_range`` (m), ``fov`` (degrees), ``unknown``, ``prior`` (``"none"``: nothing known
-at take-off; ``"true"``: the true map), ``replan``, ``events`` (an events file, relative to
-the spec), ``max_steps``, and for the colonies ``repair`` / ``repair_radius`` and ``params``
-(colony parameters by their flat names).  Each setting is checked by building what the
-flight would build, so a bad value fails when the spec is read.
+at take-off; ``"true"``: the true map; else a map file, relative to the spec, or a built-in
+scene name: the map known at take-off, read and checked by
+:func:`antpath.fly.load_prior` as ``antpath fly --known`` reads it), ``replan``, ``events``
+(an events file, relative to the spec), ``max_steps``, and for the colonies ``repair`` /
+``repair_radius`` and ``params`` (colony parameters by their flat names).  Each setting is
+checked by building what the flight would build, so a bad value fails when the spec is
+read.  A prior file travels to the workers beside the maps (:mod:`.payload`); the setting
+names it by its content's digest (``prior_key``), so a changed file makes new tasks.
 
 :func:`run_flight` flies one task with :func:`antpath.fly.fly` (which checks the flown path
 on the true map) and fills the row's flight columns: flown cost, ratio to the optimum,
@@ -19,16 +23,27 @@ import itertools
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import AntpathError
-from ..fly import DEFAULT_REPAIR, Event, Sensor, fly, read_events, repair_rule
+from ..errors import AntpathError, InvalidParameterError
+from ..fly import (
+    DEFAULT_REPAIR,
+    Event,
+    Sensor,
+    check_prior,
+    fly,
+    load_prior,
+    read_events,
+    repair_rule,
+)
 from ..fly.colony import COLONY_PLANNERS
 from ..fly.flight import FLY_PLANNERS, REPLAN_RULES
 from ..fly.known import UNKNOWN_RULES
 from ..grid import VoxelGrid
+from ..io import scenes
 from ..result import gap_to_optimum
+from .payload import MapPayload, grid_payload
 from .stats import SUCCESS_RTOL, is_optimal
 
 __all__ = ["FLIGHT_KEYS", "PRIORS", "FlightSetting", "flight_settings", "run_flight",
@@ -36,6 +51,7 @@ __all__ = ["FLIGHT_KEYS", "PRIORS", "FlightSetting", "flight_settings", "run_fli
 
 FLIGHT_KEYS = {"planner", "sensor_range", "fov", "unknown", "prior", "replan", "events",
                "max_steps", "repair", "repair_radius", "params"}
+#: the priors that are no file: nothing known at take-off, or the true map
 PRIORS = ("none", "true")
 #: flight planners that draw no random numbers: flown once per scenario, seed empty
 EXACT_FLIGHTS = ("dstar", "astar")
@@ -48,13 +64,15 @@ class FlightSetting:
     """One flight setting: ``given`` (JSON, sorted keys) is what the spec wrote, ``params``
     (JSON) every option of the flight with its default filled in -- the colony's full
     parameters and the events' cells included -- ``entry`` the ``[[flights]]`` table it
-    came from and ``axes`` that table's grid axes."""
+    came from, ``axes`` that table's grid axes and ``prior`` a prior map file's grid as it
+    travels to the workers (None for ``"none"`` and ``"true"``)."""
 
     planner: str
     given: str
     params: str
     entry: int
     axes: tuple[str, ...] = ()
+    prior: MapPayload | None = field(default=None, compare=False, repr=False)
 
     @property
     def label(self) -> str:
@@ -112,12 +130,12 @@ def flight_settings(bad, key: str, table: dict, entry: int, spec_dir: Path,
     for combo in itertools.product(*(_value_list(table, p) for _, p in axes)):
         given = _point(table, axes, combo)
         try:
-            full = _full_setting(given, spec_dir, maps)
+            full, prior = _full_setting(given, spec_dir, maps)
         except (AntpathError, TypeError, ValueError) as exc:
             shown = ", ".join(f"{k} = {v}" for k, v in given.items()) or "defaults"
             raise bad(key, f"{shown}: {exc}") from None
         out.append(FlightSetting(full["planner"], _canonical(given), _canonical(full), entry,
-                                 tuple(n for n, _ in axes)))
+                                 tuple(n for n, _ in axes), prior))
     return out
 
 
@@ -125,17 +143,16 @@ def _value_list(table: dict, path) -> list:
     return table[path[0]] if len(path) == 1 else table["params"][path[1]]
 
 
-def _full_setting(given: dict, spec_dir: Path, maps) -> dict:
-    """Every option of the flight ``given`` describes, checked by building it."""
+def _full_setting(given: dict, spec_dir: Path, maps) -> tuple[dict, MapPayload | None]:
+    """Every option of the flight ``given`` describes, checked by building it, and its
+    prior map file's payload (None without one)."""
     from ..colony.presets import preset
-    from ..errors import InvalidParameterError
 
     s = {**_DEFAULTS, **{k: v for k, v in given.items() if k not in ("params", "events")}}
     if s["planner"] not in FLY_PLANNERS:
         raise InvalidParameterError(f"planner must be one of {', '.join(FLY_PLANNERS)}, "
                                     f"got {s['planner']!r}")
-    for name, options in (("unknown", UNKNOWN_RULES), ("prior", PRIORS),
-                          ("replan", REPLAN_RULES)):
+    for name, options in (("unknown", UNKNOWN_RULES), ("replan", REPLAN_RULES)):
         if s[name] not in options:
             raise InvalidParameterError(f"{name} must be one of {', '.join(options)}, got "
                                         f"{s[name]!r}")
@@ -156,7 +173,35 @@ def _full_setting(given: dict, spec_dir: Path, maps) -> dict:
         raise InvalidParameterError(f"max_steps must be a whole number >= 1, got "
                                     f"{s['max_steps']!r}")
     s["events"] = _events(given.get("events"), spec_dir, maps)
-    return s
+    prior = _prior(s["prior"], spec_dir, maps)
+    if prior is not None:
+        s["prior_key"] = prior.key
+    return s, prior
+
+
+def _prior(name, spec_dir: Path, maps) -> MapPayload | None:
+    """A prior map file (None for :data:`PRIORS`), read by :func:`antpath.fly.load_prior`
+    and checked against every map of the study -- its shape and cell size -- and every
+    scenario goal, which must be free in it (as :func:`antpath.fly.fly` requires)."""
+    if name in PRIORS:
+        return None
+    if not isinstance(name, str) or not name:
+        raise InvalidParameterError(f"prior must be one of {', '.join(PRIORS)} or a map "
+                                    f"file, got {name!r}")
+    path = Path(name) if Path(name).is_absolute() else spec_dir / name
+    source = name if not path.exists() and name in scenes.names() else path
+    if source is path and not path.exists():
+        raise InvalidParameterError(f"prior must be one of {', '.join(PRIORS)} or a map "
+                                    f"file, got {name!r}: no file {path}")
+    prior = load_prior(source, maps[0].grid, what=f"map {maps[0].name!r}")
+    for m in maps:
+        check_prior(prior, m.grid, label=str(source), what=f"map {m.name!r}")
+        for q in m.queries:
+            if prior.occupancy[q.goal]:
+                raise InvalidParameterError(
+                    f"{source}: the goal {','.join(map(str, q.goal))} of scenario "
+                    f"{q.label!r} of map {m.name!r} is inside an obstacle of the prior")
+    return grid_payload(prior)
 
 
 def _events(name, spec_dir: Path, maps) -> list:
@@ -173,17 +218,25 @@ def _events(name, spec_dir: Path, maps) -> list:
 
 
 # ------------------------------------------------------------------ the worker side
-def run_flight(task, grid: VoxelGrid, row: dict) -> None:
-    """Fly ``task`` (a ``fly`` task of :mod:`.tasks`) on the true map ``grid`` and fill
-    ``row``; raises what the flight raises (the caller makes it an ``error`` row)."""
+def run_flight(task, grid: VoxelGrid, row: dict, *, prior: VoxelGrid | None = None) -> None:
+    """Fly ``task`` (a ``fly`` task of :mod:`.tasks`) on the true map ``grid`` knowing
+    ``prior`` at take-off (its prior map file's grid; the setting's ``"true"`` and
+    ``"none"`` need none) and fill ``row``; raises what the flight raises (the caller makes
+    it an ``error`` row)."""
     s = json.loads(task.params)
+    if s["prior"] == "true":
+        prior = grid
+    elif s["prior"] == "none":
+        prior = None
+    elif prior is None:
+        raise InvalidParameterError(f"the prior map {s['prior']!r} did not reach the worker")
     repair = None
     if s["planner"] in COLONY_PLANNERS:
         repair = repair_rule(s["repair"], radius=s.get("repair_radius"))
     events = [Event(int(e[0]), (int(e[1]), int(e[2]), int(e[3])), e[4] == "occupied")
               for e in s["events"]]
     t0 = time.perf_counter()
-    flight = fly(grid, task.start, task.goal, prior=grid if s["prior"] == "true" else None,
+    flight = fly(grid, task.start, task.goal, prior=prior,
                  sensor=Sensor(s["sensor_range"], s["fov"]), unknown=s["unknown"],
                  planner=s["planner"], replan=s["replan"], events=events,
                  cost=task.rules.cost(), corner=task.rules.corner,

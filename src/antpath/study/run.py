@@ -66,6 +66,9 @@ def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
     spec = spec if isinstance(spec, StudySpec) else load_spec(spec, max_tasks=max_tasks)
     payloads = {m.name: grid_payload(m.grid) for m in spec.maps}
     tasks, refs = build_tasks(spec, {n: p.key for n, p in payloads.items()})
+    # the maps and the flights' prior map files, each once: workers hold grids by key
+    shipped = {p.key: p for p in [*payloads.values(),
+                                  *(f.prior for f in spec.flights if f.prior is not None)]}
     with Store(out) as store:
         rows = store.load()
         if retry_errors:
@@ -76,8 +79,8 @@ def run_study(spec, out, executor, *, quiet: bool = False, formats=("png",),
         task_ids = {t.task_id for t in tasks}
         ran = references = 0
         if todo_refs or todo:
-            wanted = {t.map_key for t in todo_refs + todo}
-            executor.start([p for p in payloads.values() if p.key in wanted])
+            wanted = {k for t in todo_refs + todo for k in (t.map_key, t.prior_key) if k}
+            executor.start([p for k, p in shipped.items() if k in wanted])
             try:
                 with Progress(len(todo), "study", quiet=quiet, enabled=progress) as bar:
                     def keep(outcomes):  # one part file per batch, as soon as it is back

@@ -24,8 +24,6 @@ import sys
 import threading
 from dataclasses import dataclass
 
-import numpy as np
-
 from .. import cores
 from ..grid import VoxelGrid
 from ..planners import EXACT_PLANNERS, make_planner, warm_up
@@ -34,6 +32,7 @@ from ..result import Result, gap_to_optimum
 from ..space import Space
 from ..validate import PathInvalid, validate_path
 from .flights import EXACT_FLIGHTS, run_flight
+from .payload import MapPayload, grid_payload
 from .spec import Query, Rules, StudySpec, setting_json
 from .stats import SUCCESS_RTOL, is_optimal
 
@@ -43,33 +42,6 @@ __all__ = ["FLIGHT_COLUMNS", "ROW_COLUMNS", "MapPayload", "Task", "TaskOutcome",
 
 #: bump when the meaning of a row changes, so old part files are not taken for new tasks
 ROW_VERSION = 1
-
-
-@dataclass(frozen=True)
-class MapPayload:
-    """A grid as it travels to a worker: packed occupancy bits (8 cells a byte)."""
-
-    key: str
-    name: str
-    shape: tuple[int, int, int]
-    cell_size: float
-    origin: tuple[float, float, float]
-    bits: np.ndarray
-
-    def grid(self) -> VoxelGrid:
-        n = int(np.prod(self.shape))
-        occ = np.unpackbits(self.bits, count=n).astype(bool).reshape(self.shape, order="F")
-        return VoxelGrid(occ, cell_size=self.cell_size, origin=self.origin, name=self.name)
-
-
-def grid_payload(grid: VoxelGrid) -> MapPayload:
-    """The grid packed for shipping, keyed by a digest of its content."""
-    bits = np.packbits(grid.occupancy.ravel(order="F"))
-    h = hashlib.sha256()
-    h.update(json.dumps([list(grid.shape), grid.cell_size, grid.origin.tolist()]).encode())
-    h.update(bits.tobytes())
-    return MapPayload(h.hexdigest()[:16], grid.name, tuple(grid.shape), grid.cell_size,
-                      tuple(float(v) for v in grid.origin), bits)
 
 
 @dataclass(frozen=True)
@@ -96,6 +68,8 @@ class Task:
     optimum: float | None = None
     #: ``"plan"`` (one solve) or ``"fly"`` (a flight, :mod:`.flights`; ``params`` its setting)
     kind: str = "plan"
+    #: a flight's prior map file by its :attr:`MapPayload.key` (shipped beside the maps)
+    prior_key: str | None = None
 
 
 def task_id(map_name: str, map_key: str, scenario: str, start, goal, listed_optimum,
@@ -108,11 +82,12 @@ def task_id(map_name: str, map_key: str, scenario: str, start, goal, listed_opti
     return hashlib.sha256(json.dumps(content).encode()).hexdigest()[:20]
 
 
-def _task(map_name, map_key, q, planner, given, params, seed, rules, kind="plan") -> Task:
+def _task(map_name, map_key, q, planner, given, params, seed, rules, kind="plan",
+          prior_key=None) -> Task:
     tid = task_id(map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
                   params, seed, rules, kind)
     return Task(tid, map_name, map_key, q.label, q.start, q.goal, q.listed_optimum, planner,
-                given, params, seed, rules, kind=kind)
+                given, params, seed, rules, kind=kind, prior_key=prior_key)
 
 
 def query_task(map_name: str, map_key: str, label: str, start, goal, planner: str,
@@ -147,8 +122,9 @@ def build_tasks(spec: StudySpec, keys: dict[str, str]) -> tuple[list[Task], list
                                        spec.rules))
             for f in spec.flights:
                 seeds = [None] if f.planner in EXACT_FLIGHTS else spec.seeds
+                prior = f.prior.key if f.prior is not None else None
                 tasks += [_task(m.name, key, q, f.planner, f.given, f.params, seed,
-                                spec.rules, "fly") for seed in seeds]
+                                spec.rules, "fly", prior) for seed in seeds]
     return tasks, refs
 
 
@@ -281,7 +257,8 @@ def _fly(task: Task, row: dict) -> TaskOutcome:
             colony = json.loads(task.params)["params"]
             warm_up(make_planner(task.planner, **colony), _problem(task))
             _WARM.add((task.planner, task.given))
-        run_flight(task, _GRIDS[task.map_key], row)
+        run_flight(task, _GRIDS[task.map_key], row,
+                   prior=_GRIDS[task.prior_key] if task.prior_key else None)
     except Exception as exc:  # noqa: BLE001 -- any failure of one task is its row
         row.update(status="error", error=f"{type(exc).__name__}: {exc}")
     return TaskOutcome(row)
