@@ -131,14 +131,16 @@ def test_ctrl_c_is_exit_130_and_writes_nothing(tmp_path, wall, monkeypatch, caps
 
 
 def test_sigint_during_a_long_flight_exits_130_within_a_second(tmp_path):
-    """Ctrl-C for real: ``python -m antpath fly`` on a serpentine of 150 corridors (some
-    45,000 steps, replanning at each) is interrupted while it flies."""
+    """Ctrl-C for real: ``python -m antpath fly`` on a serpentine of 300 corridors (some
+    180,000 steps, replanning at each: over 30 s of flying on an idle machine, where 150
+    corridors had ended in 9 s, close to the 8 s the helper waits) is interrupted while it
+    flies."""
 
-    occ = np.zeros((301, 301, 1), bool)
-    for i, y in enumerate(range(1, 300, 2)):     # walls with their gap at alternate ends
+    occ = np.zeros((601, 601, 1), bool)
+    for i, y in enumerate(range(1, 600, 2)):     # walls with their gap at alternate ends
         occ[:, y, 0] = True
-        occ[300 if i % 2 == 0 else 0, y, 0] = False
+        occ[600 if i % 2 == 0 else 0, y, 0] = False
     path = _map(tmp_path, occ, "serpentine.npy")
     out = tmp_path / "f.json"
-    interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,300,0", "--replan",
+    interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,600,0", "--replan",
                      "every-step", "--out", out], out)
