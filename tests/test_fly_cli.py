@@ -62,7 +62,34 @@ def test_unreachable_is_exit_1_with_the_path_so_far(tmp_path, capsys):
     assert rec["path"][0] == [0, 1, 0] and len(rec["path"]) > 1
 
 
+@pytest.mark.parametrize("rule, radius", [(None, 2), ("keep", None), ("restart", None)])
+def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monkeypatch,
+                                                            rule, radius):
+    import antpath.fly
+    from antpath.fly import DEFAULT_REPAIR
+    calls = []
+
+    def spy(**kw):
+        calls.append(kw["repair"])
+        return flown(**kw)
+    flown = antpath.fly.fly
+    monkeypatch.setattr("antpath.fly.fly", spy)
+    out = tmp_path / "f.json"
+    given = ["--repair", rule] if rule else []
+    code = main(["fly", wall, "--start", "0,1,0", "--goal", "8,1,0", "--planner", "paper",
+                 "--sensor-range", "2", *given, "--out", str(out), "-q"])
+    colony = json.loads(out.read_text())["params"]["colony"]
+    assert code == 0 and colony["preset"] == "paper"
+    assert colony["repair"] == (rule or DEFAULT_REPAIR.name)
+    assert colony.get("repair_radius") == radius
+    assert calls == [None if rule is None else antpath.fly.repair_rule(rule)]
+
+
 @pytest.mark.parametrize("extra, needle", [
+    (["--repair", "forget"], "argument --repair: invalid choice: 'forget'"),
+    (["--repair", "keep"], "--repair keep: the dstar planner has no pheromone"),
+    (["--planner", "astar", "--repair", "reset"],
+     "--repair reset: the astar planner has no pheromone"),
     (["--sensor-range", "0"], "--sensor-range"),
     (["--sensor-range", "nan"], "--sensor-range"),
     (["--sensor-range", "-2"], "--sensor-range"),
@@ -104,14 +131,16 @@ def test_ctrl_c_is_exit_130_and_writes_nothing(tmp_path, wall, monkeypatch, caps
 
 
 def test_sigint_during_a_long_flight_exits_130_within_a_second(tmp_path):
-    """Ctrl-C for real: ``python -m antpath fly`` on a serpentine of 150 corridors (some
-    45,000 steps, replanning at each) is interrupted while it flies."""
+    """Ctrl-C for real: ``python -m antpath fly`` on a serpentine of 300 corridors (some
+    180,000 steps, replanning at each: over 30 s of flying on an idle machine, where 150
+    corridors had ended in 9 s, close to the 8 s the helper waits) is interrupted while it
+    flies."""
 
-    occ = np.zeros((301, 301, 1), bool)
-    for i, y in enumerate(range(1, 300, 2)):     # walls with their gap at alternate ends
+    occ = np.zeros((601, 601, 1), bool)
+    for i, y in enumerate(range(1, 600, 2)):     # walls with their gap at alternate ends
         occ[:, y, 0] = True
-        occ[300 if i % 2 == 0 else 0, y, 0] = False
+        occ[600 if i % 2 == 0 else 0, y, 0] = False
     path = _map(tmp_path, occ, "serpentine.npy")
     out = tmp_path / "f.json"
-    interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,300,0", "--replan",
+    interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,600,0", "--replan",
                      "every-step", "--out", out], out)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 
-from ..errors import InvalidParameterError
+from ..fly import DEFAULT_REPAIR, REPAIRS, Reset
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
 from ..mission.targets import check_outputs
@@ -43,7 +43,14 @@ def add_parser(sub) -> None:
                    help="horizontal field of view around the heading, degrees (default 360)")
     p.add_argument("--planner", choices=PLANNERS, default="dstar",
                    help="dstar (D* Lite, default), astar (repeated from scratch), or the "
-                        "colony presets paper / guided (restarted at each replan)")
+                        "colony presets paper / guided (solved again at each replan; see "
+                        "--repair)")
+    p.add_argument("--repair", choices=tuple(REPAIRS),
+                   help=f"what the colony planners keep of their pheromone after a map "
+                        f"change: restart (nothing), reset (all but the cells within "
+                        f"{Reset().radius} cells of a change) or keep (all); default "
+                        f"{DEFAULT_REPAIR.name}; refused for dstar and astar, which have no "
+                        f"pheromone")
     p.add_argument("--replan", choices=("on-block", "every-step"), default="on-block",
                    help="replan when the plan crosses a newly known obstacle (default) or "
                         "at every step")
@@ -67,24 +74,21 @@ def flight_inputs(args) -> dict:
     """The keyword arguments of :func:`antpath.fly.fly` from the command line: the true
     map, the query, the prior, the events, the sensor and the rules."""
     from ..cost import CostModel
-    from ..fly import Sensor, read_events
+    from ..fly import Sensor, load_prior, read_events, repair_rule
     scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
     start, goal = resolve_endpoints(args, scene)
     prior = None
     if args.known:
-        prior = load_scene(args.known, resolution=args.resolution, unknown=args.unknown).grid
-        g = scene.grid
-        if prior.shape != g.shape or prior.cell_size != g.cell_size:
-            raise InvalidParameterError(
-                f"--known {args.known}: {'x'.join(map(str, prior.shape))} cells of "
-                f"{prior.cell_size:g} m, but MAP {args.map} is "
-                f"{'x'.join(map(str, g.shape))} cells of {g.cell_size:g} m")
+        prior = load_prior(args.known, scene.grid, label=f"--known {args.known}",
+                           what=f"MAP {args.map}", resolution=args.resolution,
+                           unknown=args.unknown)
     events = read_events(args.events, scene.grid.shape, goal=goal) if args.events else []
     return {"grid": scene.grid, "start": start, "goal": goal, "prior": prior,
             "sensor": Sensor(args.sensor_range, args.fov), "unknown": args.unknown,
             "planner": args.planner, "replan": args.replan, "events": events,
             "cost": CostModel(climb_weight=args.climb_weight, climb=args.climb),
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
+            "repair": repair_rule(args.repair) if args.repair else None,
             "keep_frames": bool(args.html)}
 
 
