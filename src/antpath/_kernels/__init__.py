@@ -47,12 +47,13 @@ MOVES = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz 
 #: public name -> the submodule that defines it.  Loaded on first use, so importing the
 #: package (as every planner module does) does not load numba until a kernel is needed.
 _HOME = {
-    "Pheromone": "colony", "TourRule": "colony", "Tours": "colony", "Workspace": "colony",
-    "candidate_weights": "colony", "choose": "colony", "clamp": "colony", "construct": "colony",
-    "deposit": "colony", "ensure_row": "colony", "evaporate": "colony", "global_update": "colony",
-    "local_update": "colony", "new_pheromone": "colony", "reset_pheromone": "colony",
-    "reset_rows": "colony",
-    "row_of": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
+    "TourRule": "colony", "Tours": "colony", "Workspace": "colony",
+    "candidate_weights": "colony", "choose": "colony", "construct": "colony",
+    "local_update": "colony", "tabu_size": "colony", "walk_ant": "colony", "walk_one": "colony",
+    "Pheromone": "pheromone", "clamp": "pheromone", "deposit": "pheromone",
+    "ensure_row": "pheromone", "evaporate": "pheromone", "global_update": "pheromone",
+    "new_pheromone": "pheromone", "reset_pheromone": "pheromone", "reset_rows": "pheromone",
+    "row_of": "pheromone",
     "corridor_search": "corridor",
     "DStar": "dstar", "dstar_replan": "dstar", "new_dstar": "dstar", "EXACT_LIMIT": "dstar",
     "precision_bits": "dstar",

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .colony import ensure_row
+from .pheromone import ensure_row
 from .search import reverse_dijkstra
 
 

@@ -13,15 +13,9 @@ import numpy as np
 from numba import njit, prange
 
 from .atomic import fetch_add
-from .colony import (
-    Tours,
-    Workspace,
-    construct,
-    global_update,
-    reset_pheromone,
-    walk_ant,
-)
+from .colony import Tours, Workspace, construct, walk_ant
 from .corridor import corridor_search
+from .pheromone import global_update, reset_pheromone
 from .rules import GO_ON, stop_code, tau_max_of, tau_min_of
 
 #: The run's rules beside the ants' :class:`~.colony.TourRule`: persistence ρ, deposit
