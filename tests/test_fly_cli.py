@@ -144,3 +144,33 @@ def test_sigint_during_a_long_flight_exits_130_within_a_second(tmp_path):
     out = tmp_path / "f.json"
     interrupt_after(["fly", path, "--start", "0,0,0", "--goal", "0,600,0", "--replan",
                      "every-step", "--out", out], out)
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_the_first_flight_says_it_compiles_before_the_wait(tmp_path, wall, monkeypatch,
+                                                          capsys, quiet):
+    """A flight whose kernels must be compiled says so once, on stderr, before the wait
+    (as ``plan`` does); ``--quiet`` says nothing.  A fresh, uncached numba function stands in
+    for a cold cache."""
+    import numba
+
+    from antpath.fly import flight as flight_module
+
+    @numba.njit  # never cached: its first call compiles
+    def fresh(x):
+        return x + 1
+
+    warm = flight_module.warm_up
+    order = []
+
+    def cold_warm_up():
+        order.append("compiling")
+        fresh(1)
+        warm()
+    monkeypatch.setattr(flight_module, "warm_up", cold_warm_up)
+    out = tmp_path / "f.json"
+    argv = ["fly", wall, "--start", "0,3,0", "--goal", "8,3,0", "--out", str(out)]
+    assert main(argv + (["--quiet"] if quiet else [])) == 0
+    err = capsys.readouterr().err
+    notes = [line for line in err.splitlines() if line.startswith("antpath: compiling")]
+    assert order == ["compiling"] and len(notes) == (0 if quiet else 1)

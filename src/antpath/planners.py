@@ -27,8 +27,8 @@ from .exact import AStar, Dijkstra
 from .grid import VoxelGrid
 from .problem import Problem
 
-__all__ = ["EXACT_PLANNERS", "PLANNERS", "is_colony", "make_planner", "planner_names",
-           "register_planner", "warm_up"]
+__all__ = ["EXACT_PLANNERS", "PLANNERS", "is_colony", "make_planner", "on_first_compile",
+           "planner_names", "register_planner", "warm_up"]
 
 #: the exact planners: they prove a path optimal, or that none exists
 EXACT_PLANNERS = ("astar", "dijkstra")
@@ -96,7 +96,7 @@ def warm_up(planner, problem: Problem, *, on_compile: Callable[[], None] | None 
     t0 = time.perf_counter()
     tiny = Problem(VoxelGrid(np.zeros((3, 1, 1), bool)), (0, 0, 0), (2, 0, 0),
                    cost=problem.cost, corner=problem.corner)
-    with _on_first_compile(on_compile):
+    with on_first_compile(on_compile):
         planner.solve(tiny, seed=0)
         if isinstance(planner, AntColony) and planner.may_share_ants(problem):
             planner.solve(tiny, seed=0, threads=2)
@@ -104,7 +104,7 @@ def warm_up(planner, problem: Problem, *, on_compile: Callable[[], None] | None 
 
 
 @contextmanager
-def _on_first_compile(callback: Callable[[], None] | None):
+def on_first_compile(callback: Callable[[], None] | None):
     """Call ``callback`` at the first compilation that numba starts inside the block
     (numba's event API: ``numba:compile`` is emitted only when a kernel is compiled, not
     when it is loaded from the cache)."""

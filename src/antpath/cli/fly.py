@@ -18,6 +18,7 @@ from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     Given,
     add_problem_arguments,
+    compiling_note,
     figure_formats,
     nonneg_int,
     positive_float,
@@ -89,7 +90,8 @@ def flight_inputs(args) -> dict:
             "cost": CostModel(climb_weight=args.climb_weight, climb=args.climb),
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
             "repair": repair_rule(args.repair) if args.repair else None,
-            "keep_frames": bool(args.html)}
+            "keep_frames": bool(args.html),
+            "on_compile": None if args.quiet else compiling_note}
 
 
 def run(args) -> bool:

@@ -14,6 +14,7 @@ colony found no path where one exists.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,8 @@ from ..cost import CostModel
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..exact import AStar
 from ..grid import VoxelGrid
+from ..planners import on_first_compile
+from ..planners import warm_up as warm_colony
 from ..problem import MOVES, Problem
 from ..validate import PathInvalid, validate_path
 from .colony import COLONY_PLANNERS, ColonyReplanner, Repair
@@ -221,7 +224,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
         replan: str = "on-block", events: list[Event] = (), cost: CostModel | None = None,
         corner: str = "strict", seed: int = 0, colony: dict | None = None,
         repair: Repair | None = None, max_steps: int | None = None,
-        keep_frames: bool = False) -> Flight:
+        keep_frames: bool = False, on_compile: Callable[[], None] | None = None) -> Flight:
     """Fly from ``start`` to ``goal`` on the true map ``grid``, knowing ``prior`` (default:
     nothing) and what ``sensor`` (default ``Sensor(8.0)``) sees on the way.
 
@@ -249,6 +252,9 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
         The colony's seed (each replan draws its own from it); recorded for every planner.
     max_steps : int, optional
         A guard on the flight's length (default: 4 x the cells of the grid).
+    on_compile : callable, optional
+        Called once when numba starts compiling the flight's kernels (the first flight on a
+        machine), before the wait: the command line says then why it waits.
 
     Returns
     -------
@@ -261,11 +267,14 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
     start, goal = truth.start, truth.goal
     known = KnownMap(grid, start, goal, unknown=unknown, cost=cost, corner=corner,
                      prior=None if prior is None else prior.occupancy)
-    optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)), start,
-                                    goal, cost=cost, corner=corner))
-    warm_up()
-    run = _Run(known, _make_replanner(planner, known, seed, colony, repair),
-               _World(grid, events), sensor, replan, keep_frames)
+    pilot = _make_replanner(planner, known, seed, colony, repair)
+    with on_first_compile(on_compile):  # said before the wait, as plan says it
+        optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)),
+                                        start, goal, cost=cost, corner=corner))
+        warm_up()
+        if planner in COLONY_PLANNERS:  # its first replan times its own work only
+            warm_colony(pilot.colony, known.problem(start))
+    run = _Run(known, pilot, _World(grid, events), sensor, replan, keep_frames)
     limit = max_steps if max_steps is not None else 4 * grid.n_cells
     status = run.go(start, goal, limit, planner)
     flown = np.asarray(run.path, np.int64)
