@@ -32,6 +32,7 @@ from .args import (
     any_float,
     check_distinct_targets,
     check_output_path,
+    compiling_note,
     figure_formats,
     home,
     mission_options,
@@ -127,7 +128,8 @@ def run(args) -> bool:
                        waypoints_file=args.waypoints, start=args.start,
                        closed=not args.open, seed=args.seed, time_limit=args.time_limit,
                        method=args.method, legs=args.legs, preset=args.preset,
-                       workers=workers, on_warning=warning, show_progress=not quiet)
+                       workers=workers, on_warning=warning, show_progress=not quiet,
+                       on_compile=None if quiet else compiling_note)
     human = _human(args)
     if not quiet:
         print(summary(mission.tour, mission.flight.problem.grid), file=human)

@@ -9,13 +9,13 @@ a path that breaks a rule is never handed out.  It writes nothing
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from ..cost import CostModel
 from ..exact import AStar
 from ..io.maps import load_scene
-from ..planners import EXACT_PLANNERS
+from ..planners import EXACT_PLANNERS, on_first_compile
 from ..problem import Problem
 from ..result import Result
 from ..study.compare import compare, compare_rows
@@ -43,11 +43,14 @@ class Comparison:
 def compare_on_map(map_source, endpoints: Endpoints, planners: Sequence[str], *,
                    corner: str = "strict", climb_weight: float = 1.0,
                    climb: str = "ascent", seed: int = 0, params: dict | None = None,
-                   progress=None, executor=None) -> Comparison:
+                   progress=None, executor=None,
+                   on_compile: Callable[[], None] | None = None) -> Comparison:
     """Run each of ``planners`` once on the query, with ``seed``.
 
     ``params`` (``{"ants": 31}``) go to the colony planners; ``executor`` runs them side by
     side (:mod:`antpath.study.engine`; default this process, one after the other).
+    ``on_compile()`` is called once if numba starts compiling a kernel in this process (the
+    first run on a machine), before the wait.
 
     Raises
     ------
@@ -58,8 +61,9 @@ def compare_on_map(map_source, endpoints: Endpoints, planners: Sequence[str], *,
     start, goal = endpoints.resolve(scene, map_source=map_source, command="compare")
     problem = Problem(scene.grid, start, goal, corner=corner,
                       cost=CostModel(climb_weight=climb_weight, climb=climb))
-    results = compare(problem, planners, seed=seed, params=params, progress=progress,
-                      executor=executor)
+    with on_first_compile(on_compile):
+        results = compare(problem, planners, seed=seed, params=params, progress=progress,
+                          executor=executor)
     ref = next((r for r in results if r.planner in EXACT_PLANNERS), None)
     checked = list(results)
     if ref is None:

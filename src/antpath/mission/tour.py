@@ -24,6 +24,7 @@ from ..errors import InvalidParameterError
 from ..io.maps import load_scene
 from ..io.text import read_text_limited
 from ..io.tsplib import read_tsplib, tour_length
+from ..planners import on_first_compile
 from ..progress import Progress
 from ..smoothing import smooth_tour
 from ..tour import TOUR_PRESETS, plan_tour, solve_order
@@ -51,14 +52,17 @@ def fly_tour(map_source, options: MissionOptions | None = None, *, waypoints=(),
              time_limit: float | None = None, method: str = "auto", legs: str = "auto",
              preset: str = "mmas", workers: int = 0,
              on_warning: Callable[[str], None] | None = None,
-             show_progress: bool = False) -> Mission:
+             show_progress: bool = False,
+             on_compile: Callable[[], None] | None = None) -> Mission:
     """Plan one tour mission: the steps of the module text, top to bottom.
 
     ``waypoints_file`` (read by :func:`read_waypoints`) comes first, then ``waypoints``;
     ``start``, ``closed``, ``seed``, ``time_limit``, ``method`` and ``legs`` are
     :func:`antpath.tour.plan_tour`'s; ``preset`` names the ordering colony
     (:data:`antpath.tour.TOUR_PRESETS`), ``workers`` its threads and the leg searches'
-    (0: every core).  Returns a :class:`~antpath.mission.Mission` whose ``tour`` is the
+    (0: every core).  ``on_compile()`` is called once if numba starts compiling the
+    tour's kernels (the first tour on a machine), before the wait.  Returns a
+    :class:`~antpath.mission.Mission` whose ``tour`` is the
     :class:`~antpath.tour.TourResult` and ``flight`` its flight.
 
     Examples
@@ -82,7 +86,8 @@ def fly_tour(map_source, options: MissionOptions | None = None, *, waypoints=(),
     colony = TOUR_PRESETS[preset]
     if workers:
         colony = replace(colony, workers=workers)
-    with Progress(0, "legs", quiet=not show_progress, unit="search") as bar:
+    with Progress(0, "legs", quiet=not show_progress, unit="search") as bar, \
+            on_first_compile(on_compile):
         tour = plan_tour(grid, cells, start=start, closed=closed, cost=options.cost,
                          corner=options.corner_rule, seed=seed, time_limit=time_limit,
                          method=method, colony=colony, workers=workers or None, legs=legs,
