@@ -177,8 +177,9 @@ def _one_tour_update(pheromone, depositors, move_costs, persistence, model, q, t
     iteration-best or best-so-far tour), in one pass over the store instead of two: every
     stored edge evaporated and clamped at once (a flat loop the compiler vectorises), then
     the tour's edges set to the clamp of their evaporated value plus the deposit.  The same
-    operations on the same numbers as evaporate, deposit, clamp.  Returns the store, or
-    ``None`` when the tour crosses an edge twice (the caller then takes the general way)."""
+    operations on the same numbers as evaporate, deposit, clamp.  Returns ``(done, store)``,
+    ``done`` False when the tour crosses an edge twice (the caller then takes the general
+    way; the store then has rows for the tour's cells and is otherwise unchanged)."""
     cells, dirs, offsets, _, costs = depositors
     a, b = offsets[0], offsets[1]
     n = max(b - a - 1, 0)
