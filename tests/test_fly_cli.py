@@ -62,9 +62,13 @@ def test_unreachable_is_exit_1_with_the_path_so_far(tmp_path, capsys):
     assert rec["path"][0] == [0, 1, 0] and len(rec["path"]) > 1
 
 
-@pytest.mark.parametrize("rule, radius", [(None, 2), ("keep", None), ("restart", None)])
+@pytest.mark.parametrize("given, rule, radius", [
+    ([], None, 2), (["--repair", "keep"], "keep", None),
+    (["--repair", "restart"], "restart", None), (["--repair-radius", "3"], "reset", 3),
+    (["--repair", "reset", "--repair-radius", "0"], "reset", 0),
+])
 def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monkeypatch,
-                                                            rule, radius):
+                                                            given, rule, radius):
     import antpath.fly
     from antpath.fly import DEFAULT_REPAIR
     calls = []
@@ -75,14 +79,15 @@ def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monk
     flown = antpath.fly.fly
     monkeypatch.setattr("antpath.fly.fly", spy)
     out = tmp_path / "f.json"
-    given = ["--repair", rule] if rule else []
     code = main(["fly", wall, "--start", "0,1,0", "--goal", "8,1,0", "--planner", "paper",
                  "--sensor-range", "2", *given, "--out", str(out), "-q"])
     colony = json.loads(out.read_text())["params"]["colony"]
     assert code == 0 and colony["preset"] == "paper"
     assert colony["repair"] == (rule or DEFAULT_REPAIR.name)
     assert colony.get("repair_radius") == radius
-    assert calls == [None if rule is None else antpath.fly.repair_rule(rule)]
+    expected = None if rule is None else antpath.fly.repair_rule(
+        rule, radius=radius if "--repair-radius" in given else None)
+    assert calls == [expected]
 
 
 @pytest.mark.parametrize("extra, needle", [
@@ -90,6 +95,10 @@ def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monk
     (["--repair", "keep"], "--repair keep: the dstar planner has no pheromone"),
     (["--planner", "astar", "--repair", "reset"],
      "--repair reset: the astar planner has no pheromone"),
+    (["--repair-radius", "3"], "--repair-radius 3: the dstar planner has no pheromone"),
+    (["--planner", "paper", "--repair", "keep", "--repair-radius", "3"],
+     "--repair-radius 3: a radius applies to --repair reset only, not keep"),
+    (["--planner", "paper", "--repair-radius", "-1"], "argument --repair-radius"),
     (["--sensor-range", "0"], "--sensor-range"),
     (["--sensor-range", "nan"], "--sensor-range"),
     (["--sensor-range", "-2"], "--sensor-range"),

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import sys
 
-from ..fly import DEFAULT_REPAIR, REPAIRS, Reset
+from ..errors import InvalidParameterError
+from ..fly import COLONY_PLANNERS, DEFAULT_REPAIR, REPAIRS, Reset, repair_rule
 from ..io.atomic import write_text_atomic
 from ..io.maps import load_scene
 from ..mission.targets import check_outputs
@@ -52,6 +53,9 @@ def add_parser(sub) -> None:
                         f"{Reset().radius} cells of a change) or keep (all); default "
                         f"{DEFAULT_REPAIR.name}; refused for dstar and astar, which have no "
                         f"pheromone")
+    p.add_argument("--repair-radius", type=nonneg_int, metavar="CELLS",
+                   help=f"with --repair reset: the cells within this many cells (Chebyshev) "
+                        f"of a change get their pheromone reset (default {Reset().radius})")
     p.add_argument("--replan", choices=("on-block", "every-step"), default="on-block",
                    help="replan when the plan crosses a newly known obstacle (default) or "
                         "at every step")
@@ -75,7 +79,7 @@ def flight_inputs(args) -> dict:
     """The keyword arguments of :func:`antpath.fly.fly` from the command line: the true
     map, the query, the prior, the events, the sensor and the rules."""
     from ..cost import CostModel
-    from ..fly import Sensor, load_prior, read_events, repair_rule
+    from ..fly import Sensor, load_prior, read_events
     scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
     start, goal = resolve_endpoints(args, scene)
     prior = None
@@ -89,9 +93,23 @@ def flight_inputs(args) -> dict:
             "planner": args.planner, "replan": args.replan, "events": events,
             "cost": CostModel(climb_weight=args.climb_weight, climb=args.climb),
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
-            "repair": repair_rule(args.repair) if args.repair else None,
+            "repair": _repair(args),
             "keep_frames": bool(args.html),
             "on_compile": None if args.quiet else compiling_note}
+
+
+def _repair(args):
+    """The repair rule of ``--repair`` and ``--repair-radius`` (None: the default)."""
+    if args.repair_radius is not None:
+        if args.planner not in COLONY_PLANNERS:
+            raise InvalidParameterError(f"--repair-radius {args.repair_radius}: the "
+                                        f"{args.planner} planner has no pheromone")
+        if args.repair not in (None, "reset"):
+            raise InvalidParameterError(f"--repair-radius {args.repair_radius}: a radius "
+                                        f"applies to --repair reset only, not {args.repair}")
+    if args.repair is None and args.repair_radius is None:
+        return None
+    return repair_rule(args.repair or "reset", radius=args.repair_radius)
 
 
 def run(args) -> bool:

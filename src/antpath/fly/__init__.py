@@ -9,6 +9,7 @@ or :class:`Keep`).  It returns a
 """
 
 from .colony import (
+    COLONY_PLANNERS,
     DEFAULT_REPAIR,
     REPAIRS,
     ColonyReplanner,
@@ -24,8 +25,8 @@ from .known import UNKNOWN_RULES, KnownMap, check_prior, load_prior
 from .replan import DStarLite, Plan, RepeatedAStar
 from .sensor import Sensor
 
-__all__ = ["DEFAULT_REPAIR", "FLY_PLANNERS", "REPAIRS", "REPLAN_RULES", "STATUSES",
-           "UNKNOWN_RULES", "ColonyReplanner", "DStarLite", "Event", "Flight", "Keep",
+__all__ = ["COLONY_PLANNERS", "DEFAULT_REPAIR", "FLY_PLANNERS", "REPAIRS", "REPLAN_RULES",
+           "STATUSES", "UNKNOWN_RULES", "ColonyReplanner", "DStarLite", "Event", "Flight", "Keep",
            "KnownMap", "Plan",
            "Repair", "RepeatedAStar", "Reset", "Restart", "Sensor", "check_prior", "fly",
            "load_prior", "read_events", "repair_rule"]
