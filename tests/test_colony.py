@@ -144,6 +144,53 @@ def test_evaporation_deposit_and_clamp_kernels():
     assert rows[0, 3] == pytest.approx(11.8) and rows[1, 5] == 12.0 and rows[1, 0] == 1.0
 
 
+def _general_update(pheromone, tour, move_costs, rho, model, q, lo, hi):
+    """The global update the long way, in Python over the kernels: evaporate every stored
+    edge and the background, deposit the tour's edges, clamp everything."""
+    index, row_cells, rows, nrows, background = pheromone
+    _kernels.evaporate(rows, nrows, rho)
+    pheromone = _kernels.Pheromone(index, row_cells, rows, nrows, background * rho)
+    cells, dirs, offsets, _, costs = tour
+    pheromone = _kernels.deposit(pheromone, cells, dirs, 0, offsets[1], model, q, costs[0],
+                                 move_costs)
+    index, row_cells, rows, nrows, background = pheromone
+    _kernels.clamp(rows, nrows, lo, hi)
+    background = lo if background < lo else hi if background > hi else background
+    return _kernels.Pheromone(index, row_cells, rows, nrows, background)
+
+
+def test_the_one_pass_update_is_the_general_one_bit_for_bit():
+    """A bounded run's one-tour global update (one pass over the store) leaves every bit
+    of the store as evaporate, deposit and clamp do: rows old and new, a tour that crosses
+    an edge twice (the general way taken), bounds the wrong way round, every model."""
+    rng = np.random.default_rng(7)
+
+    def copy(ph):
+        return _kernels.Pheromone(ph.index.copy(), ph.row_cells.copy(), ph.rows.copy(),
+                                  ph.nrows, ph.background)
+    for trial in range(200):
+        ph = _kernels.reset_rows(_kernels.new_pheromone(rng.uniform(0.01, 5)),
+                                 rng.integers(0, 3000, rng.integers(0, 1500)), 1.0)
+        ph.rows[:ph.nrows] = rng.uniform(0, 5, (ph.nrows, 26))
+        n = int(rng.integers(0, 40))
+        cells = rng.choice(4000, n, replace=False).astype(np.int64)
+        dirs = rng.integers(0, 26, n).astype(np.int64)
+        if trial % 5 == 0 and n > 4:
+            cells[n // 2], dirs[n // 2] = cells[1], dirs[1]   # an edge crossed twice
+        tour = _kernels.Tours(cells, dirs, np.array([0, n], np.int64), np.ones(1, bool),
+                              np.array([rng.uniform(1, 100)]))
+        move_costs = rng.uniform(0.5, 2, 26)
+        rho, q, model = rng.uniform(0.5, 1.0), rng.uniform(0.1, 10), int(rng.integers(0, 3))
+        lo, hi = sorted(rng.uniform(0, 5, 2))
+        if trial % 7 == 0:
+            lo, hi = hi, lo
+        a = _kernels.global_update(copy(ph), tour, move_costs, rho, model, q, True, lo, hi)
+        b = _general_update(copy(ph), tour, move_costs, rho, model, q, lo, hi)
+        assert a.nrows == b.nrows and a.background == b.background
+        assert np.array_equal(a.row_cells[:a.nrows], b.row_cells[:b.nrows])
+        assert np.array_equal(a.rows[:a.nrows].view(np.int64), b.rows[:b.nrows].view(np.int64))
+
+
 def test_the_best_so_far_never_worsens_and_bounds_the_iteration_best():
     # (the MAX-MIN bounds these costs set are checked against a reference and by hand in
     # test_colony_reference.py)

@@ -77,3 +77,15 @@ def test_on_this_machine_the_numbers_are_sane():
     assert 1 <= n <= (os.cpu_count() or 1)
     assert 1 <= cores.free_cores() <= n
     assert cores.others_running() >= 0
+
+
+def test_one_numba_thread_caps_the_legs_even_when_workers_are_asked_for(monkeypatch):
+    import numpy as np
+
+    from antpath import Space, VoxelGrid
+    from antpath.tour import leg_matrix
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "1")
+    cells = np.array([(0, 0, 0), (5, 5, 0), (9, 0, 0), (0, 9, 0)])
+    legs = leg_matrix(Space(VoxelGrid(np.zeros((10, 10, 1), bool))), cells, list("abcd"),
+                      workers=4)
+    assert legs.workers == 1

@@ -99,6 +99,7 @@ def test_repair_reaches_the_colony_replanner_and_its_record(tmp_path, wall, monk
     (["--planner", "paper", "--repair", "keep", "--repair-radius", "3"],
      "--repair-radius 3: a radius applies to --repair reset only, not keep"),
     (["--planner", "paper", "--repair-radius", "-1"], "argument --repair-radius"),
+    (["--planner", "paper", "--repair-radius", "100"], "argument --repair-radius: must be <= 64"),
     (["--sensor-range", "0"], "--sensor-range"),
     (["--sensor-range", "nan"], "--sensor-range"),
     (["--sensor-range", "-2"], "--sensor-range"),

@@ -263,24 +263,38 @@ def test_a_deadline_stops_the_searches_between_slices():
 
 
 def test_the_threads_arrays_are_kept_clean_between_calls(monkeypatch):
-    """The space keeps each leg thread's arrays for the next call: all zero again after a
-    finished call and after one stopped by its deadline, and they give the same costs as
-    the arrays of a fresh space; a failed search's arrays are not kept."""
+    """The process keeps the leg threads' arrays for the next call (here on a small map,
+    the size floor lowered): all zero again after a finished call and after a search
+    stopped between two slices, giving the costs of fresh arrays; a failed search's arrays
+    are not kept."""
+    pool = leg_search._Pool()
+    monkeypatch.setattr(leg_search, "_POOL", pool)
+    monkeypatch.setattr(pool, "MIN_CELLS", 0)
+    monkeypatch.setattr(leg_search, "SLICE", 50)   # every search takes several slices
     g = big_open((30, 30, 20))
     cells = [(0, 0, 0), (29, 29, 19), (0, 29, 0), (29, 0, 19), (15, 15, 10)]
     kept = Space(g)
     flat = kept.to_flat(np.array(cells)).reshape(-1)
     jobs = [Job(int(flat[i]), np.unique(flat[i + 1:]), False) for i in range(4)]
-    with pytest.raises(LegTimeLimit):
-        run_jobs(kept, jobs, workers=2, deadline=time.perf_counter())
+    slices = []
+
+    def stop_after_two():
+        slices.append(1)
+        return len(slices) > 2
+    ws = pool.borrow(kept.blocked.shape[0])
+    with pytest.raises(leg_search._Stopped):
+        leg_search._search(kept, jobs[0], ws, stop_after_two)
+    assert len(slices) == 3 and not ws.state.any()   # abandoned mid-search, left clean
+    pool.give_back(ws)
     first, _ = run_jobs(kept, jobs, workers=2)
-    pool = kept.derived("leg-workspaces", list)
-    assert 1 <= len(pool) <= 2 and all(not ws.state.any() for ws in pool)
+    assert 1 <= len(pool.free) <= 2 and all(not w.state.any() for w in pool.free)
     again, _ = run_jobs(kept, jobs, workers=1)
+    monkeypatch.setattr(pool, "MIN_CELLS", 1 << 40)   # nothing kept: fresh arrays
     fresh, _ = run_jobs(Space(g), jobs, workers=1)
     for a, b, c in zip(first, again, fresh, strict=True):
         assert np.array_equal(a, c) and np.array_equal(b, c)
-    before = len(pool)
+    monkeypatch.setattr(pool, "MIN_CELLS", 0)
+    before = len(pool.free)
 
     def fails(space, job, ws, should_stop):
         ws.state[job.source] = 1   # a search that stops half done, its arrays dirty
@@ -288,7 +302,18 @@ def test_the_threads_arrays_are_kept_clean_between_calls(monkeypatch):
     monkeypatch.setattr(leg_search, "_search", fails)
     with pytest.raises(RuntimeError, match="boom"):
         run_jobs(kept, jobs[:1], workers=1)
-    assert len(pool) == before - 1
+    assert len(pool.free) == before - 1
+
+
+def test_the_farthest_searches_are_claimed_first():
+    g = big_open((30, 30, 20))
+    sp = Space(g)
+    flat = sp.to_flat(np.array([(0, 0, 0), (1, 0, 0), (29, 29, 19), (5, 0, 0)])).reshape(-1)
+    near = Job(int(flat[0]), np.array([flat[1]], np.int64), True)
+    far = Job(int(flat[0]), np.array([flat[2]], np.int64), True)
+    row = Job(int(flat[1]), np.sort(flat[[0, 2, 3]]), False)  # its farthest target counts
+    assert leg_search.longest_first(sp, [near, far, row]) in ([1, 2, 0], [2, 1, 0])
+    assert leg_search.longest_first(sp, [near, row]) == [1, 0]
 
 
 def test_plan_tour_time_limit_bounds_the_legs_and_progress_counts_them():

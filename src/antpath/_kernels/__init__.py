@@ -1,10 +1,11 @@
 """Compiled hot loops (numba): the one private place they live.  Pure functions over flat
 arrays, one module per idea: :mod:`.grid` (tables, legality), :mod:`.heap`, :mod:`.search`
-(A*, Dijkstra, cost-to-go), :mod:`.rng` (splitmix64), :mod:`.colony` (pheromone store,
-tours, global update), :mod:`.rules` (the MAX-MIN bounds and the stop rule both colonies
-share), :mod:`.run` (a whole colony run), :mod:`.tour` (the tour colony's kernels), :mod:`.legs`
-(a tour's leg searches), :mod:`.dstar` (D* Lite for a flight), :mod:`.rays` (the flight's
-range sensor) and the smaller ones their docstrings name.
+(A*, Dijkstra, cost-to-go), :mod:`.rng` (splitmix64), :mod:`.pheromone` (the pheromone
+store and the global update), :mod:`.colony` (the ants and their tours), :mod:`.rules` (the
+MAX-MIN bounds and the stop rule both colonies share), :mod:`.run` (a whole colony run),
+:mod:`.tour` (the tour colony's kernels), :mod:`.legs` (a tour's leg searches),
+:mod:`.dstar` (D* Lite for a flight), :mod:`.rays` (the flight's range sensor) and the
+smaller ones their docstrings name.
 
 Every function here works on the padded flat layout built by :class:`antpath.space.Space`
 (a query's start and goal set by :class:`antpath.problem.Problem`) and handed over as one
@@ -30,12 +31,16 @@ import numpy as np
 # turns, which on a busy machine is the core the thread it waits for needs (lab runs 150x
 # slower with one other program running).  A thread that sleeps at once (a passive wait)
 # must be woken at every iteration, which on an idle machine cost Complex a fifth of its
-# two-thread gain.  So a thread spins 3,000 turns (about 0.1 ms, a colony iteration's
-# serial step) and then sleeps.  These settings must be in place before numba starts its
-# thread pool, so they are made here, on the way to any kernel; a value the user set wins
-# (an OMP_WAIT_POLICY of the user's keeps libgomp's own spin for that policy).
+# two-thread gain.  So under GNU OpenMP (libgomp, numba's on Linux wheels) a thread spins
+# 3,000 turns (libgomp counts about 100,000 a millisecond: a few tens of microseconds) and
+# then sleeps.  LLVM's and Intel's runtimes ignore GOMP_SPINCOUNT and would spin their
+# KMP_BLOCKTIME (200 ms): there a thread sleeps at once (KMP_BLOCKTIME=0), the passive wait.
+# These must be in the environment before numba loads its OpenMP library, so they are set
+# here, on the way to any kernel; a value the user set wins, and an OMP_WAIT_POLICY of the
+# user's keeps each runtime's own wait for that policy.
 if "OMP_WAIT_POLICY" not in os.environ:
     os.environ.setdefault("GOMP_SPINCOUNT", "3000")
+    os.environ.setdefault("KMP_BLOCKTIME", "0")
 os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 
 #: The 26 unit moves (dx, dy, dz), in the one order every planner and kernel shares (move

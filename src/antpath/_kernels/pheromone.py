@@ -186,6 +186,7 @@ def _one_tour_update(pheromone, depositors, move_costs, persistence, model, q, t
     for i in range(a, b - 1):  # rows first: a new row holds the background, evaporated below
         pheromone, _ = ensure_row(pheromone, cells[i])
     index, row_cells, rows, nrows, background = pheromone
+    cycle = q / costs[0] if model == 0 and n > 0 else 0.0  # (before the store changes)
     at = np.empty(n, np.int64)
     before = np.empty(n, np.float64)
     for i in range(n):
@@ -200,10 +201,9 @@ def _one_tour_update(pheromone, depositors, move_costs, persistence, model, q, t
     flat = rows.reshape(-1)
     for i in range(26 * nrows):
         flat[i] = _clamped(flat[i] * persistence, tau_min, tau_max)
-    cost = costs[0]
     for i in range(n):
         if model == 0:
-            share = q / cost
+            share = cycle
         elif model == 1:
             share = q / move_costs[at[i] % 26]
         else:

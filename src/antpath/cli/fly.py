@@ -7,6 +7,7 @@ is :meth:`antpath.fly.Flight.to_dict` with the map's source added (``docs/fly.md
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from ..errors import InvalidParameterError
@@ -53,9 +54,10 @@ def add_parser(sub) -> None:
                         f"{Reset().radius} cells of a change) or keep (all); default "
                         f"{DEFAULT_REPAIR.name}; refused for dstar and astar, which have no "
                         f"pheromone")
-    p.add_argument("--repair-radius", type=nonneg_int, metavar="CELLS",
+    p.add_argument("--repair-radius", type=_radius, metavar="CELLS",
                    help=f"with --repair reset: the cells within this many cells (Chebyshev) "
-                        f"of a change get their pheromone reset (default {Reset().radius})")
+                        f"of a change get their pheromone reset, 0..{Reset.MAX_RADIUS} "
+                        f"(default {Reset().radius})")
     p.add_argument("--replan", choices=("on-block", "every-step"), default="on-block",
                    help="replan when the plan crosses a newly known obstacle (default) or "
                         "at every step")
@@ -80,6 +82,7 @@ def flight_inputs(args) -> dict:
     map, the query, the prior, the events, the sensor and the rules."""
     from ..cost import CostModel
     from ..fly import Sensor, load_prior, read_events
+    repair = _repair(args)   # refused before the map is read
     scene = load_scene(args.map, resolution=args.resolution, unknown=args.unknown)
     start, goal = resolve_endpoints(args, scene)
     prior = None
@@ -93,17 +96,27 @@ def flight_inputs(args) -> dict:
             "planner": args.planner, "replan": args.replan, "events": events,
             "cost": CostModel(climb_weight=args.climb_weight, climb=args.climb),
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
-            "repair": _repair(args),
+            "repair": repair,
             "keep_frames": bool(args.html),
             "on_compile": None if args.quiet else compiling_note}
 
 
+def _radius(text: str) -> int:
+    v = nonneg_int(text)
+    if v > Reset.MAX_RADIUS:
+        raise argparse.ArgumentTypeError(f"must be <= {Reset.MAX_RADIUS}, got {text!r}")
+    return v
+
+
 def _repair(args):
-    """The repair rule of ``--repair`` and ``--repair-radius`` (None: the default)."""
+    """The repair rule of ``--repair`` and ``--repair-radius`` (None: the default),
+    refused for a planner with no pheromone (``fly`` refuses it too; this says so before
+    the map is read)."""
+    for flag, value in (("--repair", args.repair), ("--repair-radius", args.repair_radius)):
+        if value is not None and args.planner not in COLONY_PLANNERS:
+            raise InvalidParameterError(f"{flag} {value}: the {args.planner} planner has no "
+                                        f"pheromone")
     if args.repair_radius is not None:
-        if args.planner not in COLONY_PLANNERS:
-            raise InvalidParameterError(f"--repair-radius {args.repair_radius}: the "
-                                        f"{args.planner} planner has no pheromone")
         if args.repair not in (None, "reset"):
             raise InvalidParameterError(f"--repair-radius {args.repair_radius}: a radius "
                                         f"applies to --repair reset only, not {args.repair}")

@@ -65,11 +65,14 @@ class Reset:
 
     radius: int = 2
     name: ClassVar[str] = "reset"
+    #: the largest radius a rule takes
+    MAX_RADIUS: ClassVar[int] = 64
 
     def __post_init__(self):
         r = self.radius
-        if isinstance(r, bool) or not isinstance(r, int | np.integer) or not 0 <= r <= 64:
-            raise InvalidParameterError(f"reset radius must be a whole number in 0..64, "
+        top = self.MAX_RADIUS
+        if isinstance(r, bool) or not isinstance(r, int | np.integer) or not 0 <= r <= top:
+            raise InvalidParameterError(f"reset radius must be a whole number in 0..{top}, "
                                         f"got {r!r}")
 
     def repair(self, pheromone, known: KnownMap, changed: np.ndarray, value: float):

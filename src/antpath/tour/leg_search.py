@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _kernels
+from ..cores import usable_cores
 from ..errors import InvalidParameterError
 from ..space import Space
 
@@ -59,20 +60,39 @@ class _Workspace:
         self.g = np.empty(n, np.float64)
 
 
-def _borrow(space: Space) -> _Workspace:
-    """A workspace from the space's pool, or a new one.  The pool keeps them between calls
-    (every search leaves ``state`` all zero): fresh arrays of a big map cost a page fault
-    per page a search touches, which on Complex was a third of a leg matrix's time."""
-    pool = space.derived("leg-workspaces", list)
-    try:
-        return pool.pop()  # list.pop is atomic: threads may borrow at once
-    except IndexError:
-        return _Workspace(space.blocked.shape[0])
+class _Pool:
+    """The leg threads' workspaces kept between calls, for the process (as the exact
+    search's :class:`~antpath.space.SearchArrays`): fresh arrays of a big map cost a page
+    fault per page a search touches, which on Complex was a third of a leg matrix's time.
+    Only maps of at least ``MIN_CELLS`` padded cells are kept, only those of the last such
+    size, and at most as many as the machine has cores; a search leaves ``state`` all zero
+    (finished or abandoned), and a thread whose search failed gives nothing back."""
+
+    MIN_CELLS = 1 << 20
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.cells = 0
+        self.free: list[_Workspace] = []
+
+    def borrow(self, n: int) -> _Workspace:
+        with self.lock:
+            if n == self.cells and self.free:
+                return self.free.pop()
+        return _Workspace(n)
+
+    def give_back(self, ws: _Workspace) -> None:
+        n = ws.state.shape[0]
+        if n < self.MIN_CELLS:
+            return
+        with self.lock:
+            if n != self.cells:
+                self.cells, self.free = n, []
+            if len(self.free) < usable_cores():
+                self.free.append(ws)
 
 
-def _give_back(space: Space, ws: _Workspace) -> None:
-    if ws.state.shape[0] == space.blocked.shape[0]:
-        space.derived("leg-workspaces", list).append(ws)
+_POOL = _Pool()
 
 
 def octile_bounds(space: Space, flat_a, flat_b) -> np.ndarray:
@@ -176,13 +196,18 @@ def run_jobs(space: Space, jobs: Sequence[Job], *, workers: int,
 
 def longest_first(space: Space, jobs: Sequence[Job]) -> list[int]:
     """The order in which threads claim ``jobs``: the farthest first (by the lower bound
-    from the source to its first target, ties in job order), so that no thread is left
-    with a long search when the others have nothing more to take."""
+    from the source to its farthest target -- a Dijkstra row runs until that one is
+    settled --, ties in job order), so that no thread is left with a long search when the
+    others have nothing more to take."""
     if len(jobs) < 2:
         return list(range(len(jobs)))
     sources = np.fromiter((j.source for j in jobs), np.int64, len(jobs))
     firsts = np.fromiter((j.targets[0] for j in jobs), np.int64, len(jobs))
-    return np.argsort(-octile_bounds(space, sources, firsts), kind="stable").tolist()
+    reach = octile_bounds(space, sources, firsts)
+    for i, j in enumerate(jobs):
+        if j.targets.shape[0] > 1:
+            reach[i] = float(octile_bounds(space, j.source, j.targets).max())
+    return np.argsort(-reach, kind="stable").tolist()
 
 
 class _Queue:
@@ -213,13 +238,13 @@ class _Queue:
     def work(self) -> None:
         """One thread's share: the next unclaimed job until none is left or a stop is
         asked (a failed job asks for one, after keeping its error).  The thread's arrays
-        are borrowed from the space's pool and given back when it is done -- unless a
+        are borrowed from the process's pool and given back when it is done -- unless a
         search failed, which may have left them dirty."""
-        ws = _borrow(self.space)
+        ws = _POOL.borrow(self.space.blocked.shape[0])
         while self._one(ws):
             pass
         if not self.errors:
-            _give_back(self.space, ws)
+            _POOL.give_back(ws)
 
     def _one(self, ws: _Workspace) -> bool:
         """Claim and run the next job on ``ws``; False when there is nothing left to do."""

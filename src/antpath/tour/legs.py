@@ -40,10 +40,11 @@ from collections.abc import Callable
 import numpy as np
 
 from .. import _kernels
+from ..cores import thread_cap
 from ..errors import InvalidParameterError, InvalidProblemError
 from ..space import Space
 from ..validate import PathInvalid
-from .colony import default_workers
+from .colony import MAX_WORKERS, default_workers
 from .leg_search import Job, LegTimeLimit, octile_bounds, run_jobs
 
 __all__ = ["CANDIDATES", "LegMatrix", "LegTimeLimit", "STRATEGIES",
@@ -290,7 +291,8 @@ def leg_matrix(space: Space, cells, names, *, workers: int | None = None,
     cells = np.asarray(cells, dtype=np.int64).reshape(-1, 3)
     check_waypoints(space, cells, names)
     n = len(cells)
-    workers = max(1, min(workers or default_workers(), max(1, n * (n - 1) // 2)))
+    workers = max(1, min(workers or default_workers(), thread_cap() or MAX_WORKERS,
+                         max(1, n * (n - 1) // 2)))
     chosen = strategy
     legs = LegMatrix(space, cells, names, workers=workers, strategy=chosen,
                      requested=strategy, deadline=deadline, progress=progress)
