@@ -197,7 +197,8 @@ def _run_tsplib(args, workers: int) -> bool:
                                     f"to a TSPLIB file")
     record, line = order_tsplib(args.map, closed=not args.open, seed=args.seed,
                                 method=args.method, preset=args.preset, workers=workers,
-                                time_limit=args.time_limit)
+                                time_limit=args.time_limit,
+                                on_compile=None if args.quiet else compiling_note)
     if not args.quiet:
         print(line, file=_human(args))
     if args.out:

@@ -149,16 +149,19 @@ def read_waypoints(path) -> list[tuple[int, int, int]]:
 
 def order_tsplib(path, *, closed: bool = True, seed: int | None = 0, method: str = "auto",
                  preset: str = "mmas", workers: int = 0,
-                 time_limit: float | None = None) -> tuple[dict, str]:
+                 time_limit: float | None = None,
+                 on_compile: Callable[[], None] | None = None) -> tuple[dict, str]:
     """Order the cities of the TSPLIB file ``path``: ``(record, line)``, the JSON record
-    (``docs/tour.md``) and the one line that says what was found."""
+    (``docs/tour.md``) and the one line that says what was found.  ``on_compile()`` as
+    for :func:`fly_tour`."""
     inst = read_tsplib(path, max_dimension=max_order_nodes())
     check_order_size(inst.dimension, method=method, closed=closed, what="cities")
     colony = TOUR_PRESETS[preset]
     if workers:
         colony = replace(colony, workers=workers)
-    o = solve_order(inst.matrix, closed=closed, seed=seed, method=method, colony=colony,
-                    time_limit=time_limit)
+    with on_first_compile(on_compile):
+        o = solve_order(inst.matrix, closed=closed, seed=seed, method=method, colony=colony,
+                        time_limit=time_limit)
     order = [int(v) for v in o.sequence]
     length = tour_length(inst.matrix, order, closed=closed)
     line = (f"tour: {inst.name} ({inst.dimension} cities, {inst.edge_weight_type}): "
