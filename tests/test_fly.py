@@ -173,6 +173,26 @@ def test_a_door_that_closes_makes_the_uav_go_round():
     assert tuple(both.path[0]) == start and len(both.path) >= 1
 
 
+def test_a_door_that_opens_never_makes_the_flight_cheaper_than_the_optimum():
+    """A wall with a door that opens after take-off: the UAV that waits nowhere but flies
+    through it once it is open costs less than the take-off map's optimum, so the record's
+    optimum is that of the map at its most open, which no flight can undercut."""
+    occ = np.zeros((9, 7, 1), bool)
+    occ[4, :, 0] = True
+    occ[4, 6, 0] = False          # the long way round, open at take-off
+    grid = VoxelGrid(occ)
+    start, goal = (0, 1, 0), (8, 1, 0)
+    opens = [Event(1, (4, 1, 0), False)]
+    f = fly(grid, start, goal, sensor=Sensor(2.0), events=opens)
+    closed = AStar().solve(Problem(grid, start, goal)).cost
+    opened = occ.copy()
+    opened[4, 1, 0] = False
+    most_open = AStar().solve(Problem(grid.with_occupancy(opened), start, goal)).cost
+    assert f.status == "solved" and f.cost < closed - 1e-9   # it took the opened door
+    assert f.optimum == pytest.approx(most_open) and f.cost >= f.optimum - 1e-9
+    assert f.ratio >= 1 - 1e-12
+
+
 def test_an_event_on_the_uav_cell_is_ignored_and_recorded():
     grid = VoxelGrid(np.zeros((5, 1, 1), bool))
     f = fly(grid, (0, 0, 0), (4, 0, 0), events=[Event(0, (0, 0, 0), True)])

@@ -52,7 +52,9 @@ class Flight:
     ``path`` holds the flown cells; ``replans`` one dict per replan (``step``,
     ``cells_changed`` since the previous replan, ``seconds``, ``expanded``, ``cost`` of the
     new plan on the known map, ``None`` if it found none); ``optimum`` is A* on the true map
-    at take-off (its path in ``optimum_path``) and ``ratio`` the flown cost over it.
+    at its most open -- at take-off, with every cell an event ever frees free too, so that no
+    flight can cost less (its path in ``optimum_path``) -- and ``ratio`` the flown cost over
+    it.
     ``frames`` (not in the JSON) keeps,
     per step, the position, the plan being flown and the cells first seen occupied then,
     for the figures."""
@@ -269,7 +271,7 @@ def fly(grid: VoxelGrid, start, goal, *, prior: VoxelGrid | None = None,
                      prior=None if prior is None else prior.occupancy)
     pilot = _make_replanner(planner, known, seed, colony, repair)
     with on_first_compile(on_compile):  # said before the wait, as plan says it
-        optimum = AStar().solve(Problem(grid.with_occupancy(_initial(grid, events, start)),
+        optimum = AStar().solve(Problem(grid.with_occupancy(_most_open(grid, events, start)),
                                         start, goal, cost=cost, corner=corner))
         warm_up()
         if planner in COLONY_PLANNERS:  # its first replan times its own work only
@@ -368,11 +370,17 @@ class _Run:
         return nxt
 
 
-def _initial(grid: VoxelGrid, events, start) -> np.ndarray:
-    """The true map at take-off: ``grid`` after the events of step 0 (but the ones that
-    would occupy the start, which the flight ignores)."""
+def _most_open(grid: VoxelGrid, events, start) -> np.ndarray:
+    """The true map at its most open: ``grid`` after the events of step 0 (but the ones
+    that would occupy the start, which the flight ignores), with every cell that any later
+    event frees free too.  Every cell the UAV enters, and every cell a move of it needs
+    free, is free on it, so its optimum bounds every flight from below: with events that
+    only close cells it is the true map at take-off."""
     occ = grid.occupancy.copy()
     for e in events:
         if e.step == 0 and not (e.occupied and tuple(e.cell) == tuple(start)):
             occ[e.cell] = e.occupied
+    for e in events:
+        if not e.occupied:
+            occ[e.cell] = False
     return occ
