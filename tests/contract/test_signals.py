@@ -133,3 +133,37 @@ def test_a_full_stdout_never_costs_the_files(tmp_path):
     err = without_compile_note(err)
     assert err.count("\n") == 1 and "stdout could not be written" in err
     assert json.loads(out.read_text())["status"] == "solved"
+
+
+def test_a_ctrl_c_swallowed_where_it_landed_still_ends_the_command(monkeypatch, capsys):
+    """Python drops a KeyboardInterrupt raised inside a callback it calls itself (a garbage
+    collector callback, as Dask installs): the command must still end with 130 and one
+    line, not run on and exit 0."""
+    from antpath import interrupts
+    from antpath.cli import COMMANDS, main
+
+    def swallowing(args):
+        try:
+            signal.raise_signal(signal.SIGINT)   # Ctrl-C, landing ...
+        except KeyboardInterrupt:
+            pass                                 # ... where it is dropped
+        return True                              # the command would go on to the end
+    monkeypatch.setitem(COMMANDS, "scenes", swallowing)
+    assert main(["scenes"]) == 130
+    assert capsys.readouterr().err == "antpath: interrupted\n"
+    assert not interrupts.interrupted()          # the next command starts afresh
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_the_study_engine_hears_a_swallowed_ctrl_c_while_it_waits():
+    from antpath import interrupts
+    from antpath.study.engine import Inline, execute
+
+    with interrupts.armed():
+        try:
+            signal.raise_signal(signal.SIGINT)
+        except KeyboardInterrupt:
+            pass
+        assert interrupts.interrupted()
+        with pytest.raises(KeyboardInterrupt):
+            execute([object()], Inline(), on_batch=lambda outcomes: None)

@@ -33,7 +33,7 @@ import sys
 import threading
 import warnings
 
-from .. import __version__
+from .. import __version__, interrupts
 from ..errors import AntpathError, ExecutorLost, plain_message
 from ..io.atomic import abort_writes, allow_writes, undo_new_writes
 from ..validate import PathInvalid
@@ -152,6 +152,7 @@ def _in_worker(run, args):
     worker.start()
     while worker.is_alive():
         worker.join(0.05)
+        interrupts.check()   # a Ctrl-C that landed where it was swallowed
     if "error" in box:
         raise box["error"]
     return box["value"]
@@ -166,6 +167,7 @@ def _outcome(argv) -> tuple[int, str | None]:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             ok = run(args) if _in_main_thread(args) else _in_worker(run, args)
+        interrupts.check()   # pressed at the very end, or swallowed where it landed
         for w in caught:
             note(f"antpath: warning: {w.message}")
         return (EXIT_OK if ok else EXIT_NO_PATH), None
@@ -199,7 +201,8 @@ def main(argv=None) -> int:
     sys.stdout = guarded
     try:
         try:
-            code, error = _outcome(argv)
+            with interrupts.armed():
+                code, error = _outcome(argv)
         except KeyboardInterrupt:  # between two steps of the handling above
             abort_writes()
             code, error = EXIT_INTERRUPTED, "antpath: interrupted"

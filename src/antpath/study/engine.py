@@ -34,6 +34,7 @@ from concurrent.futures import wait as wait_futures
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import replace
 
+from .. import interrupts
 from ..cores import usable_cores
 from ..errors import AntpathError, ExecutorLost, InvalidParameterError
 from ..problem import Problem
@@ -461,6 +462,7 @@ def execute(tasks: Iterable[Task], executor, *,
 
     try:
         while queue or in_flight:
+            interrupts.check()   # a Ctrl-C swallowed where it landed (a gc callback)
             while queue and len(in_flight) < 2 * workers:
                 batch = next_batch()
                 f = executor.submit(batch[0][0].map_key, [t for t, _ in batch], keep_results)
