@@ -197,5 +197,6 @@ def interrupt_after(argv, out, *, wait_s: float = 8.0, within_s: float = 3.0) ->
     finally:
         p.kill()
     assert time.monotonic() - sent < within_s
-    assert p.returncode == 130 and err == "antpath: interrupted\n"
+    # a cold numba cache (a fresh clone) adds the compile note first: no error, no warning
+    assert p.returncode == 130 and without_compile_note(err) == "antpath: interrupted\n", err
     assert not out.exists()

@@ -40,7 +40,8 @@ def _interrupt(p, after, within=None):
         p.kill()
     if within is not None:
         assert time.monotonic() - sent < within
-    assert p.returncode == 130 and err == "antpath: interrupted\n", err
+    # a cold numba cache (a fresh clone) adds the compile note first: no error, no warning
+    assert p.returncode == 130 and without_compile_note(err) == "antpath: interrupted\n", err
 
 
 # ------------------------------------------------------------------ Ctrl-C within a second
