@@ -30,8 +30,9 @@ import numpy as np
 # OpenMP's default wait a thread that finished its ants spins on a core for up to 300,000
 # turns, which on a busy machine is the core the thread it waits for needs (lab runs 150x
 # slower with one other program running).  A thread that sleeps at once (a passive wait)
-# must be woken at every iteration, which on an idle machine cost Complex a fifth of its
-# two-thread gain.  So under GNU OpenMP (libgomp, numba's on Linux wheels) a thread spins
+# must be woken at every iteration (benchmarks/threads.py could not tell the two apart on
+# this project's shared machine; the busy-machine runs met their targets with the spin).
+# So under GNU OpenMP (libgomp, numba's on Linux wheels) a thread spins
 # 3,000 turns (libgomp counts about 100,000 a millisecond: a few tens of microseconds) and
 # then sleeps.  LLVM's and Intel's runtimes ignore GOMP_SPINCOUNT and would spin their
 # KMP_BLOCKTIME (200 ms): there a thread sleeps at once (KMP_BLOCKTIME=0), the passive wait.
