@@ -19,6 +19,7 @@ from antpath import (
     _kernels,
     validate_path,
 )
+from antpath.space import KeptArrays
 from antpath.tour import leg_matrix, leg_search, plan_tour
 from antpath.tour.leg_search import (
     Job,
@@ -267,8 +268,8 @@ def test_the_threads_arrays_are_kept_clean_between_calls(monkeypatch):
     the size floor lowered): all zero again after a finished call and after a search
     stopped between two slices, giving the costs of fresh arrays; a failed search's arrays
     are not kept."""
-    pool = leg_search._Pool()
-    monkeypatch.setattr(leg_search, "_POOL", pool)
+    pool = KeptArrays()
+    monkeypatch.setattr(leg_search, "KEPT_ARRAYS", pool)
     monkeypatch.setattr(pool, "MIN_CELLS", 0)
     monkeypatch.setattr(leg_search, "SLICE", 50)   # every search takes several slices
     g = big_open((30, 30, 20))
@@ -281,13 +282,13 @@ def test_the_threads_arrays_are_kept_clean_between_calls(monkeypatch):
     def stop_after_two():
         slices.append(1)
         return len(slices) > 2
-    ws = pool.borrow(kept.blocked.shape[0])
+    ws = _Workspace(arrays=pool.borrow(kept.blocked.shape[0]))
     with pytest.raises(leg_search._Stopped):
         leg_search._search(kept, jobs[0], ws, stop_after_two)
     assert len(slices) == 3 and not ws.state.any()   # abandoned mid-search, left clean
-    pool.give_back(ws)
+    pool.give_back(ws.arrays)
     first, _ = run_jobs(kept, jobs, workers=2)
-    assert 1 <= len(pool.free) <= 2 and all(not w.state.any() for w in pool.free)
+    assert 1 <= len(pool.free) <= 2 and all(not w[0].any() for w in pool.free)
     again, _ = run_jobs(kept, jobs, workers=1)
     monkeypatch.setattr(pool, "MIN_CELLS", 1 << 40)   # nothing kept: fresh arrays
     fresh, _ = run_jobs(Space(g), jobs, workers=1)

@@ -26,11 +26,12 @@ import numpy as np
 
 from . import _kernels
 from ._kernels import MOVES  # the 26 unit moves (dx, dy, dz), one order for every planner
+from .cores import usable_cores
 from .cost import CostModel
 from .errors import InvalidParameterError, InvalidProblemError
 from .grid import VoxelGrid, as_index, cell_number
 
-__all__ = ["Space", "CORNER_RULES", "MOVES", "SearchArrays"]
+__all__ = ["Space", "CORNER_RULES", "KEPT_ARRAYS", "KeptArrays", "MOVES", "SearchArrays"]
 
 CORNER_RULES = ("strict", "loose")
 
@@ -53,20 +54,51 @@ class SearchArrays(threading.local):
     the arrays spares the page faults of fresh ones, which on a 7.8 M-cell map cost more than
     the search itself (Complex, 4 queries: 22-29 ms kept against 37-51 ms fresh,
     ``benchmarks/space.py``).  Maps under
-    ``MIN_CELLS`` get fresh arrays (cheap there); the kept set follows the last big map.
+    ``KeptArrays.MIN_CELLS`` get fresh arrays (cheap there); the kept set follows the last
+    big map.
     """
-
-    MIN_CELLS = 1 << 20
 
     def __init__(self):
         self.arrays = None
 
     def get(self, n: int):
-        if n < self.MIN_CELLS:
+        if n < KeptArrays.MIN_CELLS:
             return fresh_search_arrays(n)
         if self.arrays is None or self.arrays[0].shape[0] != n:
-            self.arrays = fresh_search_arrays(n)
+            self.arrays = KEPT_ARRAYS.borrow(n)
         return self.arrays
+
+
+class KeptArrays:
+    """Map-sized search arrays ``(state, g, parent)`` kept for the process between
+    searches, for threads that come and go (a tour's leg threads borrow a set per call and
+    give it back; :class:`SearchArrays` keeps one per thread).  Only maps of at least
+    ``MIN_CELLS`` cells are kept, only sets of the last such size, and at most one per
+    usable core.  A set is given back only with ``state`` all zero (every search leaves it
+    so, finished or abandoned)."""
+
+    MIN_CELLS = 1 << 20
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.cells = 0
+        self.free: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def borrow(self, n: int):
+        with self.lock:
+            if n == self.cells and self.free:
+                return self.free.pop()
+        return fresh_search_arrays(n)
+
+    def give_back(self, arrays) -> None:
+        n = arrays[0].shape[0]
+        if n < self.MIN_CELLS:
+            return
+        with self.lock:
+            if n != self.cells:
+                self.cells, self.free = n, []
+            if len(self.free) < usable_cores():
+                self.free.append(arrays)
 
 
 def fresh_search_arrays(n: int):
@@ -74,6 +106,7 @@ def fresh_search_arrays(n: int):
     return np.zeros(n, np.uint8), np.empty(n, np.float64), np.empty(n, np.int64)
 
 
+KEPT_ARRAYS = KeptArrays()
 _SEARCH = SearchArrays()
 
 

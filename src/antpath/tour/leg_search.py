@@ -22,9 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _kernels
-from ..cores import usable_cores
 from ..errors import InvalidParameterError
-from ..space import Space
+from ..space import KEPT_ARRAYS, Space, fresh_search_arrays
 
 __all__ = ["SLICE", "Job", "LegTimeLimit", "abandon", "begin_search", "octile_bounds",
            "run_jobs"]
@@ -53,46 +52,12 @@ class Job:
 
 class _Workspace:
     """One thread's arrays, as long as the space's padded grid: ``state`` (all zero
-    between searches) and ``g``."""
+    between searches) and ``g``; ``arrays`` the whole set when it came from
+    :data:`antpath.space.KEPT_ARRAYS` (the process's kept search arrays), to give back."""
 
-    def __init__(self, n: int):
-        self.state = np.zeros(n, np.uint8)
-        self.g = np.empty(n, np.float64)
-
-
-class _Pool:
-    """The leg threads' workspaces kept between calls, for the process (as the exact
-    search's :class:`~antpath.space.SearchArrays`): fresh arrays of a big map cost a page
-    fault per page a search touches, which on Complex was a third of a leg matrix's time.
-    Only maps of at least ``MIN_CELLS`` padded cells are kept, only those of the last such
-    size, and at most as many as the machine has cores; a search leaves ``state`` all zero
-    (finished or abandoned), and a thread whose search failed gives nothing back."""
-
-    MIN_CELLS = 1 << 20
-
-    def __init__(self):
-        self.lock = threading.Lock()
-        self.cells = 0
-        self.free: list[_Workspace] = []
-
-    def borrow(self, n: int) -> _Workspace:
-        with self.lock:
-            if n == self.cells and self.free:
-                return self.free.pop()
-        return _Workspace(n)
-
-    def give_back(self, ws: _Workspace) -> None:
-        n = ws.state.shape[0]
-        if n < self.MIN_CELLS:
-            return
-        with self.lock:
-            if n != self.cells:
-                self.cells, self.free = n, []
-            if len(self.free) < usable_cores():
-                self.free.append(ws)
-
-
-_POOL = _Pool()
+    def __init__(self, n: int = 0, *, arrays=None):
+        self.arrays = arrays if arrays is not None else fresh_search_arrays(n)
+        self.state, self.g = self.arrays[0], self.arrays[1]
 
 
 def octile_bounds(space: Space, flat_a, flat_b) -> np.ndarray:
@@ -238,13 +203,13 @@ class _Queue:
     def work(self) -> None:
         """One thread's share: the next unclaimed job until none is left or a stop is
         asked (a failed job asks for one, after keeping its error).  The thread's arrays
-        are borrowed from the process's pool and given back when it is done -- unless a
-        search failed, which may have left them dirty."""
-        ws = _POOL.borrow(self.space.blocked.shape[0])
+        are borrowed from the process's kept search arrays and given back when it is done
+        -- unless a search failed, which may have left them dirty."""
+        ws = _Workspace(arrays=KEPT_ARRAYS.borrow(self.space.blocked.shape[0]))
         while self._one(ws):
             pass
         if not self.errors:
-            _POOL.give_back(ws)
+            KEPT_ARRAYS.give_back(ws.arrays)
 
     def _one(self, ws: _Workspace) -> bool:
         """Claim and run the next job on ``ws``; False when there is nothing left to do."""
