@@ -85,6 +85,12 @@ def compiling_note() -> None:
         pass
 
 
+def compile_note(quiet: bool):
+    """The ``on_compile`` callback of a library call: :func:`compiling_note`, or ``None``
+    under ``--quiet``."""
+    return None if quiet else compiling_note
+
+
 def take_notes() -> list[str]:
     """The queued notes, removed from the queue."""
     out = list(_NOTES)

@@ -14,7 +14,7 @@ from .args import (
     check_folder_apart,
     check_output_folder,
     check_output_path,
-    compiling_note,
+    compile_note,
     endpoints,
     figure_formats,
     nonneg_int,
@@ -68,7 +68,7 @@ def run(args) -> bool:
         c = compare_on_map(args.map, endpoints(args), args.planners, corner=args.corner,
                            climb_weight=args.climb_weight, climb=args.climb, seed=args.seed,
                            params=params, progress=bar, executor=executor,
-                           on_compile=None if args.quiet else compiling_note)
+                           on_compile=compile_note(args.quiet))
     if args.out:
         write_compare(c.results, c.rows, args.out, optimum=c.optimum, formats=args.formats)
     if args.html:

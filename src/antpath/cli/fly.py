@@ -20,7 +20,7 @@ from ..viz.style import DEFAULT_FIGURE_FORMATS
 from .args import (
     Given,
     add_problem_arguments,
-    compiling_note,
+    compile_note,
     figure_formats,
     nonneg_int,
     positive_float,
@@ -98,7 +98,7 @@ def flight_inputs(args) -> dict:
             "corner": args.corner, "seed": args.seed, "max_steps": args.max_steps,
             "repair": repair,
             "keep_frames": bool(args.html),
-            "on_compile": None if args.quiet else compiling_note}
+            "on_compile": compile_note(args.quiet)}
 
 
 def _radius(text: str) -> int:

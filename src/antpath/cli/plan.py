@@ -32,7 +32,7 @@ from .args import (
     add_problem_arguments,
     any_float,
     colony_given,
-    compiling_note,
+    compile_note,
     endpoints,
     figure_formats,
     home,
@@ -127,7 +127,7 @@ def run(args) -> bool:
     human = sys.stderr if args.out == "-" else sys.stdout
     mission = plan_mission(args.map, endpoints(args), options, planner=args.planner,
                            colony=colony_given(args), preset=args.preset, seed=args.seed,
-                           on_compile=None if quiet else compiling_note,
+                           on_compile=compile_note(quiet),
                            on_warning=warning, show_progress=not quiet)
     result, flyable = mission.flight, mission.flyable
     if not quiet or not result.solved:

@@ -32,7 +32,7 @@ from .args import (
     any_float,
     check_distinct_targets,
     check_output_path,
-    compiling_note,
+    compile_note,
     figure_formats,
     home,
     mission_options,
@@ -129,7 +129,7 @@ def run(args) -> bool:
                        closed=not args.open, seed=args.seed, time_limit=args.time_limit,
                        method=args.method, legs=args.legs, preset=args.preset,
                        workers=workers, on_warning=warning, show_progress=not quiet,
-                       on_compile=None if quiet else compiling_note)
+                       on_compile=compile_note(quiet))
     human = _human(args)
     if not quiet:
         print(summary(mission.tour, mission.flight.problem.grid), file=human)
@@ -198,7 +198,7 @@ def _run_tsplib(args, workers: int) -> bool:
     record, line = order_tsplib(args.map, closed=not args.open, seed=args.seed,
                                 method=args.method, preset=args.preset, workers=workers,
                                 time_limit=args.time_limit,
-                                on_compile=None if args.quiet else compiling_note)
+                                on_compile=compile_note(args.quiet))
     if not args.quiet:
         print(line, file=_human(args))
     if args.out:
